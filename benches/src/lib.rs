@@ -1,0 +1,1 @@
+//! Criterion benchmarks: see the bench targets of this crate.

@@ -1,0 +1,1 @@
+//! Scenarios, the deterministic runner, transports, recordings and plots.

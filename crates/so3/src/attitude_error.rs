@@ -1,0 +1,130 @@
+//! Attitude error functions of Chapter 3: value, error vector and its time derivative.
+//!
+//! Every function takes the view of agent `i` on agent `j` (or of the body on its
+//! reference): the relative attitude `Q = RᵢᵀRⱼ`, whose kinematics under (3.5) are
+//! `Q̇ = −hat(Ωᵢ) Q + Q hat(Ωⱼ) = Q hat(Ωⱼ − QᵀΩᵢ)`. Error vectors are expressed in
+//! the body frame of `i` and point from `i` towards `j`: a torque along them turns
+//! `i` towards `j`.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::{Real, SO3, vee};
+
+/// An error function evaluated along the flow: value, error vector and the vector's
+/// time derivative. They share most of their arithmetic, so they come together.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ErrorEval<T: Real> {
+    /// The value of the error function (a potential, ≥ 0).
+    pub value: T,
+    /// The error vector (body frame of the observing agent).
+    pub vector: Vector3<T>,
+    /// The time derivative of [`ErrorEval::vector`] along the kinematics (3.5).
+    pub rate: Vector3<T>,
+}
+
+/// What the half-angle error returns where it is not differentiable: at exactly
+/// `θ = π`, where `1 + tr Q = 0`.
+///
+/// The printed law (3.47) takes its "otherwise" branch there, `a (Q − Qᵀ)^∨`, which is
+/// zero at a half-turn; the generalized gradient (Remark 3.2, Filippov) is the set
+/// `co{v, −v}` for the unit rotation axis `v`, which contains both choices below.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum AntipodalPolicy {
+    /// The thesis's "otherwise" branch of (3.47): vector and rate are `(Q − Qᵀ)^∨/2 = 0`
+    /// and its derivative. An exactly antipodal pair then exerts no torque on each other.
+    #[default]
+    Printed,
+    /// The unit axis of the half-turn, with the sign of [`SO3::quaternion`] (largest
+    /// component positive): an element of the generalized gradient that pushes an
+    /// antipodal pair apart from its unstable equilibrium deterministically.
+    Axis,
+}
+
+/// Relative rate `Ωⱼ − QᵀΩᵢ` in the body frame of `j`, with which `Q̇ = Q hat(·)`.
+#[inline]
+fn relative_rate<T: Real>(q: &Matrix3<T>, omega_i: &Vector3<T>, omega_j: &Vector3<T>) -> Vector3<T> {
+    omega_j - q.tr_mul(omega_i)
+}
+
+/// The trace error between `Rᵢ` and `Rⱼ`, Eqs. (3.37)–(3.38).
+///
+/// ```text
+/// Ψ = ½ tr(I − RᵢᵀRⱼ),   e = ½ (RᵢᵀRⱼ − RⱼᵀRᵢ)^∨,   ‖e‖ = sin θ
+/// ė = ½ (tr(Q) I − Qᵀ) (Ωⱼ − QᵀΩᵢ)
+/// ```
+///
+/// (3.36) sums `tr(I − RᵢᵀRⱼ)` without the ½; network potentials in this crate state
+/// which one they use.
+///
+/// # Examples
+/// ```
+/// use formation_so3::{SO3, attitude_error::trace_error};
+/// use nalgebra::Vector3;
+/// let ri = SO3::<f64>::identity();
+/// let rj = SO3::exp(&Vector3::new(0.0, 0.0, 0.5));
+/// let e = trace_error(&ri, &rj, &Vector3::zeros(), &Vector3::zeros());
+/// assert!((e.vector.norm() - 0.5_f64.sin()).abs() < 1e-15);
+/// ```
+pub fn trace_error<T: Real>(
+    r_i: &SO3<T>,
+    r_j: &SO3<T>,
+    omega_i: &Vector3<T>,
+    omega_j: &Vector3<T>,
+) -> ErrorEval<T> {
+    let q = r_i.matrix().tr_mul(r_j.matrix());
+    let half = T::lit(0.5);
+    let tr = q.trace();
+    let w = relative_rate(&q, omega_i, omega_j);
+    let rate = (Matrix3::identity() * tr - q.transpose()) * w * half;
+    ErrorEval { value: (T::lit(3.0) - tr) * half, vector: vee(&q), rate }
+}
+
+/// The half-angle ("optimal norm") error between `Rᵢ` and `Rⱼ`, Eqs. (3.41)–(3.43).
+///
+/// ```text
+/// Ψ = 2 − √(1 + tr(RᵢᵀRⱼ)),   e = (Q − Qᵀ)^∨ / (2√(1 + tr Q)) = v,   ‖e‖ = sin(θ/2)
+/// ```
+/// with `Q = RᵢᵀRⱼ` and `(w, v)` its unit quaternion, `w ≥ 0`. The printed quotient
+/// cancels catastrophically as `θ → π`; here `v` comes from Shepperd's extraction, so
+/// the vector keeps full relative precision up to the half-turn. The rate follows
+/// from the quaternion kinematics of `Q`:
+/// ```text
+/// v̇ = ½ (w ω + v × ω),   ω = Ωⱼ − QᵀΩᵢ
+/// ```
+/// (the value, `2 − 2w`, is computed from `w` for the same reason).
+///
+/// At exactly `θ = π` (`w = 0`) the result follows `policy`, see [`AntipodalPolicy`].
+///
+/// # Examples
+/// ```
+/// use formation_so3::{SO3, attitude_error::{half_angle_error, AntipodalPolicy}};
+/// use nalgebra::Vector3;
+/// let ri = SO3::<f64>::identity();
+/// let rj = SO3::exp(&Vector3::new(0.0, 0.0, 3.0));
+/// let e = half_angle_error(&ri, &rj, &Vector3::zeros(), &Vector3::zeros(), AntipodalPolicy::Printed);
+/// assert!((e.vector.norm() - 1.5_f64.sin()).abs() < 1e-15);
+/// ```
+pub fn half_angle_error<T: Real>(
+    r_i: &SO3<T>,
+    r_j: &SO3<T>,
+    omega_i: &Vector3<T>,
+    omega_j: &Vector3<T>,
+    policy: AntipodalPolicy,
+) -> ErrorEval<T> {
+    let qm = r_i.matrix().tr_mul(r_j.matrix());
+    let q = crate::so3::shepperd(&qm);
+    let w = q.w;
+    let v = q.vector().into_owned();
+    let two = T::lit(2.0);
+    let value = two - two * w;
+    let om = relative_rate(&qm, omega_i, omega_j);
+    if w == T::zero() && policy == AntipodalPolicy::Printed {
+        // "otherwise" branch of (3.47): ½(Q − Qᵀ)^∨ = vee(Q) and its derivative.
+        let rate = (Matrix3::identity() * qm.trace() - qm.transpose()) * om * T::lit(0.5);
+        return ErrorEval { value, vector: vee(&qm), rate };
+    }
+    let rate = (om * w + v.cross(&om)) * T::lit(0.5);
+    ErrorEval { value, vector: v, rate }
+}
