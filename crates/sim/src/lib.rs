@@ -1,1 +1,2 @@
 //! Scenarios, the deterministic runner, transports, recordings and plots.
+pub mod transport;
