@@ -32,8 +32,10 @@ pub struct ErrorEval<T: Real> {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum AntipodalPolicy {
-    /// The thesis's "otherwise" branch of (3.47): vector and rate are `(Q − Qᵀ)^∨/2 = 0`
-    /// and its derivative. An exactly antipodal pair then exerts no torque on each other.
+    /// The thesis's "otherwise" branch of (3.47) as printed: the vector is
+    /// `(Q − Qᵀ)^∨` (zero at a half-turn, up to the rounding of `Q`) and the rate its
+    /// time derivative `(tr(Q) I − Qᵀ) ω`. An exactly antipodal pair then exerts no
+    /// torque on each other.
     #[default]
     Printed,
     /// The unit axis of the half-turn, with the sign of [`SO3::quaternion`] (largest
@@ -44,7 +46,11 @@ pub enum AntipodalPolicy {
 
 /// Relative rate `Ωⱼ − QᵀΩᵢ` in the body frame of `j`, with which `Q̇ = Q hat(·)`.
 #[inline]
-fn relative_rate<T: Real>(q: &Matrix3<T>, omega_i: &Vector3<T>, omega_j: &Vector3<T>) -> Vector3<T> {
+fn relative_rate<T: Real>(
+    q: &Matrix3<T>,
+    omega_i: &Vector3<T>,
+    omega_j: &Vector3<T>,
+) -> Vector3<T> {
     omega_j - q.tr_mul(omega_i)
 }
 
@@ -56,7 +62,11 @@ fn relative_rate<T: Real>(q: &Matrix3<T>, omega_i: &Vector3<T>, omega_j: &Vector
 /// ```
 ///
 /// (3.36) sums `tr(I − RᵢᵀRⱼ)` without the ½; network potentials in this crate state
-/// which one they use.
+/// which one they use. The value is computed as `2‖v‖²` from the Shepperd quaternion
+/// `(w, v)` of `Q` (equal to `½ tr(I − Q)` for a rotation), which keeps full relative
+/// precision at small angles where `(3 − tr Q)/2` cancels to zero.
+///
+/// NaN in any argument propagates to the result; nothing panics.
 ///
 /// # Examples
 /// ```
@@ -74,11 +84,20 @@ pub fn trace_error<T: Real>(
     omega_j: &Vector3<T>,
 ) -> ErrorEval<T> {
     let q = r_i.matrix().tr_mul(r_j.matrix());
-    let half = T::lit(0.5);
-    let tr = q.trace();
     let w = relative_rate(&q, omega_i, omega_j);
-    let rate = (Matrix3::identity() * tr - q.transpose()) * w * half;
-    ErrorEval { value: (T::lit(3.0) - tr) * half, vector: vee(&q), rate }
+    // Ψ = 1 − cos θ = 2 sin²(θ/2) = 2‖v‖²: no cancellation at small θ, unlike (3 − tr)/2.
+    let v = crate::so3::shepperd(&q).vector().norm_squared();
+    ErrorEval {
+        value: v * T::lit(2.0),
+        vector: vee(&q),
+        rate: trace_vector_rate(&q, &w),
+    }
+}
+
+/// `½ (tr(Q) I − Qᵀ) ω`, the time derivative of `vee(Q)` along `Q̇ = Q hat(ω)`.
+#[inline]
+fn trace_vector_rate<T: Real>(q: &Matrix3<T>, w: &Vector3<T>) -> Vector3<T> {
+    (Matrix3::identity() * q.trace() - q.transpose()) * w * T::lit(0.5)
 }
 
 /// The half-angle ("optimal norm") error between `Rᵢ` and `Rⱼ`, Eqs. (3.41)–(3.43).
@@ -86,16 +105,31 @@ pub fn trace_error<T: Real>(
 /// ```text
 /// Ψ = 2 − √(1 + tr(RᵢᵀRⱼ)),   e = (Q − Qᵀ)^∨ / (2√(1 + tr Q)) = v,   ‖e‖ = sin(θ/2)
 /// ```
-/// with `Q = RᵢᵀRⱼ` and `(w, v)` its unit quaternion, `w ≥ 0`. The printed quotient
-/// cancels catastrophically as `θ → π`; here `v` comes from Shepperd's extraction, so
+/// with `Q = RᵢᵀRⱼ` and `(w, v)` its unit quaternion, `w ≥ 0`.
+///
+/// Misprint: (3.42) prints the numerator as `(RⱼᵀRᵢ − RᵢᵀRⱼ)^∨`, which is `−v`, the
+/// opposite orientation of (3.38) and of the term `M_jk` that the law (3.47) actually
+/// uses, `[RₖᵀRⱼ − RⱼᵀRₖ]^∨ / (2√(1 + tr))`. This function follows (3.47) and (3.38):
+/// the vector points from `i` towards `j`.
+///
+/// The printed quotient cancels catastrophically as `θ → π`; here `v` comes from Shepperd's extraction, so
 /// the vector keeps full relative precision up to the half-turn. The rate follows
 /// from the quaternion kinematics of `Q`:
 /// ```text
 /// v̇ = ½ (w ω + v × ω),   ω = Ωⱼ − QᵀΩᵢ
 /// ```
-/// (the value, `2 − 2w`, is computed from `w` for the same reason).
+/// The value `2 − 2w` is computed as `2‖v‖²/(1 + w)`, which keeps full relative
+/// precision at small angles.
 ///
-/// At exactly `θ = π` (`w = 0`) the result follows `policy`, see [`AntipodalPolicy`].
+/// At exactly `θ = π` (the computed `w` is exactly zero) the result follows `policy`,
+/// see [`AntipodalPolicy`]. Within rounding of `θ = π` (`|w|` of the order of `ε`) the
+/// computed sign of `w` is decided by rounding, and with it the sign of the returned
+/// `v` (and its rate): both `v` and `−v` are then correct to rounding, as `q` and `−q`
+/// are the same attitude; the value and `‖e‖` are unaffected. Farther from `π` the
+/// vector has full relative precision (tested to `1e-12` in `f64` for
+/// `θ ∈ [π − 10⁻⁶, π)` wherever `cos(θ/2)` exceeds the rounding of `Q`).
+///
+/// NaN in any argument propagates to the result; nothing panics.
 ///
 /// # Examples
 /// ```
@@ -118,13 +152,21 @@ pub fn half_angle_error<T: Real>(
     let w = q.w;
     let v = q.vector().into_owned();
     let two = T::lit(2.0);
-    let value = two - two * w;
+    // 2 − 2w = 2(1 − w²)/(1 + w) = 2‖v‖²/(1 + w): no cancellation at small θ.
+    let value = two * v.norm_squared() / (T::one() + w);
     let om = relative_rate(&qm, omega_i, omega_j);
     if w == T::zero() && policy == AntipodalPolicy::Printed {
-        // "otherwise" branch of (3.47): ½(Q − Qᵀ)^∨ = vee(Q) and its derivative.
-        let rate = (Matrix3::identity() * qm.trace() - qm.transpose()) * om * T::lit(0.5);
-        return ErrorEval { value, vector: vee(&qm), rate };
+        // "otherwise" branch of (3.47): (Q − Qᵀ)^∨ = 2 vee(Q) and its derivative.
+        return ErrorEval {
+            value,
+            vector: vee(&qm) * two,
+            rate: trace_vector_rate(&qm, &om) * two,
+        };
     }
     let rate = (om * w + v.cross(&om)) * T::lit(0.5);
-    ErrorEval { value, vector: v, rate }
+    ErrorEval {
+        value,
+        vector: v,
+        rate,
+    }
 }

@@ -6,7 +6,7 @@ use core::fmt;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum SO3Error {
-    /// An entry is NaN or infinite.
+    /// An entry of the input (matrix or rotation vector) is NaN or infinite.
     NonFinite,
     /// `‖RᵀR − I‖_F` exceeds the tolerance; the measured deviation is given.
     NotOrthogonal {
@@ -25,7 +25,7 @@ pub enum SO3Error {
 impl fmt::Display for SO3Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NonFinite => f.write_str("rotation matrix has a NaN or infinite entry"),
+            Self::NonFinite => f.write_str("input has a NaN or infinite entry"),
             Self::NotOrthogonal { deviation } => write!(
                 f,
                 "matrix is not orthogonal: ‖RᵀR − I‖_F = {deviation:e} exceeds the tolerance"

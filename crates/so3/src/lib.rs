@@ -24,11 +24,16 @@
 compile_error!("formation-so3 needs the `std` or the `libm` feature for floating-point functions");
 
 pub mod attitude_error;
+mod conversion;
+pub mod dynamics;
 mod error;
 mod hat;
+pub mod integrator;
 pub mod law;
 mod real;
 mod so3;
+#[cfg(feature = "test-util")]
+pub mod testing;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};

@@ -1,8 +1,17 @@
 //! The rotation group SO(3): the type, its construction and its group operations.
+//!
+//! # NaN policy
+//! The checked constructors ([`SO3::try_from_matrix`], [`SO3::from_matrix`],
+//! [`SO3::from_quaternion`], [`SO3::try_exp`]) reject NaN and infinite input with
+//! [`SO3Error::NonFinite`] (or [`SO3Error::ZeroQuaternion`]), so every value they build
+//! is finite. The infallible paths ([`SO3::exp`], [`SO3::from_matrix_unchecked`],
+//! [`SO3::from_unit_quaternion_unchecked`]) propagate NaN: NaN in, NaN out, never a
+//! panic. Every finite input to [`SO3::exp`] gives a finite rotation.
 
+use core::cmp::Ordering;
 use core::ops::Mul;
 
-use nalgebra::{Matrix3, Quaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, Unit, Vector3};
 
 use crate::{Real, SO3Error};
 
@@ -10,7 +19,12 @@ use crate::{Real, SO3Error};
 ///
 /// The invariant `RᵀR = I, det R = 1` holds to rounding for every value built through
 /// [`SO3::exp`], [`SO3::from_quaternion`], [`SO3::try_from_matrix`] and
-/// [`SO3::from_matrix`]; [`SO3::from_matrix_unchecked`] trusts the caller.
+/// [`SO3::from_matrix`]; [`SO3::from_matrix_unchecked`] trusts the caller. Products of
+/// many rotations drift from orthogonality by rounding; [`SO3::renormalize`] pulls a
+/// drifted value back cheaply.
+///
+/// With the `serde` feature the type serializes as its matrix and deserializes through
+/// [`SO3::try_from_matrix`], so a non-rotation is rejected on input.
 ///
 /// # Examples
 /// ```
@@ -23,6 +37,17 @@ use crate::{Real, SO3Error};
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "Matrix3<T>",
+        into = "Matrix3<T>",
+        bound(
+            serialize = "T: serde::Serialize",
+            deserialize = "T: serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct SO3<T: Real> {
     matrix: Matrix3<T>,
 }
@@ -32,14 +57,16 @@ impl<T: Real> SO3<T> {
     /// The identity rotation.
     #[inline]
     pub fn identity() -> Self {
-        Self { matrix: Matrix3::identity() }
+        Self {
+            matrix: Matrix3::identity(),
+        }
     }
 
     /// Wraps `matrix` without any check.
     ///
     /// The caller guarantees `matrixᵀ matrix = I` and `det = 1` to rounding. Functions
     /// of this crate never panic on a matrix that breaks this invariant, but their
-    /// results are then only as meaningful as the input.
+    /// results are then only as meaningful as the input (NaN entries give NaN results).
     #[inline]
     pub const fn from_matrix_unchecked(matrix: Matrix3<T>) -> Self {
         Self { matrix }
@@ -47,21 +74,29 @@ impl<T: Real> SO3<T> {
 
     /// Checks that `matrix` is a rotation: finite, `‖RᵀR − I‖_F ≤ tol` and `det > 0`.
     ///
-    /// A default tolerance for measured data is [`SO3::default_tolerance`].
+    /// A default tolerance for measured data is [`SO3::default_tolerance`]. The matrix
+    /// is stored as given (not re-orthonormalized); use [`SO3::from_matrix`] for that.
     ///
     /// # Errors
     /// [`SO3Error::NonFinite`], [`SO3Error::NotOrthogonal`] or [`SO3Error::Reflection`].
     pub fn try_from_matrix_with_tolerance(matrix: Matrix3<T>, tol: T) -> Result<Self, SO3Error> {
-        if !matrix.iter().all(|x| x.is_finite()) {
+        if !matrix.iter().all(T::is_finite) {
             return Err(SO3Error::NonFinite);
         }
-        let deviation = (matrix.transpose() * matrix - Matrix3::identity()).norm();
-        if !(deviation <= tol) {
-            return Err(SO3Error::NotOrthogonal { deviation: to_f64(deviation) });
+        let deviation = (matrix.tr_mul(&matrix) - Matrix3::identity()).norm();
+        if !matches!(
+            deviation.partial_cmp(&tol),
+            Some(Ordering::Less | Ordering::Equal)
+        ) {
+            return Err(SO3Error::NotOrthogonal {
+                deviation: to_f64(deviation),
+            });
         }
         let determinant = matrix.determinant();
         if determinant <= T::zero() {
-            return Err(SO3Error::Reflection { determinant: to_f64(determinant) });
+            return Err(SO3Error::Reflection {
+                determinant: to_f64(determinant),
+            });
         }
         Ok(Self { matrix })
     }
@@ -89,20 +124,35 @@ impl<T: Real> SO3<T> {
         T::eps().sqrt()
     }
 
-    /// The rotation nearest to a finite, nearly orthogonal `matrix` (re-orthonormalization).
+    /// The rotation nearest to a finite, nearly orthogonal `matrix` in the Frobenius
+    /// norm (re-orthonormalization of a drifted matrix).
     ///
-    /// The matrix goes through its unit quaternion (Shepperd's largest-pivot
-    /// extraction, then normalization), which for a matrix within a few percent of a
-    /// rotation agrees with the orthogonal polar factor to second order.
+    /// This is the orthogonal polar factor `M (MᵀM)^{-1/2}`, computed by Newton's
+    /// iteration `X ← ½ (X + X⁻ᵀ)` (quadratically convergent; a few iterations for
+    /// the accepted inputs), so the result is orthogonal to rounding and, unlike a
+    /// projection through one quaternion pivot, independent of how the drift is
+    /// distributed over the entries.
     ///
     /// # Errors
     /// [`SO3Error::NonFinite`] for NaN/inf entries, [`SO3Error::NotOrthogonal`] for a
-    /// matrix farther than `‖RᵀR − I‖_F = 0.1` from orthogonal (for example the zero
+    /// matrix farther than `‖MᵀM − I‖_F = 0.1` from orthogonal (for example the zero
     /// matrix), [`SO3Error::Reflection`] for `det ≤ 0`.
+    ///
+    /// # Examples
+    /// ```
+    /// use formation_so3::SO3;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let r = SO3::exp(&Vector3::new(0.4, -1.0, 2.0));
+    /// let drifted = r.matrix() + Matrix3::new(1e-3, 0.0, 0.0, 0.0, 0.0, 2e-3, 0.0, 0.0, 0.0);
+    /// let fixed = SO3::from_matrix(&drifted).unwrap();
+    /// assert!(fixed.orthogonality_error() < 1e-14);
+    /// assert!(fixed.angle_to(&r) < 3e-3);
+    /// ```
     pub fn from_matrix(matrix: &Matrix3<T>) -> Result<Self, SO3Error> {
         Self::try_from_matrix_with_tolerance(*matrix, T::lit(0.1))?;
-        let q = shepperd(matrix);
-        Self::from_quaternion(&q)
+        Ok(Self {
+            matrix: polar_factor(matrix),
+        })
     }
 
     /// The rotation of the quaternion `q = w + xi + yj + zk` (normalized first; `q` and
@@ -120,6 +170,9 @@ impl<T: Real> SO3<T> {
     }
 
     /// The rotation of a quaternion the caller guarantees to be of unit norm.
+    ///
+    /// A quaternion of norm `n ≠ 1` gives `n²` times a rotation plus `(1 − n²) I`; NaN
+    /// propagates.
     #[inline]
     pub fn from_unit_quaternion_unchecked(q: &Quaternion<T>) -> Self {
         let (w, x, y, z) = (q.w, q.i, q.j, q.k);
@@ -140,11 +193,20 @@ impl<T: Real> SO3<T> {
         }
     }
 
+    /// The rotation by `angle` [rad] about the unit `axis` (right-hand rule):
+    /// `exp(angle · axis)`.
+    #[inline]
+    pub fn from_axis_angle(axis: &Unit<Vector3<T>>, angle: T) -> Self {
+        Self::exp(&(axis.as_ref() * angle))
+    }
+
     /// The exponential map `exp(hat(ω))` (Rodrigues' formula), accurate for every angle.
     ///
     /// `‖ω‖` is the rotation angle [rad] and `ω/‖ω‖` its axis. Below an angle of
     /// `ε^{1/4}` the coefficients use their Taylor series, so `exp` is exact to
-    /// rounding at `θ = 0`, `1e-8` and every angle above.
+    /// rounding at `θ = 0`, `1e-8` and every angle above. Every finite `ω` gives a
+    /// finite rotation (also `‖ω‖` beyond `√max`); NaN or infinite entries give a NaN
+    /// matrix — use [`SO3::try_exp`] to have them rejected.
     ///
     /// # Examples
     /// ```
@@ -154,21 +216,44 @@ impl<T: Real> SO3<T> {
     /// assert!((r.log() - Vector3::new(1e-8, 0.0, 0.0)).norm() < 1e-22);
     /// ```
     pub fn exp(omega: &Vector3<T>) -> Self {
-        let theta2 = omega.norm_squared();
-        let theta = theta2.sqrt();
         let one = T::one();
-        // a = sin θ / θ, b = (1 − cos θ) / θ² = 2 sin²(θ/2) / θ²
-        let (a, b) = if theta < T::eps().sqrt().sqrt() {
-            (
-                one - theta2 / T::lit(6.0) + theta2 * theta2 / T::lit(120.0),
-                T::lit(0.5) - theta2 / T::lit(24.0) + theta2 * theta2 / T::lit(720.0),
-            )
+        let theta2 = omega.norm_squared();
+        if theta2 < T::eps().sqrt() {
+            // θ < ε^{1/4}: a = sin θ / θ, b = (1 − cos θ) / θ², Taylor to θ⁴
+            // (truncation θ⁶/5040 is below ε·θ² there).
+            let a = one - theta2 / T::lit(6.0) + theta2 * theta2 / T::lit(120.0);
+            let b = T::lit(0.5) - theta2 / T::lit(24.0) + theta2 * theta2 / T::lit(720.0);
+            let k = crate::hat(omega);
+            return Self {
+                matrix: Matrix3::identity() + k * a + k * k * b,
+            };
+        }
+        // Unit axis, with a scaled norm so that ‖ω‖² may overflow without harm.
+        let theta = if theta2.is_finite() {
+            theta2.sqrt()
         } else {
-            let s = (theta * T::lit(0.5)).sin();
-            (theta.sin() / theta, T::lit(2.0) * s * s / theta2)
+            let m = omega.amax();
+            (omega / m).norm() * m
         };
-        let k = crate::hat(omega);
-        Self { matrix: Matrix3::identity() + k * a + k * k * b }
+        let n = omega / theta;
+        let k = crate::hat(&n);
+        let s = (theta * T::lit(0.5)).sin();
+        // 1 − cos θ = 2 sin²(θ/2), without cancellation at small θ.
+        Self {
+            matrix: Matrix3::identity() + k * theta.sin() + k * k * (T::lit(2.0) * s * s),
+        }
+    }
+
+    /// [`SO3::exp`] for input that may be corrupt.
+    ///
+    /// # Errors
+    /// [`SO3Error::NonFinite`] if an entry of `omega` is NaN or infinite.
+    pub fn try_exp(omega: &Vector3<T>) -> Result<Self, SO3Error> {
+        if omega.iter().all(T::is_finite) {
+            Ok(Self::exp(omega))
+        } else {
+            Err(SO3Error::NonFinite)
+        }
     }
 
     /// The rotation vector `ω` with `exp(ω) = self` and `‖ω‖ = θ ∈ [0, π]`.
@@ -177,17 +262,21 @@ impl<T: Real> SO3<T> {
     /// `ω = 2 atan2(‖v‖, w) v/‖v‖`, so it keeps full precision near `θ = 0` and near
     /// `θ = π`. At exactly `θ = π` both `ω` and `−ω` are logarithms; which one is
     /// returned follows the quaternion's sign choice (`w ≥ 0`, then the largest
-    /// component positive) and is never zero.
+    /// component positive) and is never zero. Within rounding of `θ = π` the sign of
+    /// `w`, hence of `ω`, is decided by rounding noise: both are correct logarithms.
     ///
     /// A matrix that is not exactly orthogonal (for example a half-turn rounded to
-    /// `f32`) is treated as its nearest rotation.
+    /// `f32`) is read through its normalized Shepperd quaternion, which for a matrix
+    /// within `δ` of orthogonal is within `O(δ)` of the nearest rotation; a half-turn
+    /// stays a half-turn. A NaN matrix (only possible through the unchecked
+    /// constructors or a NaN [`SO3::exp`]) gives a NaN vector.
     pub fn log(&self) -> Vector3<T> {
         let q = self.quaternion();
         let v = q.vector().into_owned();
         let s = v.norm();
         let w = q.w;
         if s < T::eps().sqrt().sqrt() * w {
-            // 2 atan2(s, w)/s = (2/w)(1 − s²/(3w²) + s⁴/(5w⁴) − …)
+            // 2 atan2(s, w)/s = (2/w)(1 − r²/3 + r⁴/5 − …), r = s/w; also covers s = 0.
             let r2 = (s / w) * (s / w);
             v * (T::lit(2.0) / w * (T::one() - r2 / T::lit(3.0) + r2 * r2 / T::lit(5.0)))
         } else {
@@ -199,20 +288,48 @@ impl<T: Real> SO3<T> {
     /// Shepperd's largest-pivot method (stable near `θ = π`) and normalized.
     ///
     /// At `w = 0` exactly (half-turns) the sign is fixed so that the largest
-    /// component of the vector part is positive.
+    /// component of the vector part is positive (the first of equal ones). Within
+    /// rounding of a half-turn the computed `w` may come out on either side of zero,
+    /// so the sign of the whole quaternion is then rounding noise; `q` and `−q` are the
+    /// same rotation.
     pub fn quaternion(&self) -> Quaternion<T> {
         shepperd(&self.matrix)
     }
 
     /// The rotation angle `θ = ‖log R‖ ∈ [0, π]` [rad], the geodesic distance to the identity.
+    ///
+    /// Computed as `2 atan2(‖v‖, w)` from the unit quaternion: full relative precision
+    /// at small angles, full absolute precision near `π` (where `acos((tr R − 1)/2)`
+    /// loses half the digits).
     pub fn angle(&self) -> T {
         let q = self.quaternion();
         T::lit(2.0) * q.vector().norm().atan2(q.w)
     }
 
-    /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` [rad] between two attitudes.
+    /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` [rad] between two attitudes
+    /// (`self = Rᵢ`, `other = Rⱼ`); symmetric in its arguments.
     pub fn angle_to(&self, other: &Self) -> T {
-        (self.inverse() * *other).angle()
+        self.between(other).angle()
+    }
+
+    /// `‖RᵀR − I‖_F`, the distance of the stored matrix from orthogonality.
+    pub fn orthogonality_error(&self) -> T {
+        (self.matrix.tr_mul(&self.matrix) - Matrix3::identity()).norm()
+    }
+
+    /// One cheap re-orthonormalization step `R ← R (3I − RᵀR)/2` (Newton–Schulz).
+    ///
+    /// Takes a value with orthogonality error `δ = ‖RᵀR − I‖` to one with error
+    /// `≈ ¾δ²` plus rounding, at the cost of two 3×3 products; meant to be applied after
+    /// every step of a long product (as [`crate::integrator`] does) where `δ` is a few
+    /// ulps. For a badly drifted matrix use [`SO3::from_matrix`].
+    #[must_use]
+    pub fn renormalize(&self) -> Self {
+        let g = self.matrix.tr_mul(&self.matrix);
+        let c = Matrix3::identity() * T::lit(1.5) - g * T::lit(0.5);
+        Self {
+            matrix: self.matrix * c,
+        }
     }
 }
 
@@ -228,17 +345,21 @@ impl<T: Real> SO3<T> {
     #[inline]
     #[must_use]
     pub fn inverse(&self) -> Self {
-        Self { matrix: self.matrix.transpose() }
+        Self {
+            matrix: self.matrix.transpose(),
+        }
     }
 
     /// `selfᵀ · other` without forming the transpose: the relative attitude `Q = RᵢᵀRⱼ`.
     #[inline]
     #[must_use]
     pub fn between(&self, other: &Self) -> Self {
-        Self { matrix: self.matrix.tr_mul(&other.matrix) }
+        Self {
+            matrix: self.matrix.tr_mul(&other.matrix),
+        }
     }
 
-    /// `R hat(Ω)`, the attitude rate of the kinematics (3.5).
+    /// `R hat(Ω)`, the attitude rate of the kinematics (3.5) for the body rate `Ω` [rad/s].
     #[inline]
     pub fn kinematics(&self, omega: &Vector3<T>) -> Matrix3<T> {
         self.matrix * crate::hat(omega)
@@ -249,7 +370,9 @@ impl<T: Real> Mul for SO3<T> {
     type Output = Self;
     #[inline]
     fn mul(self, rhs: Self) -> Self {
-        Self { matrix: self.matrix * rhs.matrix }
+        Self {
+            matrix: self.matrix * rhs.matrix,
+        }
     }
 }
 
@@ -267,8 +390,18 @@ impl<T: Real> Default for SO3<T> {
     }
 }
 
+impl<T: Real> AsRef<Matrix3<T>> for SO3<T> {
+    fn as_ref(&self) -> &Matrix3<T> {
+        &self.matrix
+    }
+}
+
 /// Shepperd's quaternion extraction with normalization and the sign convention of
-/// [`SO3::quaternion`]. Never divides by a pivot smaller than `½`.
+/// [`SO3::quaternion`].
+///
+/// For every finite matrix (rotation or not) the chosen pivot `p = 1 + tr` or
+/// `1 + 2Mᵢᵢ − tr` satisfies `p ≥ 1`, so the divisor `2√p` is at least 2: no
+/// division by zero, no NaN from finite input.
 pub(crate) fn shepperd<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
     let one = T::one();
     let quarter = T::lit(0.25);
@@ -321,6 +454,60 @@ pub(crate) fn shepperd<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
     if flip { -q } else { q }
 }
 
+/// The orthogonal polar factor of a nonsingular matrix with `det > 0`, by Newton's
+/// iteration `X ← ½(X + X⁻ᵀ)`, `X⁻ᵀ = cof(X)/det X`.
+fn polar_factor<T: Real>(m: &Matrix3<T>) -> Matrix3<T> {
+    let mut x = *m;
+    let tol = T::eps() * T::lit(8.0);
+    for _ in 0..16 {
+        let c1 = x.column(0).into_owned();
+        let c2 = x.column(1).into_owned();
+        let c3 = x.column(2).into_owned();
+        let cof = Matrix3::from_columns(&[c2.cross(&c3), c3.cross(&c1), c1.cross(&c2)]);
+        let det = c1.dot(&cof.column(0));
+        if det.partial_cmp(&T::zero()) != Some(Ordering::Greater) {
+            break;
+        }
+        let next = (x + cof / det) * T::lit(0.5);
+        let step = (next - x).norm();
+        x = next;
+        if step <= tol {
+            break;
+        }
+    }
+    x
+}
+
 fn to_f64<T: Real>(x: T) -> f64 {
     x.to_subset().unwrap_or(f64::NAN)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shepperd_pivot_is_at_least_one_for_any_finite_matrix() {
+        // A matrix with all-negative diagonal still yields a finite quaternion.
+        let m = Matrix3::new(-5.0, 1.0, 2.0, 3.0, -7.0, 0.5, 0.0, 0.0, -9.0_f64);
+        let q = shepperd(&m);
+        assert!(q.coords.iter().all(|c| c.is_finite()));
+        assert!((q.norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn polar_factor_of_a_stretched_identity_is_the_identity() {
+        let m = Matrix3::from_diagonal(&Vector3::new(1.05, 0.97, 1.01_f64));
+        let r = polar_factor(&m);
+        assert!((r - Matrix3::identity()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn exp_of_a_huge_finite_vector_is_a_finite_rotation() {
+        let r = SO3::exp(&Vector3::new(1e200, -3e200, 2e200_f64));
+        assert!(r.matrix().iter().all(|x| x.is_finite()));
+        assert!(r.orthogonality_error() < 1e-14);
+        let r32 = SO3::exp(&Vector3::new(1e30_f32, 1e30, 0.0));
+        assert!(r32.matrix().iter().all(|x| x.is_finite()));
+    }
 }
