@@ -192,7 +192,7 @@ impl<T: Real> Inertia<T> {
         self.matrix * omega
     }
 
-    /// The rotational kinetic energy `½ Ωᵀ J Ω` [J].
+    /// The rotational kinetic energy `½ Ωᵀ J Ω` \[J\].
     #[inline]
     pub fn kinetic_energy(&self, omega: &Vector3<T>) -> T {
         omega.dot(&(self.matrix * omega)) * T::lit(0.5)

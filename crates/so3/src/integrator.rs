@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use crate::{Real, SO3, hat};
 
 /// One Lie–Euler (exponential) step of `Ṙ = R hat(Ω)` with `Ω` [rad/s] held constant
-/// over the step `h` [s]:
+/// over the step `h` \[s\]:
 ///
 /// ```text
 /// R_{n+1} = R_n exp(h Ω)
@@ -45,7 +45,7 @@ pub fn exp_step<T: Real>(r: &SO3<T>, omega: &Vector3<T>, h: T) -> SO3<T> {
 /// Ṙ = R hat(Ω),   Ω̇ = f(t, R, Ω)
 /// ```
 ///
-/// from `(r, omega)` at time `t` [s] over `h` [s]; `omega_dot` evaluates `f` (for
+/// from `(r, omega)` at time `t` \[s\] over `h` \[s\]; `omega_dot` evaluates `f` (for
 /// example [`crate::dynamics::angular_acceleration`] with a control torque). The
 /// attitude is written `R = R_n exp(σ)`, the classical RK4 tableau is applied to
 /// `σ̇ = dexp⁻¹_σ(Ω)` (the inverse right Jacobian of SO(3), in closed form) and `Ω`, and

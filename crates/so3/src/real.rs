@@ -10,7 +10,7 @@ pub trait Real: nalgebra::RealField + Copy {
         Self::default_epsilon()
     }
 
-    /// `x` converted from an `f64` literal (exact for the constants this crate uses).
+    /// `x` converted from an `f64` literal (rounded to nearest for `f32`).
     fn lit(x: f64) -> Self {
         nalgebra::convert(x)
     }

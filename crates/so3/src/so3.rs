@@ -193,7 +193,7 @@ impl<T: Real> SO3<T> {
         }
     }
 
-    /// The rotation by `angle` [rad] about the unit `axis` (right-hand rule):
+    /// The rotation by `angle` \[rad\] about the unit `axis` (right-hand rule):
     /// `exp(angle · axis)`.
     #[inline]
     pub fn from_axis_angle(axis: &Unit<Vector3<T>>, angle: T) -> Self {
@@ -202,7 +202,7 @@ impl<T: Real> SO3<T> {
 
     /// The exponential map `exp(hat(ω))` (Rodrigues' formula), accurate for every angle.
     ///
-    /// `‖ω‖` is the rotation angle [rad] and `ω/‖ω‖` its axis. Below an angle of
+    /// `‖ω‖` is the rotation angle \[rad\] and `ω/‖ω‖` its axis. Below an angle of
     /// `ε^{1/4}` the coefficients use their Taylor series, so `exp` is exact to
     /// rounding at `θ = 0`, `1e-8` and every angle above. Every finite `ω` gives a
     /// finite rotation (also `‖ω‖` beyond `√max`); NaN or infinite entries give a NaN
@@ -296,7 +296,7 @@ impl<T: Real> SO3<T> {
         shepperd(&self.matrix)
     }
 
-    /// The rotation angle `θ = ‖log R‖ ∈ [0, π]` [rad], the geodesic distance to the identity.
+    /// The rotation angle `θ = ‖log R‖ ∈ [0, π]` \[rad\], the geodesic distance to the identity.
     ///
     /// Computed as `2 atan2(‖v‖, w)` from the unit quaternion: full relative precision
     /// at small angles, full absolute precision near `π` (where `acos((tr R − 1)/2)`
@@ -306,7 +306,7 @@ impl<T: Real> SO3<T> {
         T::lit(2.0) * q.vector().norm().atan2(q.w)
     }
 
-    /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` [rad] between two attitudes
+    /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` \[rad\] between two attitudes
     /// (`self = Rᵢ`, `other = Rⱼ`); symmetric in its arguments.
     pub fn angle_to(&self, other: &Self) -> T {
         self.between(other).angle()

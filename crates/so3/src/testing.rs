@@ -228,7 +228,7 @@ mod strategies {
 
     use crate::{Real, SO3};
 
-    /// A rotation angle in `[0, π]` [rad], weighted towards the hard cases: exactly
+    /// A rotation angle in `[0, π]` \[rad\], weighted towards the hard cases: exactly
     /// `0`, `1e-8`, `π − 1e-8` and `π`, log-uniform tiny angles down to `1e-12`,
     /// log-uniform distances to `π` down to `1e-12`, and uniform angles.
     pub fn arb_angle() -> impl Strategy<Value = f64> {

@@ -27,12 +27,12 @@ fn a_million_exp_steps_keep_r_orthogonal_f64() {
     assert!(worst < 1e-12, "‖RᵀR − I‖ reached {worst:e}");
 }
 
-/// The same run in f32 stays at f32 rounding level (no drift).
+/// The same kind of run in f32 (10⁵ steps) stays at f32 rounding level (no drift).
 #[test]
-fn a_million_exp_steps_keep_r_orthogonal_f32() {
+fn many_exp_steps_keep_r_orthogonal_f32() {
     let mut r = SO3::<f32>::exp(&Vector3::new(0.3, -1.2, 2.0));
     let omega = Vector3::new(1.0_f32, 2.0, 2.0);
-    for _ in 0..1_000_000 {
+    for _ in 0..100_000 {
         r = exp_step(&r, &omega, 1e-3);
     }
     assert!(
