@@ -1,2 +1,3 @@
 //! Scenarios, the deterministic runner, transports, recordings and plots.
+pub mod sample;
 pub mod transport;
