@@ -36,3 +36,8 @@ pub use real::Real;
 pub use so3::SO3;
 
 pub use nalgebra;
+
+/// The README's examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
