@@ -27,6 +27,8 @@ pub mod attitude_error;
 mod error;
 mod hat;
 pub mod law;
+pub mod tracking;
+pub mod weighted_error;
 mod real;
 mod so3;
 

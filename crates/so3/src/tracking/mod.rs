@@ -1,0 +1,33 @@
+//! Geometric attitude tracking with unknown time-varying inertia, Section 3.4.
+//!
+//! * [`InertiaModel`], [`MovingMass`], [`FuelTank`] — the inertia models (3.92)–(3.99);
+//! * [`TrackingGains`], [`thesis_b2`], [`check_b2`] — gains, (3.124)–(3.126);
+//! * [`torque`] — the law (3.108) with adaptation (3.116), (3.137) or (3.154);
+//! * [`torque_input_dependent`], [`solve_linear`], [`solve_second_order`] — the
+//!   input-dependent inertia of Section 3.4.5, (3.161)–(3.176);
+//! * [`lyapunov`] — the Lyapunov function (3.106).
+//!
+//! The error functions (3.100)–(3.105), (3.120) live in
+//! [`weighted_error`](crate::weighted_error).
+//!
+//! The robust bounds (3.178)–(3.181) of Section 3.5 belong to the synchronization laws
+//! of Sections 3.2–3.3, not to this tracking law; its ultimate set under
+//! σ-modification is (3.147).
+
+mod gains;
+mod inertia;
+mod input_dependent;
+mod law;
+
+pub use gains::{
+    Adaptation, GainError, InertiaBounds, TrackingGains, b3, check_b2, s_constant, thesis_b2,
+};
+pub use inertia::{FuelTank, FuelTankError, InertiaModel, MovingMass, PerTerm, parallel_axis};
+pub use input_dependent::{
+    InputDependentOutput, MomentError, SecondOrderSolution, solve_linear, solve_second_order,
+    torque_input_dependent,
+};
+pub use law::{
+    Estimates, InertiaSignals, Reference, TrackingTerms, clamp_to_ball, estimate_rate, lyapunov,
+    project, switching_sigma, torque, tracking_terms,
+};
