@@ -27,10 +27,10 @@ pub mod attitude_error;
 mod error;
 mod hat;
 pub mod law;
-pub mod tracking;
-pub mod weighted_error;
 mod real;
 mod so3;
+pub mod tracking;
+pub mod weighted_error;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};

@@ -68,7 +68,11 @@ impl fmt::Display for WeightError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NonFinite { row, col } => write!(f, "K_p[{row}][{col}] is NaN or infinite"),
-            Self::NotSymmetric { row, col, difference } => write!(
+            Self::NotSymmetric {
+                row,
+                col,
+                difference,
+            } => write!(
                 f,
                 "K_p is not symmetric: K_p[{row}][{col}] − K_p[{col}][{row}] = {difference:e}"
             ),
@@ -80,7 +84,9 @@ impl fmt::Display for WeightError {
                 f,
                 "K_p needs three distinct eigenvalues, got {lower} and {upper}"
             ),
-            Self::EigenSolverFailed => f.write_str("K_p: the symmetric eigen-solver did not converge"),
+            Self::EigenSolverFailed => {
+                f.write_str("K_p: the symmetric eigen-solver did not converge")
+            }
         }
     }
 }
@@ -153,7 +159,11 @@ impl<T: Real> ErrorWeight<T> {
             for col in (row + 1)..3 {
                 let d = k_p[(row, col)] - k_p[(col, row)];
                 if d.abs() > tol {
-                    return Err(WeightError::NotSymmetric { row, col, difference: to_f64(d) });
+                    return Err(WeightError::NotSymmetric {
+                        row,
+                        col,
+                        difference: to_f64(d),
+                    });
                 }
             }
         }
@@ -170,7 +180,9 @@ impl<T: Real> ErrorWeight<T> {
         let eigenvectors = idx.map(|i| eig.eigenvectors.column(i).into_owned());
         let [l0, l1, l2] = eigenvalues;
         if !(l0 > T::zero()) {
-            return Err(WeightError::NotPositiveDefinite { min_eigenvalue: to_f64(l0) });
+            return Err(WeightError::NotPositiveDefinite {
+                min_eigenvalue: to_f64(l0),
+            });
         }
         let gap = T::eps().sqrt() * l2;
         for (lower, upper) in [(l0, l1), (l1, l2)] {
@@ -181,7 +193,11 @@ impl<T: Real> ErrorWeight<T> {
                 });
             }
         }
-        Ok(Self { k_p: sym, eigenvalues, eigenvectors })
+        Ok(Self {
+            k_p: sym,
+            eigenvalues,
+            eigenvectors,
+        })
     }
 }
 
@@ -222,7 +238,8 @@ impl<T: Real> ErrorWeight<T> {
     /// The three undesired equilibria `R_r exp(π hat(ν_j))` of (3.129)–(3.130), where
     /// `e_R = 0` but `R ≠ R_r`.
     pub fn undesired_equilibria(&self, reference: &SO3<T>) -> [SO3<T>; 3] {
-        self.eigenvectors.map(|v| *reference * SO3::exp(&(v * T::pi())))
+        self.eigenvectors
+            .map(|v| *reference * SO3::exp(&(v * T::pi())))
     }
 
     /// The constants of Lemma 3.1 (3.105): `c₁ ‖e_R‖² ≤ Ψ ≤ c₂ ‖e_R‖²`.
@@ -238,7 +255,10 @@ impl<T: Real> ErrorWeight<T> {
         let [l0, _, l2] = self.eigenvalues;
         let supremum = tr - l2;
         if !(level >= T::zero() && level < supremum) {
-            return Err(LevelError::OutOfRange { level: to_f64(level), supremum: to_f64(supremum) });
+            return Err(LevelError::OutOfRange {
+                level: to_f64(level),
+                supremum: to_f64(supremum),
+            });
         }
         Ok((T::one() / (tr - l0), T::one() / (supremum - level)))
     }
@@ -313,7 +333,14 @@ pub fn weighted_error<T: Real>(
     let pk = p * k;
     let rate_matrix = (Matrix3::identity() * tr_kq - pk) * half;
     let e_r_dot = rate_matrix * e_omega;
-    WeightedErrorEval { psi, e_r, e_omega, rate_matrix, e_r_dot, body_from_reference: p }
+    WeightedErrorEval {
+        psi,
+        e_r,
+        e_omega,
+        rate_matrix,
+        e_r_dot,
+        body_from_reference: p,
+    }
 }
 
 pub(crate) fn to_f64<T: Real>(x: T) -> f64 {
@@ -347,9 +374,15 @@ mod tests {
             Err(WeightError::NotSymmetric { row: 0, col: 1, .. })
         ));
         let m = Matrix3::from_diagonal(&Vector3::new(-1.0, 2.0, 3.0));
-        assert!(matches!(ErrorWeight::try_new(m), Err(WeightError::NotPositiveDefinite { .. })));
+        assert!(matches!(
+            ErrorWeight::try_new(m),
+            Err(WeightError::NotPositiveDefinite { .. })
+        ));
         let mut m = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
         m[(2, 2)] = f64::NAN;
-        assert!(matches!(ErrorWeight::try_new(m), Err(WeightError::NonFinite { row: 2, col: 2 })));
+        assert!(matches!(
+            ErrorWeight::try_new(m),
+            Err(WeightError::NonFinite { row: 2, col: 2 })
+        ));
     }
 }

@@ -48,13 +48,24 @@ pub enum GainError {
 impl fmt::Display for GainError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NotPositive { field, index: Some(i), value } => {
+            Self::NotPositive {
+                field,
+                index: Some(i),
+                value,
+            } => {
                 write!(f, "gain {field}[{i}] = {value} must be finite and positive")
             }
-            Self::NotPositive { field, index: None, value } => {
+            Self::NotPositive {
+                field,
+                index: None,
+                value,
+            } => {
                 write!(f, "gain {field} = {value} must be finite and positive")
             }
-            Self::InertiaBounds { sigma_min, sigma_max } => write!(
+            Self::InertiaBounds {
+                sigma_min,
+                sigma_max,
+            } => write!(
                 f,
                 "inertia bounds need 0 < sigma_min ≤ sigma_max, got sigma_min = {sigma_min}, sigma_max = {sigma_max}"
             ),
@@ -149,12 +160,18 @@ pub fn check_b2<T: Real>(
     let guard = T::eps() * T::lit(16.0) * (q11 * d1).abs();
     if !(q22 > T::zero() && det > guard) {
         let margin = if q22 <= T::zero() { q22 } else { det };
-        return Err(GainError::QNotPositiveDefinite { b2: to_f64(b2), margin: to_f64(margin) });
+        return Err(GainError::QNotPositiveDefinite {
+            b2: to_f64(b2),
+            margin: to_f64(margin),
+        });
     }
     let w = weight.c1() * (b1 + b2 * d1) * bounds.sigma_min * T::lit(0.5)
         - b2 * b2 * sm * sm * T::lit(0.25);
     if !(w >= T::zero()) {
-        return Err(GainError::WNotPositiveDefinite { b2: to_f64(b2), margin: to_f64(w) });
+        return Err(GainError::WNotPositiveDefinite {
+            b2: to_f64(b2),
+            margin: to_f64(w),
+        });
     }
     Ok(())
 }
@@ -274,7 +291,15 @@ impl<T: Real, const N: usize> TrackingGains<T, N> {
             Adaptation::Projection { epsilon } => per_term("epsilon", epsilon)?,
         }
         check_b2(&weight, b1, d1, b2, &bounds)?;
-        Ok(Self { weight, b1, d1, b2, k, adaptation, bounds })
+        Ok(Self {
+            weight,
+            b1,
+            d1,
+            b2,
+            k,
+            adaptation,
+            bounds,
+        })
     }
 
     /// As [`TrackingGains::try_new`] with `b₂` from (3.126) ([`thesis_b2`]).
@@ -330,11 +355,18 @@ fn positive<T: Real>(field: &'static str, index: Option<usize>, value: T) -> Res
     if value.is_finite() && value > T::zero() {
         Ok(())
     } else {
-        Err(GainError::NotPositive { field, index, value: to_f64(value) })
+        Err(GainError::NotPositive {
+            field,
+            index,
+            value: to_f64(value),
+        })
     }
 }
 
-fn per_term<T: Real, const N: usize>(field: &'static str, v: &PerTerm<T, N>) -> Result<(), GainError> {
+fn per_term<T: Real, const N: usize>(
+    field: &'static str,
+    v: &PerTerm<T, N>,
+) -> Result<(), GainError> {
     positive(field, Some(0), v.rigid)?;
     for (i, x) in v.terms.iter().enumerate() {
         positive(field, Some(i + 1), *x)?;

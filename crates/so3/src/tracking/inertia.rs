@@ -23,12 +23,18 @@ pub struct PerTerm<U, const N: usize> {
 impl<U: Copy, const N: usize> PerTerm<U, N> {
     /// The same value for every part.
     pub fn splat(value: U) -> Self {
-        Self { rigid: value, terms: [value; N] }
+        Self {
+            rigid: value,
+            terms: [value; N],
+        }
     }
 
     /// Applies `f` to every part.
     pub fn map<V>(&self, mut f: impl FnMut(U) -> V) -> PerTerm<V, N> {
-        PerTerm { rigid: f(self.rigid), terms: self.terms.map(f) }
+        PerTerm {
+            rigid: f(self.rigid),
+            terms: self.terms.map(f),
+        }
     }
 }
 
@@ -135,10 +141,19 @@ pub enum FuelTankError {
 impl fmt::Display for FuelTankError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NotPositive { field, index, value } => {
-                write!(f, "fuel tank: {field}[{index}] = {value} must be finite and positive")
+            Self::NotPositive {
+                field,
+                index,
+                value,
+            } => {
+                write!(
+                    f,
+                    "fuel tank: {field}[{index}] = {value} must be finite and positive"
+                )
             }
-            Self::NonFinite { field } => write!(f, "fuel tank: {field} has a NaN or infinite entry"),
+            Self::NonFinite { field } => {
+                write!(f, "fuel tank: {field} has a NaN or infinite entry")
+            }
         }
     }
 }
@@ -197,10 +212,14 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
         coefficients: [T; N],
     ) -> Result<Self, FuelTankError> {
         if !dry_inertia.iter().all(nalgebra::ComplexField::is_finite) {
-            return Err(FuelTankError::NonFinite { field: "dry_inertia" });
+            return Err(FuelTankError::NonFinite {
+                field: "dry_inertia",
+            });
         }
         if !tank_position.iter().all(nalgebra::ComplexField::is_finite) {
-            return Err(FuelTankError::NonFinite { field: "tank_position" });
+            return Err(FuelTankError::NonFinite {
+                field: "tank_position",
+            });
         }
         positive("initial_mass", 0, initial_mass)?;
         for (i, f) in shape.iter().enumerate() {
@@ -208,12 +227,26 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
         }
         match coefficients.first() {
             Some(c1) => positive("c1", 0, *c1)?,
-            None => return Err(FuelTankError::NotPositive { field: "c1", index: 0, value: f64::NAN }),
+            None => {
+                return Err(FuelTankError::NotPositive {
+                    field: "c1",
+                    index: 0,
+                    value: f64::NAN,
+                });
+            }
         }
         if !coefficients.iter().all(nalgebra::ComplexField::is_finite) {
-            return Err(FuelTankError::NonFinite { field: "higher_order" });
+            return Err(FuelTankError::NonFinite {
+                field: "higher_order",
+            });
         }
-        Ok(Self { dry_inertia, initial_mass, tank_position, shape, coefficients })
+        Ok(Self {
+            dry_inertia,
+            initial_mass,
+            tank_position,
+            shape,
+            coefficients,
+        })
     }
 
     /// The shape vector `f = (2/5) R² (1, 1, 1)` of a spherical tank of radius `R` [m].
@@ -237,7 +270,12 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
         for (i, (t, c)) in terms.iter_mut().zip(self.coefficients.iter()).enumerate() {
             *t = if i == 0 { a * (-*c) } else { a * *c };
         }
-        InertiaModel { parameters: PerTerm { rigid: self.dry_inertia + a * self.initial_mass, terms } }
+        InertiaModel {
+            parameters: PerTerm {
+                rigid: self.dry_inertia + a * self.initial_mass,
+                terms,
+            },
+        }
     }
 
     /// The fuel mass `m_T = m₀ − c₁ψ₁ + Σ_{i≥2} cᵢψᵢ` [kg].
@@ -268,7 +306,11 @@ fn positive<T: Real>(field: &'static str, index: usize, value: T) -> Result<(), 
     if value.is_finite() && value > T::zero() {
         Ok(())
     } else {
-        Err(FuelTankError::NotPositive { field, index, value: to_f64(value) })
+        Err(FuelTankError::NotPositive {
+            field,
+            index,
+            value: to_f64(value),
+        })
     }
 }
 
@@ -303,12 +345,18 @@ mod tests {
             Vector3::repeat(0.1),
             [0.0],
         );
-        assert!(matches!(r, Err(FuelTankError::NotPositive { field: "c1", .. })));
+        assert!(matches!(
+            r,
+            Err(FuelTankError::NotPositive { field: "c1", .. })
+        ));
     }
 
     #[test]
     fn moving_mass_fits_linear_model() {
-        let mm = MovingMass { mass: 2.0, direction: Vector3::new(0.0, 0.6, 0.8) };
+        let mm = MovingMass {
+            mass: 2.0,
+            direction: Vector3::new(0.0, 0.6, 0.8),
+        };
         let (psi, _) = MovingMass::signal(1.5, 0.0);
         let r = mm.direction * 1.5;
         assert!((mm.parameter() * psi - parallel_axis(2.0, &r)).norm() < 1e-12);

@@ -10,7 +10,9 @@ use nalgebra::Vector3;
 
 use crate::Real;
 use crate::law::{Output, RigidBodyState};
-use crate::tracking::{Estimates, InertiaSignals, Reference, TrackingGains, estimate_rate, tracking_terms};
+use crate::tracking::{
+    Estimates, InertiaSignals, Reference, TrackingGains, estimate_rate, tracking_terms,
+};
 use crate::weighted_error::to_f64;
 
 /// Why the implicit moment equation (3.161) was not solved.
@@ -40,7 +42,10 @@ impl fmt::Display for MomentError {
                 "input-dependent inertia: ‖alpha3‖ = {alpha3_norm} ≥ 1, (3.162) has no guaranteed solution"
             ),
             Self::NotConverged { residual } => {
-                write!(f, "moment-norm refinement did not converge (residual {residual:e})")
+                write!(
+                    f,
+                    "moment-norm refinement did not converge (residual {residual:e})"
+                )
             }
             Self::NonFinite => f.write_str("moment equation has a NaN or infinite input"),
         }
@@ -79,12 +84,18 @@ impl core::error::Error for MomentError {}
 /// assert!(((a2 + a3 * m).norm() - m).abs() < 1e-12);
 /// ```
 pub fn solve_linear<T: Real>(alpha2: &Vector3<T>, alpha3: &Vector3<T>) -> Result<T, MomentError> {
-    if !(alpha2.iter().chain(alpha3.iter()).all(nalgebra::ComplexField::is_finite)) {
+    if !(alpha2
+        .iter()
+        .chain(alpha3.iter())
+        .all(nalgebra::ComplexField::is_finite))
+    {
         return Err(MomentError::NonFinite);
     }
     let n3 = alpha3.norm_squared();
     if !(n3 < T::one()) {
-        return Err(MomentError::Infeasible { alpha3_norm: to_f64(n3.sqrt()) });
+        return Err(MomentError::Infeasible {
+            alpha3_norm: to_f64(n3.sqrt()),
+        });
     }
     let a = T::one() - n3;
     let b = alpha2.dot(alpha3);
@@ -140,7 +151,11 @@ pub fn solve_second_order<T: Real>(
     };
     let perturbed = m0 + m1;
     let refined = refine(alpha2, &[*alpha3, *alpha4], perturbed)?;
-    Ok(SecondOrderSolution { zeroth: m0, perturbed, refined })
+    Ok(SecondOrderSolution {
+        zeroth: m0,
+        perturbed,
+        refined,
+    })
 }
 
 /// Newton's method on `g(m) = ‖F(m)‖² − m²`, `F(m) = α₂ + Σ mⁱ dᵢ`.
@@ -183,7 +198,9 @@ fn refine<T: Real, const N: usize>(
     if residual <= tol && m.is_finite() {
         Ok(m)
     } else {
-        Err(MomentError::NotConverged { residual: to_f64(residual) })
+        Err(MomentError::NotConverged {
+            residual: to_f64(residual),
+        })
     }
 }
 
@@ -219,7 +236,11 @@ pub fn torque_input_dependent<T: Real, const N: usize>(
         None => base.norm(),
         Some(a3) => {
             let m0 = solve_linear(&base, a3)?;
-            if N == 1 { m0 } else { refine(&base, &terms.rate_directions, m0)? }
+            if N == 1 {
+                m0
+            } else {
+                refine(&base, &terms.rate_directions, m0)?
+            }
         }
     };
     let mut psi_dot = [T::zero(); N];
@@ -231,5 +252,12 @@ pub fn torque_input_dependent<T: Real, const N: usize>(
     let signals = InertiaSignals { psi: *psi, psi_dot };
     let command = terms.moment(&psi_dot);
     let estimate_rate = estimate_rate(gains, &terms, &signals, estimates);
-    Ok(InputDependentOutput { output: Output { command, estimate_rate }, moment_norm, psi_dot })
+    Ok(InputDependentOutput {
+        output: Output {
+            command,
+            estimate_rate,
+        },
+        moment_norm,
+        psi_dot,
+    })
 }

@@ -131,7 +131,15 @@ pub fn tracking_terms<T: Real, const N: usize>(
     let rate_directions = estimates.terms.map(|e| e * v);
     let lambda0 = feedforward * s.transpose() + w * s.cross(&w).transpose();
     let rate_regressor = v * s.transpose();
-    TrackingTerms { error, s, feedforward, base_moment, rate_directions, lambda0, rate_regressor }
+    TrackingTerms {
+        error,
+        s,
+        feedforward,
+        base_moment,
+        rate_directions,
+        lambda0,
+        rate_regressor,
+    }
 }
 
 /// The switching σ of (3.137): `0` below `M₀`, `σ₀(‖Î‖_F/M₀ − 1)` on `[M₀, 2M₀]`,
@@ -208,7 +216,13 @@ pub fn estimate_rate<T: Real, const N: usize>(
             let modify = |rate: &mut Matrix3<T>, e: &Matrix3<T>, k: T, s0: T, m: T| {
                 *rate -= e * (k * switching_sigma(e.norm(), m, s0));
             };
-            modify(&mut out.rigid, &estimates.rigid, gains.k.rigid, sigma0.rigid, m0.rigid);
+            modify(
+                &mut out.rigid,
+                &estimates.rigid,
+                gains.k.rigid,
+                sigma0.rigid,
+                m0.rigid,
+            );
             for (i, rate) in out.terms.iter_mut().enumerate() {
                 if let (Some(e), Some(k), Some(s0), Some(m)) = (
                     estimates.terms.get(i),
@@ -299,7 +313,12 @@ pub fn lyapunov<T: Real, const N: usize>(
         + b2 * iew.dot(&er)
         + half * b2 * b2 * er.dot(&(inertia * er));
     v += (estimates.rigid - truth.rigid).norm_squared() / (T::lit(2.0) * gains.k.rigid);
-    for ((e, t), k) in estimates.terms.iter().zip(truth.terms.iter()).zip(gains.k.terms.iter()) {
+    for ((e, t), k) in estimates
+        .terms
+        .iter()
+        .zip(truth.terms.iter())
+        .zip(gains.k.terms.iter())
+    {
         v += (e - t).norm_squared() / (T::lit(2.0) * *k);
     }
     v
