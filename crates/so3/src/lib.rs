@@ -34,6 +34,8 @@ mod real;
 mod so3;
 #[cfg(feature = "test-util")]
 pub mod testing;
+pub mod tracking;
+pub mod weighted_error;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};
