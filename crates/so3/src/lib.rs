@@ -29,6 +29,7 @@ mod hat;
 pub mod law;
 mod real;
 mod so3;
+pub mod sync;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};

@@ -1,0 +1,90 @@
+//! Why a set of synchronization gains was rejected.
+
+use core::fmt;
+
+/// Why [`SyncGains`](super::SyncGains), [`Inertia`](super::Inertia),
+/// [`Adaptation`](super::Adaptation), [`SmoothRobust`](super::SmoothRobust),
+/// [`SignRobust`](super::SignRobust) or [`UltimateBound`](super::UltimateBound)
+/// refused a value. Every variant names the gain and carries the offending value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum GainError {
+    /// The gain is NaN or infinite.
+    NotFinite {
+        /// The gain's name as in the thesis (`"mu"`, `"alpha"`, …).
+        gain: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The gain must be strictly positive.
+    NotPositive {
+        /// The gain's name.
+        gain: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The gain must be non-negative.
+    Negative {
+        /// The gain's name.
+        gain: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The condition `μ l ≥ 1/(2α)` of Theorems 3.1–3.3 fails.
+    TheoremCondition {
+        /// The product `μ l`.
+        mu_l: f64,
+        /// The required lower bound `1/(2α)`.
+        required: f64,
+    },
+    /// The inertia matrix is not symmetric: `‖J − Jᵀ‖_F / ‖J‖_F` is given.
+    InertiaNotSymmetric {
+        /// The relative asymmetry.
+        asymmetry: f64,
+    },
+    /// The inertia matrix is not positive definite: a leading principal minor is `≤ 0`.
+    InertiaNotPositiveDefinite {
+        /// The order (1, 2 or 3) of the failing leading principal minor.
+        order: u8,
+        /// Its value.
+        minor: f64,
+    },
+    /// The decay rate `β` of the ultimate bound (3.87) is not positive: it needs
+    /// `μ l > 1/(2α)` strictly.
+    NoDecay {
+        /// The computed `β`.
+        beta: f64,
+    },
+}
+
+impl fmt::Display for GainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotFinite { gain, value } => write!(f, "gain `{gain}` = {value} is not finite"),
+            Self::NotPositive { gain, value } => {
+                write!(f, "gain `{gain}` = {value} must be strictly positive")
+            }
+            Self::Negative { gain, value } => {
+                write!(f, "gain `{gain}` = {value} must be non-negative")
+            }
+            Self::TheoremCondition { mu_l, required } => write!(
+                f,
+                "gains `mu`·`l` = {mu_l} break the condition μ l ≥ 1/(2α) = {required} of Theorems 3.1–3.3"
+            ),
+            Self::InertiaNotSymmetric { asymmetry } => write!(
+                f,
+                "gain `inertia` is not symmetric: ‖J − Jᵀ‖/‖J‖ = {asymmetry:e}"
+            ),
+            Self::InertiaNotPositiveDefinite { order, minor } => write!(
+                f,
+                "gain `inertia` is not positive definite: leading minor of order {order} is {minor}"
+            ),
+            Self::NoDecay { beta } => write!(
+                f,
+                "ultimate bound (3.87) has decay rate β = {beta} ≤ 0: it needs μ l > 1/(2α)"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for GainError {}

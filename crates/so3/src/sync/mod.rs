@@ -1,0 +1,169 @@
+//! The attitude synchronization laws of Chapter 3 (Sections 3.2–3.3), per agent.
+//!
+//! Agent `k` knows its attitude `Rₖ`, body rate `Ωₖ` [rad/s], its inertia `Jₖ` or an
+//! estimate `Ĵₖ`, and from each neighbour `j` the message `(aₖⱼ, Rⱼ, Ωⱼ)`
+//! ([`Neighbor`](crate::law::Neighbor)). Every law is a pure function of these: no
+//! heap, no panic, `f32` and `f64`, gains validated once in blocks ([`SyncGains`],
+//! [`Inertia`], [`Adaptation`], [`SmoothRobust`], [`SignRobust`]).
+//!
+//! All laws are backstepping designs on a virtual rate. With `Ωʳ = Ω − Ω_d`:
+//!
+//! | law | virtual rate | torque | estimate |
+//! |---|---|---|---|
+//! | [`TraceAdaptive`] (3.13)+(3.20) | `F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨` | `−(ĴΩ)×Ω + ĴḞ − μ s` | `Ĵ̇ = −d l [sḞᵀ + (s×Ω)Ωᵀ] − dσĴ` |
+//! | [`TraceRobustSmooth`] (3.24)+(3.25) | `F` | + `−Δ² s/(Δ‖s‖+ε)` | same, `σ > 0` |
+//! | [`TraceRobustSign`] (3.32)–(3.34) | `F` | + `−Δᵢ sign(sᵢ)` | same |
+//! | [`HalfAngleKnownInertia`] (3.47) | `G = α Σ a v` (half-angle) | `−(JΩ)×Ω + JN − μ s` | — |
+//! | [`HalfAngleAdaptive`] (3.67)+(3.73) | `G` | `−(ĴΩ)×Ω + ĴN − μ s` | symmetric (3.73) |
+//! | [`HalfAngleRobustSign`] (3.77)–(3.79) | `G` | + `−Δᵢ sign(sᵢ)` | `Ĵ̇ = −d l [sNᵀ + (s×Ω)Ωᵀ]` |
+//! | [`HalfAngleRobustSmooth`] (3.82) | `G` | + `−Δ² s/(Δ‖s‖+ε)` | — |
+//!
+//! with `s = Ωʳ − F` or `s = Ωʳ − G`. The derivative terms `Ḟ` and `N` (the `N_k` of
+//! (3.47), equal to `Ġ` away from half-turns) are computed analytically from the
+//! neighbours' rates through [`ErrorEval::rate`](crate::attitude_error::ErrorEval),
+//! never by finite differences. The half-angle vector `v` is the vector part of the
+//! unit quaternion `(w, v)`, `w ≥ 0`, of `Qₖⱼ = RₖᵀRⱼ`, which equals the printed
+//! `(Q − Qᵀ)^∨/(2√(1 + tr Q))` of (3.42)/(3.47) and stays exact near `θ = π`.
+//!
+//! # Estimates and their sign
+//! The thesis adapts `J̃ = J − Ĵ`; the code integrates the estimate `Ĵ` itself and
+//! returns `Ĵ̇ = −J̃̇`.
+//!
+//! # Misprints (the mathematics is implemented)
+//! * (3.15)–(3.16): the potential term of `V̇` is `−(1/α)Σ FₖᵀΩₖ`, not `−(2/α)…`
+//!   (differentiate `−½ΣΣ a tr(RₖᵀRⱼ)` with `Q̇ = −Ω̂ₖQ + QΩ̂ⱼ` and (3.3)); hence the
+//!   condition is `μ l ≥ 1/(2α)` as in Theorem 3.1, the printed `μ l ≥ 1/α` being
+//!   sufficient only. (3.21) also has a doubled minus sign.
+//! * (3.20), (3.33), (3.72), (3.78): the gradient of `l sᵀ[(J̃Ω)×Ω − J̃ρ]` with respect
+//!   to `J̃` in the Frobenius inner product is `−l[sρᵀ + (s×Ω)Ωᵀ]` (`ρ = Ḟ` or `N`):
+//!   the printed `ρsᵀ + Ω(s×Ω)ᵀ` is its transpose, which cancels the cross terms
+//!   only while `J̃` is symmetric, and the printed update itself does not keep `J̃`
+//!   symmetric. The factor `l` of (3.14) belongs in the update. (3.33) also prints
+//!   the update for `Ĵ̇` with the sign of `J̃̇`.
+//! * (3.25): a `+` is missing between the two terms and the σ term has the wrong
+//!   sign; the bound (3.26)–(3.30) needs `+σ tr(J̃ᵀĴ)` in `V̇`, i.e.
+//!   `Ĵ̇ = −d l [sḞᵀ + (s×Ω)Ωᵀ] − d σ Ĵ`.
+//! * (3.32)/(3.34) and (3.77)/(3.79): `−P` with `Pᵢ = −Δᵢ sign(sᵢ)` adds
+//!   `+Δᵢ sign(sᵢ)`; the proofs need `u ∋ −Δᵢ sign(sᵢ)`.
+//! * (3.48) uses the potential (3.46) without the factor `½` that (3.68) has; the
+//!   derivation (3.49)–(3.56) (which starts with `½ΣΣ`) holds with the `½`. This crate
+//!   uses `½ΣΣ a(2 − √(1 + tr))` in both.
+//! * (3.76)–(3.80) cite "the Lyapunov function (3.67)": it is (3.68).
+//! * (3.82)–(3.87): `V̇` has the `l` in front of the robust term, so the residual is
+//!   `l Σ εₖ`; and `β = 1/(2α)` in (3.87) is only right for `α = 1`, `l λ_max(J)`
+//!   small enough: see [`UltimateBound`].
+
+mod error;
+mod gains;
+mod half_angle;
+mod lyapunov;
+mod trace;
+
+pub use error::GainError;
+pub use gains::{Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains};
+pub use half_angle::{
+    HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign, HalfAngleRobustSmooth,
+};
+pub use lyapunov::{
+    UltimateBound, half_angle_disagreement, lyapunov_3_14, lyapunov_3_48, lyapunov_3_68,
+    trace_disagreement, trace_robust_bound, trace_robust_measure,
+};
+pub use trace::{TraceAdaptive, TraceRobustSign, TraceRobustSmooth};
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::Real;
+use crate::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
+use crate::law::{Neighbor, RigidBodyState};
+
+/// A virtual rate (`F` or `G`) and its analytic time derivative (`Ḟ` or `N`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Coupling<T: Real> {
+    pub(crate) value: Vector3<T>,
+    pub(crate) rate: Vector3<T>,
+}
+
+/// `F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨ = 2α Σ a e` and `Ḟ` with `e` the trace error vector.
+#[inline]
+pub(crate) fn trace_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
+    own: &RigidBodyState<T>,
+    neighbours: I,
+    alpha: T,
+) -> Coupling<T> {
+    let mut value = Vector3::zeros();
+    let mut rate = Vector3::zeros();
+    for n in neighbours {
+        let e = trace_error(&own.attitude, &n.attitude, &own.omega, &n.omega);
+        value += e.vector * n.weight;
+        rate += e.rate * n.weight;
+    }
+    let k = alpha * T::lit(2.0);
+    Coupling {
+        value: value * k,
+        rate: rate * k,
+    }
+}
+
+/// `G = α Σ a v` (half-angle error vectors) and `N` (their analytic rates).
+#[inline]
+pub(crate) fn half_angle_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
+    own: &RigidBodyState<T>,
+    neighbours: I,
+    alpha: T,
+    policy: AntipodalPolicy,
+) -> Coupling<T> {
+    let mut value = Vector3::zeros();
+    let mut rate = Vector3::zeros();
+    for n in neighbours {
+        let e = half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, policy);
+        value += e.vector * n.weight;
+        rate += e.rate * n.weight;
+    }
+    Coupling {
+        value: value * alpha,
+        rate: rate * alpha,
+    }
+}
+
+/// `s = Ω − Ω_d − F`.
+#[inline]
+pub(crate) fn sliding<T: Real>(
+    own: &RigidBodyState<T>,
+    c: &Coupling<T>,
+    sync: &SyncGains<T>,
+) -> Vector3<T> {
+    own.omega - sync.omega_d() - c.value
+}
+
+/// `−(JΩ)×Ω + J ρ − μ s`, the backstepping torque (`μ(F − Ω + Ω_d) = −μ s`).
+#[inline]
+pub(crate) fn backstepping<T: Real>(
+    j: &Matrix3<T>,
+    omega: &Vector3<T>,
+    c: &Coupling<T>,
+    s: &Vector3<T>,
+    mu: T,
+) -> Vector3<T> {
+    -(j * omega).cross(omega) + j * c.rate - s * mu
+}
+
+/// `Ĵ̇ = −d l [s ρᵀ + (s×Ω)Ωᵀ] − d σ Ĵ` (exact gradient form), or its symmetric part
+/// (3.73) when `symmetric`.
+#[inline]
+pub(crate) fn adaptation_rate<T: Real>(
+    s: &Vector3<T>,
+    rho: &Vector3<T>,
+    omega: &Vector3<T>,
+    j_hat: &Matrix3<T>,
+    a: &Adaptation<T>,
+    l: T,
+    symmetric: bool,
+) -> Matrix3<T> {
+    let g = s * rho.transpose() + s.cross(omega) * omega.transpose();
+    let g = if symmetric {
+        (g + g.transpose()) * T::lit(0.5)
+    } else {
+        g
+    };
+    -(g * (a.d() * l)) - j_hat * (a.d() * a.sigma())
+}
