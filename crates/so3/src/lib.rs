@@ -36,6 +36,7 @@ mod so3;
 pub mod testing;
 pub mod tracking;
 pub mod weighted_error;
+pub mod sync;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};
