@@ -34,6 +34,9 @@ mod real;
 mod so3;
 #[cfg(feature = "test-util")]
 pub mod testing;
+pub mod tracking;
+pub mod weighted_error;
+pub mod sync;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};
@@ -41,3 +44,8 @@ pub use real::Real;
 pub use so3::SO3;
 
 pub use nalgebra;
+
+/// The README's examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
