@@ -24,6 +24,7 @@ fn a_million_exp_steps_keep_r_orthogonal_f64() {
         }
     }
     worst = worst.max(r.orthogonality_error());
+    eprintln!("worst ‖RᵀR − I‖_F over 10⁶ steps: {worst:e}");
     assert!(worst < 1e-12, "‖RᵀR − I‖ reached {worst:e}");
 }
 
@@ -67,6 +68,11 @@ fn rkmk4_is_fourth_order_and_conserves_momentum() {
     };
     let (e1, e2) = (err(100), err(200));
     let order = (e1 / e2).log2();
+    eprintln!(
+        "RKMK4 errors {e1:e} (h = {}), {e2:e} (h = {}): order {order:.2}",
+        t_end / 100.0,
+        t_end / 200.0
+    );
     assert!(
         order > 3.7 && order < 4.5,
         "observed order {order} ({e1:e}, {e2:e})"
