@@ -18,7 +18,7 @@ pub enum SO3Error {
         /// The determinant of the rejected matrix.
         determinant: f64,
     },
-    /// A quaternion of zero (or non-finite) norm cannot be normalized.
+    /// A quaternion that is zero or has a NaN or infinite component cannot be normalized.
     ZeroQuaternion,
 }
 

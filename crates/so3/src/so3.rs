@@ -158,15 +158,26 @@ impl<T: Real> SO3<T> {
     /// The rotation of the quaternion `q = w + xi + yj + zk` (normalized first; `q` and
     /// `−q` give the same rotation).
     ///
+    /// Any finite, nonzero `q` is accepted, also one whose squared norm would overflow
+    /// or underflow (it is rescaled by its largest component first).
+    ///
     /// # Errors
-    /// [`SO3Error::ZeroQuaternion`] if `‖q‖` is zero or not finite.
+    /// [`SO3Error::ZeroQuaternion`] if `q` is zero or has a NaN or infinite component.
     pub fn from_quaternion(q: &Quaternion<T>) -> Result<Self, SO3Error> {
-        let n = q.norm();
-        if !(n.is_finite() && n > T::zero()) {
+        if !q.coords.iter().all(T::is_finite) {
             return Err(SO3Error::ZeroQuaternion);
         }
-        let q = q / n;
-        Ok(Self::from_unit_quaternion_unchecked(&q))
+        let mut q = *q;
+        let mut n = q.norm();
+        if !(n.is_finite() && n > T::eps()) {
+            let m = q.coords.amax();
+            if m <= T::zero() {
+                return Err(SO3Error::ZeroQuaternion);
+            }
+            q /= m;
+            n = q.norm();
+        }
+        Ok(Self::from_unit_quaternion_unchecked(&(q / n)))
     }
 
     /// The rotation of a quaternion the caller guarantees to be of unit norm.

@@ -349,6 +349,33 @@ fn bad_input<T: Real>() {
     ));
 }
 
+/// Finite quaternions of any scale are normalized without overflow or underflow.
+fn quaternion_scale<T: Real>() {
+    let axis = Vector3::new(T::lit(0.6), T::zero(), T::lit(0.8));
+    let reference = SO3::exp(&(axis * T::lit(1.0)));
+    let q = reference.quaternion();
+    let tol = T::eps() * T::lit(16.0);
+    for scale in [1e-30, 1e-20, 1.0, 1e20, 1e30] {
+        let r = SO3::from_quaternion(&(q * T::lit(scale))).unwrap();
+        assert!(
+            (r.matrix() - reference.matrix()).norm() <= tol,
+            "scale {scale}"
+        );
+    }
+    let inf = Quaternion::new(T::lit(f64::INFINITY), T::zero(), T::zero(), T::zero());
+    assert_eq!(SO3::from_quaternion(&inf), Err(SO3Error::ZeroQuaternion));
+}
+
+#[test]
+fn quaternion_scale_f32() {
+    quaternion_scale::<f32>();
+}
+
+#[test]
+fn quaternion_scale_f64() {
+    quaternion_scale::<f64>();
+}
+
 #[test]
 fn bad_input_f32() {
     bad_input::<f32>();
