@@ -471,11 +471,13 @@ fn polar_factor<T: Real>(m: &Matrix3<T>) -> Matrix3<T> {
     let mut x = *m;
     let tol = T::eps() * T::lit(8.0);
     for _ in 0..16 {
-        let c1 = x.column(0).into_owned();
-        let c2 = x.column(1).into_owned();
-        let c3 = x.column(2).into_owned();
-        let cof = Matrix3::from_columns(&[c2.cross(&c3), c3.cross(&c1), c1.cross(&c2)]);
-        let det = c1.dot(&cof.column(0));
+        let c1 = Vector3::new(x.m11, x.m21, x.m31);
+        let c2 = Vector3::new(x.m12, x.m22, x.m32);
+        let c3 = Vector3::new(x.m13, x.m23, x.m33);
+        let k1 = c2.cross(&c3);
+        let det = c1.dot(&k1);
+        let (k2, k3) = (c3.cross(&c1), c1.cross(&c2));
+        let cof = Matrix3::new(k1.x, k2.x, k3.x, k1.y, k2.y, k3.y, k1.z, k2.z, k3.z);
         if det.partial_cmp(&T::zero()) != Some(Ordering::Greater) {
             break;
         }
