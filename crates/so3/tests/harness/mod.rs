@@ -195,7 +195,10 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
             let du = (u1[k] + u2[k] * two + u3[k] * two + u4[k]) * sixth;
             let dw = (w1[k] + w2[k] * two + w3[k] * two + w4[k]) * sixth;
             let a = &mut self.agents[k];
-            a.state.attitude = r0[k] * SO3::exp(&du);
+            // Project onto SO(3) (through the quaternion) so that rounding does not
+            // accumulate a non-orthogonal part, which the laws (skew parts only)
+            // cannot see and the disagreement measures would.
+            a.state.attitude = SO3::from_matrix(&(r0[k] * SO3::exp(&du)).matrix()).unwrap();
             a.state.omega = w0[k] + dw;
             a.estimate = e0[k]
                 .add_scaled(&e1[k], sixth)
