@@ -88,6 +88,7 @@ macro_rules! trace_tests {
                         worst_tail = worst_tail.max(w(&net));
                     }
                 }
+                eprintln!("(3.24) line, {}, ε = {eps}, σ = {sigma}: max W on [10, 20] s = {worst_tail}, bound {bound}", stringify!($t));
                 (worst_tail, bound)
             }
 
