@@ -1,0 +1,444 @@
+//! Figures of a run in the thesis's kinds, as PNG or SVG.
+//!
+//! [`render`] stacks the chosen [`Panel`]s in one figure: the body-rate components
+//! `Ω₁, Ω₂, Ω₃` against time with one line per agent (three panels), the network's
+//! attitude disagreement against time, and the value of the law's Lyapunov function
+//! against time. The format follows the file's extension (`.png` or `.svg`).
+//!
+//! Text is laid out and rasterised with DejaVu Sans, which is compiled into the crate
+//! (its licence is in `assets/fonts/LICENSE-DejaVu.txt`), so figures render the same on a
+//! machine with no fonts installed. SVG files name the font family `sans-serif`.
+//!
+//! Non-finite values (a diverging run) break the lines instead of spoiling the axes.
+//!
+//! # Examples
+//! ```
+//! use formation_sim::plot::{self, PlotOptions};
+//! use formation_sim::sample::{NetworkSample, RunLog};
+//!
+//! let log = RunLog {
+//!     network: (0..50)
+//!         .map(|i| {
+//!             let time = 0.1 * f64::from(i);
+//!             NetworkSample { time, disagreement: (-time).exp(), ..NetworkSample::default() }
+//!         })
+//!         .collect(),
+//!     ..RunLog::default()
+//! };
+//! let dir = tempfile::tempdir()?;
+//! let path = dir.path().join("run.svg");
+//! plot::render(&log, &path, &PlotOptions::default())?;
+//! assert!(std::fs::read_to_string(&path)?.contains("Disagreement"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::sample::RunLog;
+
+/// DejaVu Sans, embedded so that text renders without system fonts.
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+/// A plotting failure, naming the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// The extension is neither `.png` nor `.svg`.
+    #[error("{}: unsupported figure format (expected a .png or .svg file)", path.display())]
+    UnsupportedFormat {
+        /// The requested file.
+        path: PathBuf,
+    },
+    /// The options cannot give a figure.
+    #[error("{}: {field} = {value}: {expected}", path.display())]
+    BadOption {
+        /// The requested file.
+        path: PathBuf,
+        /// The option.
+        field: &'static str,
+        /// Its value.
+        value: String,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// The embedded font could not be loaded.
+    #[error("{}: the embedded font could not be loaded", path.display())]
+    Font {
+        /// The requested file.
+        path: PathBuf,
+    },
+    /// Drawing or writing the file failed.
+    #[error("{}: {message}", path.display())]
+    Draw {
+        /// The requested file.
+        path: PathBuf,
+        /// The backend's message.
+        message: String,
+    },
+}
+
+/// One panel (or group of panels) of a figure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Panel {
+    /// Body rates `Ω₁, Ω₂, Ω₃` [rad/s] against time, one panel each, one line per agent.
+    Rates,
+    /// Attitude disagreement of the network against time.
+    Disagreement,
+    /// Value of the law's Lyapunov function against time.
+    Lyapunov,
+}
+
+impl Panel {
+    fn rows(self) -> u32 {
+        match self {
+            Self::Rates => 3,
+            Self::Disagreement | Self::Lyapunov => 1,
+        }
+    }
+}
+
+/// What a figure shows and how big it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotOptions {
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+    /// Figure width \[px\] (SVG user units).
+    pub width: u32,
+    /// Height of one panel row \[px\]; the figure is as tall as its rows plus the title.
+    pub row_height: u32,
+    /// Title over the figure, if any.
+    pub title: Option<String>,
+    /// Legend labels of the agents; agent `k` is `"agent k"` where missing.
+    pub agent_labels: Vec<String>,
+    /// Most agents that get a legend; with more, the legend is left out.
+    pub max_legend_entries: usize,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        Self {
+            panels: vec![Panel::Rates, Panel::Disagreement, Panel::Lyapunov],
+            width: 1000,
+            row_height: 260,
+            title: None,
+            agent_labels: Vec::new(),
+            max_legend_entries: 16,
+        }
+    }
+}
+
+/// Ten distinguishable line colours (Matplotlib's "tab10").
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+fn colour(index: usize) -> RGBColor {
+    COLOURS.get(index % COLOURS.len()).copied().unwrap_or(BLACK)
+}
+
+#[derive(Clone, Copy)]
+enum Format {
+    Png,
+    Svg,
+}
+
+/// Draws the figure of `log` described by `options` to `path` (PNG or SVG by extension).
+///
+/// # Errors
+/// [`PlotError::UnsupportedFormat`] for another extension, [`PlotError::BadOption`] for
+/// no panels or a zero size, [`PlotError::Draw`] if drawing or writing fails.
+pub fn render(
+    log: &RunLog,
+    path: impl AsRef<Path>,
+    options: &PlotOptions,
+) -> Result<(), PlotError> {
+    let path = path.as_ref();
+    let format = match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("png") => Format::Png,
+        Some("svg") => Format::Svg,
+        _ => {
+            return Err(PlotError::UnsupportedFormat {
+                path: path.to_path_buf(),
+            });
+        }
+    };
+    let bad = |field, value: String, expected| PlotError::BadOption {
+        path: path.to_path_buf(),
+        field,
+        value,
+        expected,
+    };
+    if options.panels.is_empty() {
+        return Err(bad("panels", "[]".to_owned(), "at least one panel"));
+    }
+    if !(200..=20_000).contains(&options.width) {
+        return Err(bad("width", options.width.to_string(), "200 to 20000 px"));
+    }
+    if !(100..=5_000).contains(&options.row_height) {
+        return Err(bad(
+            "row_height",
+            options.row_height.to_string(),
+            "100 to 5000 px",
+        ));
+    }
+    register_font().map_err(|()| PlotError::Font {
+        path: path.to_path_buf(),
+    })?;
+    let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
+    let title_height = if options.title.is_some() { 50 } else { 0 };
+    let size = (options.width, rows * options.row_height + title_height);
+    let draw_error = |e: &dyn std::fmt::Display| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    match format {
+        Format::Png => {
+            let root = BitMapBackend::new(path, size).into_drawing_area();
+            draw(&root, log, options).map_err(|e| draw_error(&e))?;
+            root.present().map_err(|e| draw_error(&e))
+        }
+        Format::Svg => {
+            let root = SVGBackend::new(path, size).into_drawing_area();
+            draw(&root, log, options).map_err(|e| draw_error(&e))?;
+            root.present().map_err(|e| draw_error(&e))
+        }
+    }
+}
+
+fn register_font() -> Result<(), ()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok()
+    });
+    if ok { Ok(()) } else { Err(()) }
+}
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// One line of a panel: label, colour index, points.
+struct Series {
+    label: String,
+    colour: usize,
+    points: Vec<(f64, f64)>,
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    log: &RunLog,
+    options: &PlotOptions,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let area = match &options.title {
+        Some(title) => root.titled(title, ("sans-serif", 30))?,
+        None => root.clone(),
+    };
+    let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
+    let row_count = usize::try_from(rows).unwrap_or(usize::MAX);
+    let cells = area.split_evenly((row_count, 1));
+    let mut cells = cells.iter();
+    let label = |k: usize| {
+        options
+            .agent_labels
+            .get(k)
+            .cloned()
+            .unwrap_or_else(|| format!("agent {k}"))
+    };
+    let legend = log.agents.len() <= options.max_legend_entries;
+    for panel in &options.panels {
+        match panel {
+            Panel::Rates => {
+                for (axis, name) in ["Ω₁", "Ω₂", "Ω₃"].iter().enumerate() {
+                    let series = log
+                        .agents
+                        .iter()
+                        .enumerate()
+                        .map(|(k, samples)| Series {
+                            label: label(k),
+                            colour: k,
+                            points: samples
+                                .iter()
+                                .map(|s| (s.time, s.omega.get(axis).copied().unwrap_or(f64::NAN)))
+                                .collect(),
+                        })
+                        .collect::<Vec<_>>();
+                    if let Some(cell) = cells.next() {
+                        let y_desc = format!("{name} [rad/s]");
+                        let caption = format!("Body rate {name}");
+                        draw_panel(cell, &caption, &y_desc, &series, legend && axis == 0)?;
+                    }
+                }
+            }
+            Panel::Disagreement | Panel::Lyapunov => {
+                let (caption, y_desc, value): (
+                    &str,
+                    &str,
+                    fn(&crate::sample::NetworkSample) -> f64,
+                ) = if *panel == Panel::Disagreement {
+                    ("Attitude disagreement", "Disagreement", |n| n.disagreement)
+                } else {
+                    ("Lyapunov function", "V", |n| n.lyapunov)
+                };
+                let series = [Series {
+                    label: y_desc.to_owned(),
+                    colour: 0,
+                    points: log.network.iter().map(|n| (n.time, value(n))).collect(),
+                }];
+                if let Some(cell) = cells.next() {
+                    draw_panel(cell, caption, y_desc, &series, false)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The finite range of values, widened when flat or empty.
+fn range(values: impl Iterator<Item = f64>, pad_fraction: f64) -> Range<f64> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo > hi {
+        return 0.0..1.0;
+    }
+    let span = hi - lo;
+    if span <= f64::EPSILON * lo.abs().max(hi.abs()).max(1.0) {
+        let pad = (lo.abs() * 0.1).max(0.5);
+        return (lo - pad)..(hi + pad);
+    }
+    (lo - pad_fraction * span)..(hi + pad_fraction * span)
+}
+
+/// Splits a polyline at non-finite points.
+fn finite_runs(points: &[(f64, f64)]) -> impl Iterator<Item = &[(f64, f64)]> {
+    points
+        .split(|(t, v)| !(t.is_finite() && v.is_finite()))
+        .filter(|run| !run.is_empty())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    caption: &str,
+    y_desc: &str,
+    series: &[Series],
+    legend: bool,
+) -> DrawResult<DB> {
+    let all = || series.iter().flat_map(|s| s.points.iter());
+    let x = range(all().map(|p| p.0), 0.0);
+    let y = range(all().map(|p| p.1), 0.05);
+    let empty = all().all(|(t, v)| !(t.is_finite() && v.is_finite()));
+    let caption = if empty {
+        format!("{caption} (no data)")
+    } else {
+        caption.to_owned()
+    };
+    let mut chart = ChartBuilder::on(cell)
+        .caption(caption, ("sans-serif", 20))
+        .margin(10)
+        .margin_right(25)
+        .x_label_area_size(42)
+        .y_label_area_size(75)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_desc)
+        .axis_desc_style(("sans-serif", 17))
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(205, 205, 205))
+        .max_light_lines(1)
+        .x_labels(10)
+        .y_labels(6)
+        .draw()?;
+    for s in series {
+        let style = ShapeStyle::from(&colour(s.colour)).stroke_width(2);
+        let mut first = true;
+        for run in finite_runs(&s.points) {
+            let drawn = chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
+            if first && legend {
+                drawn
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+            first = false;
+        }
+    }
+    if legend && !series.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .draw()?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn range_pads_flat_and_empty_data() {
+        assert_eq!(range([].into_iter(), 0.0), 0.0..1.0);
+        assert_eq!(range([f64::NAN].into_iter(), 0.0), 0.0..1.0);
+        let r = range([2.0, 2.0].into_iter(), 0.0);
+        assert!(r.start < 2.0 && r.end > 2.0);
+        let r = range([0.0, f64::INFINITY, 1.0].into_iter(), 0.0);
+        assert_eq!(r, 0.0..1.0);
+    }
+
+    #[test]
+    fn lines_break_at_non_finite_points() {
+        let p = [(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0), (3.0, 4.0)];
+        let runs: Vec<_> = finite_runs(&p).collect();
+        assert_eq!(runs.len(), 2);
+        assert_eq!(runs[1].len(), 2);
+    }
+
+    #[test]
+    fn unknown_extension_is_refused() {
+        let e = render(&RunLog::default(), "figure.jpg", &PlotOptions::default()).unwrap_err();
+        assert!(matches!(e, PlotError::UnsupportedFormat { .. }));
+        assert!(e.to_string().contains("figure.jpg"), "{e}");
+    }
+
+    #[test]
+    fn no_panels_is_refused() {
+        let options = PlotOptions {
+            panels: Vec::new(),
+            ..PlotOptions::default()
+        };
+        let e = render(&RunLog::default(), "figure.svg", &options).unwrap_err();
+        assert!(matches!(
+            e,
+            PlotError::BadOption {
+                field: "panels",
+                ..
+            }
+        ));
+    }
+}

@@ -1,0 +1,137 @@
+//! Figures are written as PNG and SVG with the thesis's panels.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test helpers may fail loudly"
+)]
+
+#[allow(dead_code, reason = "shared with the example and other tests")]
+mod record_support;
+
+use std::path::Path;
+
+use formation_sim::plot::{self, Panel, PlotError, PlotOptions};
+use record_support::synthetic::{synthetic_log, synthetic_log_sized};
+
+/// Decodes a PNG: (width, height, RGB(A) pixels, bytes per pixel).
+fn decode_png(path: &Path) -> (u32, u32, Vec<u8>, usize) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf, info.color_type.samples())
+}
+
+fn has_colour(pixels: &[u8], samples: usize, rgb: [u8; 3]) -> bool {
+    pixels.chunks_exact(samples).any(|p| p[..3] == rgb)
+}
+
+#[test]
+fn given_a_run_when_plotted_to_png_then_it_decodes_at_the_requested_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.png");
+    let options = PlotOptions::default();
+    plot::render(&synthetic_log(), &path, &options).unwrap();
+    let (w, h, pixels, samples) = decode_png(&path);
+    assert_eq!(w, options.width);
+    assert_eq!(
+        h,
+        5 * options.row_height,
+        "three rate panels, disagreement, Lyapunov"
+    );
+    // The three agents' lines are drawn in their colours, and text in black.
+    for rgb in [[31, 119, 180], [255, 127, 14], [44, 160, 44], [0, 0, 0]] {
+        assert!(
+            has_colour(&pixels, samples, rgb),
+            "no pixel of colour {rgb:?}"
+        );
+    }
+}
+
+#[test]
+fn given_a_run_when_plotted_to_svg_then_it_has_the_panels_axes_and_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.SVG");
+    let options = PlotOptions {
+        title: Some("Three craft".to_owned()),
+        agent_labels: vec!["leader".to_owned()],
+        ..PlotOptions::default()
+    };
+    plot::render(&synthetic_log(), &path, &options).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg"));
+    for text in [
+        "Three craft",
+        "Body rate Ω₁",
+        "Body rate Ω₂",
+        "Body rate Ω₃",
+        "Ω₁ [rad/s]",
+        "t [s]",
+        "Attitude disagreement",
+        "Lyapunov function",
+        "leader",
+        "agent 1",
+        "agent 2",
+    ] {
+        assert!(svg.contains(text), "the SVG lacks {text:?}");
+    }
+    assert!(svg.matches("<polyline").count() >= 3 * 3 + 2);
+}
+
+#[test]
+fn given_one_panel_then_the_figure_is_one_row_tall() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("disagreement.png");
+    let options = PlotOptions {
+        panels: vec![Panel::Disagreement],
+        width: 640,
+        row_height: 300,
+        ..PlotOptions::default()
+    };
+    plot::render(&synthetic_log(), &path, &options).unwrap();
+    let (w, h, _, _) = decode_png(&path);
+    assert_eq!((w, h), (640, 300));
+}
+
+#[test]
+fn given_many_agents_then_the_legend_is_left_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("many.svg");
+    plot::render(&synthetic_log_sized(20, 30), &path, &PlotOptions::default()).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(!svg.contains("agent 19"));
+    assert!(svg.contains("Body rate Ω₃"));
+}
+
+#[test]
+fn given_non_finite_values_or_no_data_then_the_figure_is_still_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut log = synthetic_log();
+    log.agents[1][40].omega = [f64::NAN, f64::INFINITY, f64::NAN];
+    log.network.clear();
+    let path = dir.path().join("diverged.svg");
+    plot::render(&log, &path, &PlotOptions::default()).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.contains("Attitude disagreement (no data)"));
+    assert!(!svg.contains("NaN"));
+}
+
+#[test]
+fn given_a_bad_size_or_directory_then_the_error_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = PlotOptions {
+        width: 0,
+        ..PlotOptions::default()
+    };
+    let e = plot::render(&synthetic_log(), dir.path().join("a.png"), &options).unwrap_err();
+    assert!(
+        matches!(e, PlotError::BadOption { field: "width", .. }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("a.png"));
+    let missing = dir.path().join("missing").join("b.png");
+    let e = plot::render(&synthetic_log(), &missing, &PlotOptions::default()).unwrap_err();
+    assert!(matches!(e, PlotError::Draw { .. }), "{e}");
+    assert!(e.to_string().contains("b.png"), "{e}");
+}

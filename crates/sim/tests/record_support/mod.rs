@@ -1,0 +1,2 @@
+//! Test support shared by the recording and plot tests.
+pub mod synthetic;
