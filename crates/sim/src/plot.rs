@@ -38,6 +38,7 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::sample::RunLog;
 
@@ -151,6 +152,15 @@ fn colour(index: usize) -> RGBColor {
     COLOURS.get(index % COLOURS.len()).copied().unwrap_or(BLACK)
 }
 
+/// Lines of the second ten agents (and every other ten after) are dashed, so that no two
+/// of twenty agents look alike.
+fn dashed(index: usize) -> bool {
+    (index / COLOURS.len()) % 2 == 1
+}
+
+/// Dash and gap of a dashed line [px].
+const DASH: (u32, u32) = (9, 5);
+
 #[derive(Clone, Copy)]
 enum Format {
     Png,
@@ -204,9 +214,8 @@ pub fn render(
     register_font().map_err(|()| PlotError::Font {
         path: path.to_path_buf(),
     })?;
-    let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
-    let title_height = if options.title.is_some() { 50 } else { 0 };
-    let size = (options.width, rows * options.row_height + title_height);
+    let layout = Layout::new(log, options);
+    let size = (options.width, layout.height);
     let draw_error = |e: &dyn std::fmt::Display| PlotError::Draw {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -214,13 +223,88 @@ pub fn render(
     match format {
         Format::Png => {
             let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw(&root, log, options).map_err(|e| draw_error(&e))?;
+            draw(&root, log, options, &layout).map_err(|e| draw_error(&e))?;
             root.present().map_err(|e| draw_error(&e))
         }
         Format::Svg => {
             let root = SVGBackend::new(path, size).into_drawing_area();
-            draw(&root, log, options).map_err(|e| draw_error(&e))?;
+            draw(&root, log, options, &layout).map_err(|e| draw_error(&e))?;
             root.present().map_err(|e| draw_error(&e))
+        }
+    }
+}
+
+/// Font size of the legend entries [px].
+const LEGEND_FONT: u32 = 15;
+/// Height of one legend line [px].
+const LEGEND_LINE: u32 = 24;
+/// Length of the line sample in front of a legend label [px].
+const LEGEND_SAMPLE: u32 = 26;
+/// Height of the title band [px].
+const TITLE_HEIGHT: u32 = 50;
+
+/// Where the parts of a figure go, decided before the backend exists.
+struct Layout {
+    /// Title band height [px] (0 without a title).
+    title: u32,
+    /// Legend labels, one per agent; empty for no legend.
+    labels: Vec<String>,
+    /// Legend entries per line and the width of one entry [px].
+    columns: u32,
+    entry_width: u32,
+    /// Legend band height [px] (0 without a legend).
+    legend: u32,
+    /// Whole figure height [px].
+    height: u32,
+}
+
+impl Layout {
+    fn new(log: &RunLog, options: &PlotOptions) -> Self {
+        let title = if options.title.is_some() {
+            TITLE_HEIGHT
+        } else {
+            0
+        };
+        let shows_agents = options.panels.contains(&Panel::Rates);
+        let labels: Vec<String> = if shows_agents
+            && !log.agents.is_empty()
+            && log.agents.len() <= options.max_legend_entries
+        {
+            (0..log.agents.len())
+                .map(|k| {
+                    options
+                        .agent_labels
+                        .get(k)
+                        .cloned()
+                        .unwrap_or_else(|| format!("agent {k}"))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let font = ("sans-serif", LEGEND_FONT).into_font();
+        let widest = labels
+            .iter()
+            .map(|l| font.box_size(l).map_or(8 * LEGEND_FONT, |(w, _)| w))
+            .max()
+            .unwrap_or(0);
+        let entry_width = widest + LEGEND_SAMPLE + 24;
+        let columns = ((options.width.saturating_sub(40)) / entry_width.max(1)).max(1);
+        let count = u32::try_from(labels.len()).unwrap_or(u32::MAX);
+        let lines = count.div_ceil(columns);
+        let legend = if lines == 0 {
+            0
+        } else {
+            lines * LEGEND_LINE + 12
+        };
+        let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
+        Self {
+            title,
+            labels,
+            columns,
+            entry_width,
+            legend,
+            height: title + legend + rows * options.row_height,
         }
     }
 }
@@ -235,9 +319,8 @@ fn register_font() -> Result<(), ()> {
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-/// One line of a panel: label, colour index, points.
+/// One line of a panel: colour index, points.
 struct Series {
-    label: String,
     colour: usize,
     points: Vec<(f64, f64)>,
 }
@@ -246,24 +329,22 @@ fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     log: &RunLog,
     options: &PlotOptions,
+    layout: &Layout,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
-    let area = match &options.title {
-        Some(title) => root.titled(title, ("sans-serif", 30))?,
-        None => root.clone(),
-    };
+    let (title, rest) = root.split_vertically(layout.title);
+    if let Some(text) = &options.title {
+        let style = TextStyle::from(("sans-serif", 28)).pos(Pos::new(HPos::Center, VPos::Center));
+        let x = i32::try_from(options.width / 2).unwrap_or(0);
+        let y = i32::try_from(layout.title / 2).unwrap_or(0);
+        title.draw_text(text, &style, (x, y))?;
+    }
+    let (legend, area) = rest.split_vertically(layout.legend);
+    draw_legend(&legend, layout)?;
     let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
     let row_count = usize::try_from(rows).unwrap_or(usize::MAX);
     let cells = area.split_evenly((row_count, 1));
     let mut cells = cells.iter();
-    let label = |k: usize| {
-        options
-            .agent_labels
-            .get(k)
-            .cloned()
-            .unwrap_or_else(|| format!("agent {k}"))
-    };
-    let legend = log.agents.len() <= options.max_legend_entries;
     for panel in &options.panels {
         match panel {
             Panel::Rates => {
@@ -273,7 +354,6 @@ fn draw<DB: DrawingBackend>(
                         .iter()
                         .enumerate()
                         .map(|(k, samples)| Series {
-                            label: label(k),
                             colour: k,
                             points: samples
                                 .iter()
@@ -284,7 +364,7 @@ fn draw<DB: DrawingBackend>(
                     if let Some(cell) = cells.next() {
                         let y_desc = format!("{name} [rad/s]");
                         let caption = format!("Body rate {name}");
-                        draw_panel(cell, &caption, &y_desc, &series, legend && axis == 0)?;
+                        draw_panel(cell, &caption, &y_desc, &series)?;
                     }
                 }
             }
@@ -299,12 +379,11 @@ fn draw<DB: DrawingBackend>(
                     ("Lyapunov function", "V", |n| n.lyapunov)
                 };
                 let series = [Series {
-                    label: y_desc.to_owned(),
                     colour: 0,
                     points: log.network.iter().map(|n| (n.time, value(n))).collect(),
                 }];
                 if let Some(cell) = cells.next() {
-                    draw_panel(cell, caption, y_desc, &series, false)?;
+                    draw_panel(cell, caption, y_desc, &series)?;
                 }
             }
         }
@@ -342,7 +421,6 @@ fn draw_panel<DB: DrawingBackend>(
     caption: &str,
     y_desc: &str,
     series: &[Series],
-    legend: bool,
 ) -> DrawResult<DB> {
     let all = || series.iter().flat_map(|s| s.points.iter());
     let x = range(all().map(|p| p.0), 0.0);
@@ -359,7 +437,7 @@ fn draw_panel<DB: DrawingBackend>(
         .margin_right(25)
         .x_label_area_size(42)
         .y_label_area_size(75)
-        .build_cartesian_2d(x, y)?;
+        .build_cartesian_2d(x.clone(), y.clone())?;
     chart
         .configure_mesh()
         .x_desc("t [s]")
@@ -372,27 +450,59 @@ fn draw_panel<DB: DrawingBackend>(
         .x_labels(10)
         .y_labels(6)
         .draw()?;
+    chart.plotting_area().draw(&Rectangle::new(
+        [(x.start, y.start), (x.end, y.end)],
+        ShapeStyle::from(&RGBColor(90, 90, 90)).stroke_width(1),
+    ))?;
     for s in series {
         let style = ShapeStyle::from(&colour(s.colour)).stroke_width(2);
-        let mut first = true;
         for run in finite_runs(&s.points) {
-            let drawn = chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
-            if first && legend {
-                drawn
-                    .label(s.label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            if dashed(s.colour) {
+                let points = run.iter().copied();
+                chart.draw_series(DashedLineSeries::new(points, DASH.0, DASH.1, style))?;
+            } else {
+                chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
             }
-            first = false;
         }
     }
-    if legend && !series.is_empty() {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()?;
+    Ok(())
+}
+
+/// The agents' legend: a band of entries (line sample, label), wrapped into lines.
+fn draw_legend<DB: DrawingBackend>(
+    band: &DrawingArea<DB, Shift>,
+    layout: &Layout,
+) -> DrawResult<DB> {
+    if layout.labels.is_empty() {
+        return Ok(());
+    }
+    let font = TextStyle::from(("sans-serif", LEGEND_FONT)).pos(Pos::new(HPos::Left, VPos::Center));
+    let px = |v: u32| i32::try_from(v).unwrap_or(i32::MAX);
+    let total = px(layout
+        .columns
+        .min(u32::try_from(layout.labels.len()).unwrap_or(u32::MAX))
+        * layout.entry_width);
+    let (width, _) = band.dim_in_pixel();
+    let left = (px(width) - total).max(0) / 2;
+    for ((k, label), index) in layout.labels.iter().enumerate().zip(0u32..) {
+        let (line, column) = (index / layout.columns, index % layout.columns);
+        let x = left + px(column * layout.entry_width);
+        let y = px(6 + line * LEGEND_LINE + LEGEND_LINE / 2);
+        let style = ShapeStyle::from(&colour(k)).stroke_width(3);
+        if dashed(k) {
+            let dash = px(DASH.0);
+            let step = px(DASH.0 + DASH.1);
+            for start in (0..px(LEGEND_SAMPLE)).step_by(usize::try_from(step).unwrap_or(1)) {
+                let end = (start + dash).min(px(LEGEND_SAMPLE));
+                band.draw(&PathElement::new(vec![(x + start, y), (x + end, y)], style))?;
+            }
+        } else {
+            band.draw(&PathElement::new(
+                vec![(x, y), (x + px(LEGEND_SAMPLE), y)],
+                style,
+            ))?;
+        }
+        band.draw_text(label, &font, (x + px(LEGEND_SAMPLE) + 8, y))?;
     }
     Ok(())
 }

@@ -35,11 +35,9 @@ fn given_a_run_when_plotted_to_png_then_it_decodes_at_the_requested_size() {
     plot::render(&synthetic_log(), &path, &options).unwrap();
     let (w, h, pixels, samples) = decode_png(&path);
     assert_eq!(w, options.width);
-    assert_eq!(
-        h,
-        5 * options.row_height,
-        "three rate panels, disagreement, Lyapunov"
-    );
+    // Three rate panels, disagreement, Lyapunov, and one line of legend above them.
+    let legend = h - 5 * options.row_height;
+    assert!((20..60).contains(&legend), "legend band {legend} px");
     // The three agents' lines are drawn in their colours, and text in black.
     for rgb in [[31, 119, 180], [255, 127, 14], [44, 160, 44], [0, 0, 0]] {
         assert!(
@@ -95,6 +93,24 @@ fn given_one_panel_then_the_figure_is_one_row_tall() {
 }
 
 #[test]
+fn given_thirteen_agents_then_the_legend_wraps_over_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let (three, thirteen) = (dir.path().join("3.png"), dir.path().join("13.png"));
+    let options = PlotOptions {
+        width: 600,
+        ..PlotOptions::default()
+    };
+    plot::render(&synthetic_log_sized(3, 30), &three, &options).unwrap();
+    plot::render(&synthetic_log_sized(13, 30), &thirteen, &options).unwrap();
+    let (_, h3, _, _) = decode_png(&three);
+    let (_, h13, _, _) = decode_png(&thirteen);
+    assert!(
+        h13 > h3,
+        "13 agents need more legend lines in 600 px than 3"
+    );
+}
+
+#[test]
 fn given_many_agents_then_the_legend_is_left_out() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("many.svg");
@@ -134,4 +150,26 @@ fn given_a_bad_size_or_directory_then_the_error_names_the_file() {
     let e = plot::render(&synthetic_log(), &missing, &PlotOptions::default()).unwrap_err();
     assert!(matches!(e, PlotError::Draw { .. }), "{e}");
     assert!(e.to_string().contains("b.png"), "{e}");
+}
+
+#[test]
+#[ignore = "writes figures for a person to look at: FORMATION_FIGURE_DIR=dir"]
+fn write_figures_for_inspection() {
+    let dir = std::path::PathBuf::from(std::env::var_os("FORMATION_FIGURE_DIR").unwrap());
+    let options = PlotOptions {
+        title: Some("Thirteen agents".to_owned()),
+        ..PlotOptions::default()
+    };
+    plot::render(
+        &synthetic_log_sized(13, 200),
+        dir.join("thirteen.png"),
+        &options,
+    )
+    .unwrap();
+    plot::render(
+        &synthetic_log_sized(13, 200),
+        dir.join("thirteen.svg"),
+        &options,
+    )
+    .unwrap();
 }
