@@ -117,6 +117,44 @@ pub struct AgentState {
     pub estimates: BTreeMap<String, Option<f64>>,
 }
 
+/// One agent's state message as written, borrowing the sample.
+#[derive(Serialize)]
+pub struct AgentStateOut<'a> {
+    /// Simulation time as a time stamp.
+    pub timestamp: Stamp,
+    /// Simulation time \[s\], exact.
+    pub time: f64,
+    /// Agent index.
+    pub agent: u32,
+    /// Attitude `R` (body to world) as a unit quaternion.
+    pub attitude: Quat,
+    /// Body rate `Ω` [rad/s].
+    pub omega: Vec3,
+    /// Control torque `u` [N·m].
+    pub torque: Vec3,
+    /// The law's estimates by name.
+    pub estimates: NamedValues<'a>,
+}
+
+/// Values written as a JSON object keyed by their names, in the names' order.
+pub struct NamedValues<'a> {
+    /// The keys.
+    pub names: &'a [String],
+    /// The values, as many as the names.
+    pub values: &'a [f64],
+}
+
+impl Serialize for NamedValues<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.names.len()))?;
+        for (name, value) in self.names.iter().zip(self.values) {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
+
 /// The network metrics message.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Network {

@@ -513,19 +513,17 @@ impl Recorder {
         let ns = log_time(sample.time)?;
         let timestamp = stamp(ns)?;
         let attitude = message::Quat::from_wxyz(sample.attitude);
-        let state = message::AgentState {
+        let state = message::AgentStateOut {
             timestamp,
             time: sample.time,
             agent: sample.agent,
             attitude,
             omega: sample.omega.into(),
             torque: sample.torque.into(),
-            estimates: out
-                .estimate_names
-                .iter()
-                .cloned()
-                .zip(sample.estimates.iter().map(|&e| Some(e)))
-                .collect(),
+            estimates: message::NamedValues {
+                names: &out.estimate_names,
+                values: &sample.estimates,
+            },
         };
         let transform = message::FrameTransform {
             timestamp,
