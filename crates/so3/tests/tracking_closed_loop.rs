@@ -346,30 +346,38 @@ fn on_reference(s: &Setup<f64>) -> State<f64> {
 }
 
 /// GIVEN a fuel-depleting spacecraft WHEN the law (3.108), (3.161), (3.116) tracks a
-/// smooth reference, from a large error with wrong estimates and from a start on the
-/// reference with an error in `Î₁` only, THEN V (3.106) never increases by more than
-/// 1e-8·V(0) per step (RK4 at h = 0.01; measured: no increase at all), and from the
-/// large error it falls below half of V(0).
+/// smooth reference — from a large error with wrong estimates, from a start on the
+/// reference with an error in `Î₁` only, and from a start on the reference with exact
+/// estimates — THEN V (3.106) never increases by more than 1e-8·max(V(0), 1 J) per
+/// step (RK4 at h = 0.01; measured: no increase at all), from the large error it
+/// falls below half of V(0), and with exact estimates it stays at 0 (≤ 1e-10 J).
 #[test]
 fn given_fuel_depletion_when_tracking_then_lyapunov_is_non_increasing() {
     let s = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0);
-    let (trace, _) = run(&s, initial(wrong_estimates()), H, 30.0);
-    let v0 = trace[0].v;
-    let inc = max_increase(&trace);
-    println!(
-        "large error: V(0) = {v0:.6}, V(end) = {:.6}, max one-step increase = {inc:e}",
-        trace.last().unwrap().v
-    );
-    assert!(inc <= V_TOL_F64 * v0, "V increased by {inc:e} (V0 = {v0})");
-    assert!(trace.last().unwrap().v < 0.5 * v0);
-    let (trace, _) = run(&s, on_reference(&s), H, 20.0);
-    let v0 = trace[0].v;
-    let inc = max_increase(&trace);
-    println!(
-        "on reference: V(0) = {v0:.6}, V(end) = {:.6}, max one-step increase = {inc:e}",
-        trace.last().unwrap().v
-    );
-    assert!(inc <= V_TOL_F64 * v0, "V increased by {inc:e} (V0 = {v0})");
+    let mut exact = on_reference(&s);
+    exact.flat.est = s.model.parameters;
+    let starts = [
+        ("large error", initial(wrong_estimates()), 30.0),
+        ("on reference, Î₁ wrong", on_reference(&s), 20.0),
+        ("on reference, exact estimates", exact, 20.0),
+    ];
+    for (label, x0, t_end) in starts {
+        let (trace, _) = run(&s, x0, H, t_end);
+        let v0 = trace[0].v;
+        let inc = max_increase(&trace);
+        let v_end = trace.last().unwrap().v;
+        println!("{label}: V(0) = {v0:e}, V(end) = {v_end:e}, max one-step increase = {inc:e}");
+        assert!(
+            inc <= V_TOL_F64 * v0.max(1.0),
+            "{label}: V increased by {inc:e} (V0 = {v0})"
+        );
+        if label == "large error" {
+            assert!(v_end < 0.5 * v0);
+        }
+        if label == "on reference, exact estimates" {
+            assert!(trace.iter().all(|x| x.v <= 1e-10), "{label}: V left 0");
+        }
+    }
 }
 
 /// GIVEN a start on the reference with an error in `Î₁` only WHEN (3.114) and
