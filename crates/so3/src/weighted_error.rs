@@ -307,7 +307,7 @@ pub struct WeightedErrorEval<T: Real> {
 /// ```
 /// use formation_so3::{SO3, weighted_error::{ErrorWeight, weighted_error}};
 /// use nalgebra::{Matrix3, Vector3};
-/// let k = ErrorWeight::try_new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0))).unwrap();
+/// let k = ErrorWeight::try_new(Matrix3::from_diagonal(&Vector3::new(1.0_f64, 2.0, 3.0))).unwrap();
 /// let r = SO3::exp(&Vector3::new(0.1, 0.2, -0.1));
 /// let e = weighted_error(&k, &r, &Vector3::zeros(), &r, &Vector3::zeros());
 /// assert!(e.psi.abs() < 1e-15 && e.e_r.norm() < 1e-15);

@@ -7,11 +7,13 @@
 //! `1/12` term, enough for order 4) and classical RK4 for `ω, ψ, Î₀, Î₁`. The
 //! moment is re-solved at every stage (the inertia is input-dependent: `ψ̇₁ = ‖M‖`).
 
+// Test helpers outside #[test] functions unwrap their fixtures.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use formation_so3::law::RigidBodyState;
 use formation_so3::tracking::{
-    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, InertiaSignals, PerTerm,
-    Reference, TrackingGains, clamp_to_ball, lyapunov, solve_linear, torque_input_dependent,
-    tracking_terms,
+    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, PerTerm, Reference,
+    TrackingGains, clamp_to_ball, lyapunov, solve_linear, torque_input_dependent, tracking_terms,
 };
 use formation_so3::weighted_error::{ErrorWeight, weighted_error};
 use formation_so3::{Real, SO3};
@@ -294,6 +296,7 @@ fn wrong_estimates<T: Real>() -> Estimates<T, 1> {
     }
 }
 
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // t_end / h is a small positive count
 fn run<T: Real>(s: &Setup<T>, x0: State<T>, h: f64, t_end: f64) -> (Vec<Sample<T>>, State<T>) {
     let steps = (t_end / h).round() as usize;
     let mut x = x0;
@@ -413,7 +416,7 @@ fn lambda_min_q(s: &Setup<f64>) -> f64 {
     let q11 = b1 * b2;
     let q22 = d1 - b2 * sm * root_s / 2.0;
     let q12 = -b2 * b2 * sm * root_s / 4.0;
-    let m = (q11 + q22) / 2.0;
+    let m = f64::midpoint(q11, q22);
     m - (((q11 - q22) / 2.0).powi(2) + q12 * q12).sqrt()
 }
 

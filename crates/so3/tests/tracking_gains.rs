@@ -1,5 +1,8 @@
 //! Gains of the tracking law: (3.124)–(3.126) and the validation of `TrackingGains`.
 
+// Test helpers outside #[test] functions unwrap their fixtures.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use formation_so3::tracking::{
     Adaptation, GainError, InertiaBounds, PerTerm, TrackingGains, check_b2, s_constant, thesis_b2,
 };

@@ -1,5 +1,8 @@
 //! The input-dependent inertia of Section 3.4.5: (3.161)–(3.162), (3.172)–(3.176).
 
+// Test helpers outside #[test] functions unwrap their fixtures.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use formation_so3::SO3;
 use formation_so3::law::RigidBodyState;
 use formation_so3::tracking::{
@@ -102,7 +105,7 @@ fn given_large_inertia_rate_estimate_when_torque_then_infeasible_error() {
     };
     let out = torque_input_dependent(&g, &state, &reference, &[0.0], &est).unwrap();
     assert!((out.output.command.norm() - out.moment_norm).abs() < 1e-10);
-    assert_eq!(out.psi_dot, [out.moment_norm]);
+    assert!((out.psi_dot[0] - out.moment_norm).abs() <= f64::EPSILON * out.moment_norm);
 }
 
 /// GIVEN the second-order fuel model (N = 2) WHEN the law is evaluated THEN ψ̇ =

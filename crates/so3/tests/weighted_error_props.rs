@@ -1,6 +1,9 @@
 //! Properties of the weighted attitude error of Section 3.4: (3.103), (3.105),
 //! (3.120), (3.131), and the validation of `K_p`.
 
+// Test helpers outside #[test] functions unwrap their fixtures.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::float_cmp)]
+
 use formation_so3::SO3;
 use formation_so3::weighted_error::{ErrorWeight, WeightError, weighted_error};
 use nalgebra::{Matrix3, Vector3};

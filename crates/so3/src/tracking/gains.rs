@@ -115,7 +115,8 @@ impl<T: Real> InertiaBounds<T> {
 ///
 /// The thesis bounds `λ(RᵀR_r + R_rᵀR) ∈ [−3, 3]`; the tight range is `[−2, 2]`
 /// (eigenvalues `2` and `2cos θ`), which would allow `b₃ = 1`. The printed constant
-/// is conservative, not wrong, and is kept.
+/// is conservative, not wrong, and is kept. (Lemma 3.2 (3.118) also swaps its
+/// eigenvalue labels: with `λᵢ` the `i`-th *largest*, the lower bound takes `λ_n`.)
 pub fn b3<T: Real>() -> T {
     T::lit(2.25)
 }
@@ -239,6 +240,12 @@ pub enum Adaptation<T: Real, const N: usize> {
     /// The gradient law (3.116): `Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)`.
     Gradient,
     /// The switching σ-modification (3.137), with `M₀ᵢ ≥ ‖Iᵢ‖_F` (a known bound).
+    ///
+    /// Notes on the ultimate bound (3.143)–(3.147), which is not implemented: (3.143)
+    /// bounds `½σ₀ᵢ‖Iᵢ‖²_F` by `(3/2)σ₀ᵢσ_max²`, but `σ_max` bounds the total inertia,
+    /// not the terms `Iᵢ` (`i ≥ 1`); the known bound is `‖Iᵢ‖_F ≤ M₀ᵢ`, giving
+    /// `½σ₀ᵢM₀ᵢ²`. And the upper bound (3.145) `V ≤ xᵀW'x` needs `c₂` of Lemma 3.1
+    /// (on a sub-level set), not `c₁`, in `W'₁₁`.
     SigmaModification {
         /// `σ₀ᵢ > 0`.
         sigma0: PerTerm<T, N>,

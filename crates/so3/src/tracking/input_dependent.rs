@@ -78,7 +78,7 @@ impl core::error::Error for MomentError {}
 /// ```
 /// use formation_so3::tracking::solve_linear;
 /// use nalgebra::Vector3;
-/// let a2 = Vector3::new(1.0, 2.0, -0.5);
+/// let a2 = Vector3::new(1.0_f64, 2.0, -0.5);
 /// let a3 = Vector3::new(0.2, -0.1, 0.3);
 /// let m = solve_linear(&a2, &a3).unwrap();
 /// assert!(((a2 + a3 * m).norm() - m).abs() < 1e-12);
@@ -219,6 +219,11 @@ pub struct InputDependentOutput<T: Real, const N: usize> {
 /// `ψ̇ᵢ = ‖M‖ⁱ` (3.99): solves for `‖M‖` ((3.162) for `N = 1`, (3.176) refined by
 /// Newton's method for `N ≥ 2`), then evaluates (3.108) and the adaptation with those
 /// `ψ̇`.
+///
+/// Misprint: the sufficient condition (3.164) for `‖α₃‖ < 1` reads
+/// `‖e_ω‖ ≤ 2/√ε − 2ω̄_r + b₂√(λ_max/c₁)`; from (3.163),
+/// `√ε(‖e_ω‖/2 + ω̄_r + (b₂/2)‖e_R‖) < 1` gives `‖e_ω‖ < 2/√ε − 2ω̄_r − b₂‖e_R‖`,
+/// a minus sign on the last term.
 ///
 /// # Errors
 /// [`MomentError::Infeasible`] when `‖α₃‖ = ‖Î₁(ω − ½s)‖ ≥ 1`; the caller must then

@@ -29,6 +29,9 @@
 //! - (3.115) cites `a·(b×c) = c·(a×c)`; the identity is `a·(b×c) = c·(a×b)`.
 //! - (3.128) should read `I ė_ω = −b₁e_R − d₁e_ω + ω×Ĩω + Ĩa + Σψ̇ᵢĨᵢω − ½Σψ̇ᵢÎᵢs`.
 //! - (3.138) writes `b₂² ė_RᵀIė_R` for `b₂² e_RᵀIė_R`.
+//! - (3.111) differentiates `Σ(1/2kᵢ)tr(ĨᵢᵀĨ̇ᵢ)` on its left side; the term of (3.106)
+//!   is `Σ(1/2kᵢ)tr(ĨᵢᵀĨᵢ)`.
+//! - (3.102) cites `ω̇_rᵀ = −ω̇_r`; it is the hat matrix that is skew, `hat(ω_r)ᵀ = −hat(ω_r)`.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -96,6 +99,10 @@ impl<T: Real, const N: usize> TrackingTerms<T, N> {
 
     /// `Λᵢ = ψᵢΛ₀ + ψ̇ᵢ(ω − ½s)sᵀ` (3.116, sign-corrected) for the term `i ≥ 1`
     /// with signals `ψᵢ`, `ψ̇ᵢ`.
+    ///
+    /// Misprint: (3.116) prints the negative of this (`−ψᵢΛ₀ − ψ̇ᵢ(ωsᵀ − ½ssᵀ)`, using
+    /// `ω sᵀ hat(ω) = ω(s×ω)ᵀ`); the `Ĩᵢ` terms of `V̇` are `tr(ĨᵢΛᵢ)` with the sign
+    /// used here, so only this sign is cancelled by `Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)`.
     pub fn lambda(&self, psi: T, psi_dot: T) -> Matrix3<T> {
         self.lambda0 * psi + self.rate_regressor * psi_dot
     }
@@ -256,6 +263,10 @@ pub fn estimate_rate<T: Real, const N: usize>(
 /// Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)   [+ σ-modification or projection]
 /// ```
 /// Returns the moment `M` [N·m] (body axes) and the estimate rates.
+///
+/// Misprints: (3.114) prints `ν` with both signs flipped and (3.116) prints `Λᵢ`
+/// (`i ≥ 1`) with every sign flipped; either one makes `V` (3.106) grow along the
+/// closed loop (see the module documentation for the derivation).
 ///
 /// # Examples
 /// ```
