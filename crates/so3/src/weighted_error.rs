@@ -330,7 +330,8 @@ pub fn weighted_error<T: Real>(
     // vee takes the skew part: vee(K Q) = ½ (K Q − Qᵀ K)^∨
     let e_r = vee(&kq);
     let e_omega = omega - p * reference_omega;
-    let pk = p * k;
+    // RᵀR_r K_p = Qᵀ K_p = (K_p Q)ᵀ, K_p being stored exactly symmetric.
+    let pk = kq.transpose();
     let rate_matrix = (Matrix3::identity() * tr_kq - pk) * half;
     let e_r_dot = rate_matrix * e_omega;
     WeightedErrorEval {
