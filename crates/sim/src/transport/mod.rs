@@ -1,10 +1,30 @@
 //! How agents exchange their messages.
 //!
 //! One [`Transport`] endpoint belongs to one agent: it publishes that agent's message
-//! and reads the latest messages of its neighbours. The runner drives every endpoint
-//! through the same sequence each step (read neighbours of the previous exchange →
-//! law → integrate own state → publish → barrier), so an in-process transport and a
-//! shared-memory one produce bit-identical runs in lockstep.
+//! and reads the messages of its neighbours. The per-agent loop
+//! ([`crate::agent::AgentRunner`]) drives its endpoint through the same sequence every
+//! step `k = 1, 2, …`:
+//!
+//! 1. [`Transport::barrier`]`(k − 1)`: wait until every live neighbour has published
+//!    exchange `k − 1` (exchange 0 carries the initial states);
+//! 2. [`Transport::receive`]`(j, k − 1)` for each neighbour `j`: the messages of the
+//!    *previous* exchange, held constant over the step (zero-order hold);
+//! 3. law and integration of the agent's own state over the step;
+//! 4. [`Transport::publish`] of exchange `k`.
+//!
+//! Because a law only ever sees exchange `k − 1` while computing step `k`, the result
+//! does not depend on which agent runs first, on threads, or on processes: an
+//! in-process transport and a shared-memory one give bit-identical runs.
+//!
+//! An implementation must therefore hold, per sender, at least its last **two**
+//! exchanges: a fast neighbour may already have published `k` while a slow agent still
+//! reads that neighbour's `k − 1` (it cannot get further ahead, because its own barrier
+//! for `k` waits for the slow agent's exchange `k`).
+//!
+//! Endpoints are `Send`: one thread per agent, or one process per agent with a
+//! shared-memory implementation, each owning only its own endpoint.
+
+pub mod inproc;
 
 use formation_wire::StateMessage;
 
@@ -42,6 +62,17 @@ pub trait Transport: Send {
     /// # Errors
     /// [`TransportError`] when the middleware fails.
     fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError>;
+
+    /// The message `neighbor` published for exchange `step`, or `None` if it has not
+    /// arrived or is no longer held (implementations hold at least the last two
+    /// exchanges per sender, see the module docs). This, not [`Transport::latest`],
+    /// is what the lockstep runner reads, so a neighbour running ahead cannot leak
+    /// its newer state into this agent's step.
+    ///
+    /// # Errors
+    /// [`TransportError`] when the middleware fails.
+    fn receive(&mut self, neighbor: u32, step: u64)
+    -> Result<Option<StateMessage>, TransportError>;
 
     /// Lockstep: returns once every live neighbour has published exchange `step`.
     ///

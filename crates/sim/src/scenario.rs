@@ -1,0 +1,1108 @@
+//! Scenario files: the TOML schema, its parsing with key-path errors, validation, and
+//! the per-agent slices the runner builds agents from.
+//!
+//! Every table is `deny_unknown_fields`, and every kind of thing that will grow (agents,
+//! laws, graphs, disturbances, initial conditions) is a `kind = "..."`-tagged enum, so
+//! new agent and law kinds (vehicles, LTI agents, Lagrangian agents) are new variants
+//! and old files keep parsing.
+//!
+//! ```toml
+//! name = "tree-13"
+//! seed = 1
+//! duration = 10.0
+//! step = 0.001
+//!
+//! [agents]
+//! kind = "rigid_body"
+//! count = 13
+//! inertia = { kind = "principal", values = [1.0, 1.2, 1.5] }
+//! attitude = { kind = "uniform" }
+//!
+//! [graph]
+//! kind = "tree"
+//! branching = 3
+//!
+//! [law]
+//! kind = "optimal_norm_adaptive"
+//! mu = 5.0
+//! alpha = 1.0
+//! ```
+
+use std::f64::consts::PI;
+
+use formation_so3::SO3;
+use formation_so3::nalgebra::{Matrix3, Quaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use crate::error::ScenarioError;
+use crate::graph::Graph;
+
+/// Largest number of agents a scenario may declare.
+pub const MAX_AGENTS: u32 = 1_000_000;
+
+/// What a seeded random stream is for: each purpose has its own stream, and each
+/// agent its own sub-stream, so adding a disturbance never changes initial conditions
+/// and agent `k`'s draws do not depend on the other agents.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u64)]
+pub enum Purpose {
+    /// Initial attitudes and rates.
+    InitialConditions = 0x1f3a_9c51_7e2b_0d01,
+    /// Random inertias.
+    Inertia = 0x2b7d_04e6_c1a8_5f02,
+    /// Random graphs.
+    Graph = 0x3c91_e2f7_5a06_b803,
+    /// Random disturbances.
+    Disturbance = 0x4d05_b7c3_9e1f_6a04,
+}
+
+/// The seeded stream of `purpose` for `agent`.
+pub fn stream(seed: u64, purpose: Purpose, agent: u32) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ purpose as u64);
+    rng.set_stream(u64::from(agent));
+    rng
+}
+
+/// A scenario file, as written.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name.
+    pub name: String,
+    /// What the scenario reproduces.
+    #[serde(default)]
+    pub description: String,
+    /// Master seed of every random stream.
+    #[serde(default)]
+    pub seed: u64,
+    /// Duration of the run [s].
+    pub duration: f64,
+    /// Fixed integration step `h` [s].
+    pub step: f64,
+    /// The integrator.
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// The agents.
+    pub agents: AgentsSpec,
+    /// The communication graph.
+    pub graph: GraphSpec,
+    /// The law and its gains.
+    pub law: LawSpec,
+    /// External torques.
+    #[serde(default)]
+    pub disturbance: DisturbanceSpec,
+    /// What is sampled and recorded.
+    #[serde(default)]
+    pub record: RecordSpec,
+    /// The observer's metrics.
+    #[serde(default)]
+    pub observer: ObserverSpec,
+    /// Thresholds of the summary.
+    #[serde(default)]
+    pub summary: SummarySpec,
+}
+
+/// The integrator (fixed step).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Runge–Kutta–Munthe-Kaas order 4: the Lie-group RK4 (see [`crate::agent`]).
+    #[default]
+    Rk4,
+}
+
+/// The agents of a scenario, by kind.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[non_exhaustive]
+pub enum AgentsSpec {
+    /// Rigid bodies `J Ω̇ = (JΩ)×Ω + u + δ`, `Ṙ = R hat(Ω)` (3.4)–(3.5).
+    RigidBody(RigidBodyAgents),
+}
+
+/// A group of rigid-body agents.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodyAgents {
+    /// Number of agents.
+    pub count: u32,
+    /// Their inertias.
+    pub inertia: InertiaSpec,
+    /// Their initial attitudes.
+    #[serde(default)]
+    pub attitude: AttitudeSpec,
+    /// Their initial body rates.
+    #[serde(default)]
+    pub rate: RateSpec,
+}
+
+/// Inertia matrices `J` [kg·m²].
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum InertiaSpec {
+    /// The same principal moments for every agent, `J = diag(values)`.
+    Principal {
+        /// `J₁, J₂, J₃`.
+        values: [f64; 3],
+    },
+    /// The same full symmetric matrix for every agent (rows).
+    Matrix {
+        /// Rows of `J`.
+        values: [[f64; 3]; 3],
+    },
+    /// Principal moments per agent.
+    PerAgent {
+        /// One `[J₁, J₂, J₃]` per agent.
+        values: Vec<[f64; 3]>,
+    },
+    /// Principal moments drawn uniformly in `[min, max]` (seeded).
+    Uniform {
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+}
+
+/// Initial attitudes.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum AttitudeSpec {
+    /// Every agent at the identity.
+    #[default]
+    Identity,
+    /// Unit quaternions `(w, x, y, z)`, one per agent (normalised).
+    Quaternions {
+        /// One quaternion per agent.
+        values: Vec<[f64; 4]>,
+    },
+    /// Rotation vectors `θ a` [rad], one per agent (`R = exp(hat(θa))`).
+    RotationVectors {
+        /// One rotation vector per agent.
+        values: Vec<[f64; 3]>,
+    },
+    /// Uniform (Haar) on SO(3), independently per agent.
+    Uniform,
+    /// Uniform on SO(3) conditioned on an angle of at least `min_angle` from agent 0
+    /// (agent 0 itself uniform).
+    MinAngleFromFirst {
+        /// Least geodesic distance to agent 0 [rad], in `[0, π)`.
+        min_angle: f64,
+    },
+    /// `R = exp(hat(θ a))` with `a` uniform on the sphere and `θ` uniform in
+    /// `[0, max_angle]`: a spread around the identity.
+    RandomAngle {
+        /// Largest angle [rad], in `[0, π]`.
+        max_angle: f64,
+    },
+}
+
+/// Initial body rates [rad/s].
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RateSpec {
+    /// Every agent at rest.
+    #[default]
+    Zero,
+    /// The same rate for every agent.
+    Same {
+        /// `Ω(0)`.
+        value: [f64; 3],
+    },
+    /// One rate per agent.
+    Given {
+        /// One `Ω(0)` per agent.
+        values: Vec<[f64; 3]>,
+    },
+    /// Uniform in the ball `‖Ω(0)‖ ≤ max` (seeded).
+    UniformBall {
+        /// Radius [rad/s].
+        max: f64,
+    },
+}
+
+/// The communication graph.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[non_exhaustive]
+pub enum GraphSpec {
+    /// The path `0 – 1 – … – n−1`.
+    Line,
+    /// The cycle.
+    Ring,
+    /// The star with centre `0`.
+    Star,
+    /// The complete graph.
+    Complete,
+    /// A rooted tree filled breadth-first with the given branching factor.
+    Tree {
+        /// Children per node.
+        branching: u32,
+    },
+    /// The 6-agent diamond (octahedron) graph.
+    Diamond,
+    /// The 8-agent cube graph.
+    Cube,
+    /// An explicit undirected edge list.
+    Edges {
+        /// Pairs `[i, j]`.
+        edges: Vec<[u32; 2]>,
+        /// Weights `a_ij > 0`, one per edge (all 1 if absent).
+        #[serde(default)]
+        weights: Option<Vec<f64>>,
+    },
+    /// Erdős–Rényi `G(n, p)` from the graph stream of `seed` (the scenario's seed if absent).
+    Random {
+        /// Probability of each edge, in `[0, 1]`.
+        p: f64,
+        /// Seed of the graph (defaults to the scenario's seed).
+        #[serde(default)]
+        seed: Option<u64>,
+    },
+}
+
+/// Initial inertia estimates `Ĵ(0)` of an adaptive law.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EstimateSpec {
+    /// `Ĵ(0) = J` (no initial error).
+    True,
+    /// `Ĵ(0) = factor · J`.
+    Scaled {
+        /// The factor (> 0).
+        factor: f64,
+    },
+    /// `Ĵ(0) = diag(values)` for every agent.
+    Principal {
+        /// Diagonal of `Ĵ(0)`.
+        values: [f64; 3],
+    },
+    /// `Ĵ(0) = I`.
+    #[default]
+    Identity,
+}
+
+fn default_omega_d() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Gains shared by the synchronization laws of Chapter 3.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SyncGains {
+    /// `μ > 0`.
+    pub mu: f64,
+    /// `α > 0`.
+    pub alpha: f64,
+    /// `Ω_d` [rad/s], default `[0, 0, 1]`.
+    #[serde(default = "default_omega_d")]
+    pub omega_d: [f64; 3],
+    /// Backstepping weight `l > 0` of the Lyapunov function (default 1).
+    #[serde(default = "one")]
+    pub l: f64,
+    /// Adaptation gain `d_k > 0` (adaptive laws; default 1).
+    #[serde(default = "one")]
+    pub adaptation: f64,
+    /// Disturbance bound `Δ` [N·m] (robust laws).
+    #[serde(default)]
+    pub delta: Option<f64>,
+    /// Smoothing `ε > 0` (robust smooth laws).
+    #[serde(default)]
+    pub epsilon: Option<f64>,
+    /// σ-modification `σ ≥ 0` (robust adaptive laws).
+    #[serde(default)]
+    pub sigma: Option<f64>,
+    /// Boundary layer of the sign term (0: the exact sign).
+    #[serde(default)]
+    pub boundary_layer: Option<f64>,
+    /// Initial inertia estimates (adaptive laws).
+    #[serde(default)]
+    pub estimate: EstimateSpec,
+}
+
+/// The law every agent runs, by kind (thesis equation in the doc of each variant).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[non_exhaustive]
+pub enum LawSpec {
+    /// Adaptive synchronization with the trace error, (3.13) + (3.20).
+    TraceAdaptive(SyncGains),
+    /// Robust adaptive, smooth term and σ-modification, (3.24) + (3.25).
+    TraceRobustAdaptive(SyncGains),
+    /// Robust, element-wise sign term, (3.32)–(3.34).
+    TraceRobustSign(SyncGains),
+    /// Trace-error law with known inertia (the comparison law of Fig. 3.3).
+    TraceKnown(SyncGains),
+    /// Optimal-norm synchronization, known inertia, (3.47).
+    OptimalNorm(SyncGains),
+    /// Adaptive optimal-norm synchronization, (3.67) + (3.73).
+    OptimalNormAdaptive(SyncGains),
+    /// Robust adaptive optimal-norm, sign term, (3.77)–(3.79).
+    OptimalNormRobustAdaptive(SyncGains),
+    /// Robust optimal-norm, smooth term, line graph, (3.82).
+    OptimalNormRobust(SyncGains),
+}
+
+impl LawSpec {
+    /// The gains, whatever the kind.
+    pub fn gains(&self) -> &SyncGains {
+        match self {
+            Self::TraceAdaptive(g)
+            | Self::TraceRobustAdaptive(g)
+            | Self::TraceRobustSign(g)
+            | Self::TraceKnown(g)
+            | Self::OptimalNorm(g)
+            | Self::OptimalNormAdaptive(g)
+            | Self::OptimalNormRobustAdaptive(g)
+            | Self::OptimalNormRobust(g) => g,
+        }
+    }
+
+    /// The `kind` string as written in a scenario.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::TraceAdaptive(_) => "trace_adaptive",
+            Self::TraceRobustAdaptive(_) => "trace_robust_adaptive",
+            Self::TraceRobustSign(_) => "trace_robust_sign",
+            Self::TraceKnown(_) => "trace_known",
+            Self::OptimalNorm(_) => "optimal_norm",
+            Self::OptimalNormAdaptive(_) => "optimal_norm_adaptive",
+            Self::OptimalNormRobustAdaptive(_) => "optimal_norm_robust_adaptive",
+            Self::OptimalNormRobust(_) => "optimal_norm_robust",
+        }
+    }
+}
+
+/// External torques `δ(t)` [N·m] on the agents.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DisturbanceSpec {
+    /// None.
+    #[default]
+    None,
+    /// `δ = value` on every agent.
+    Constant {
+        /// The torque.
+        value: [f64; 3],
+    },
+    /// `δ = amplitude · sin(frequency · t + phase)` on every agent.
+    Sinusoidal {
+        /// Amplitude per axis.
+        amplitude: [f64; 3],
+        /// Angular frequency [rad/s].
+        frequency: f64,
+        /// Phase [rad].
+        #[serde(default)]
+        phase: f64,
+    },
+    /// Uniform in the ball `‖δ‖ ≤ bound`, redrawn every step, per-agent seeded streams.
+    BoundedRandom {
+        /// The bound.
+        bound: f64,
+    },
+}
+
+fn default_every() -> u64 {
+    10
+}
+
+/// What is sampled (for the summary, the recording and the plots).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RecordSpec {
+    /// Sample every this many steps (and always the final state).
+    #[serde(default = "default_every")]
+    pub every: u64,
+}
+
+impl Default for RecordSpec {
+    fn default() -> Self {
+        Self {
+            every: default_every(),
+        }
+    }
+}
+
+/// The disagreement function the observer reports.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DisagreementKind {
+    /// `Σ (2 − √(1 + tr RᵢᵀRⱼ))`, the optimal norm (3.46).
+    #[default]
+    HalfAngle,
+    /// `Σ tr(I − RᵢᵀRⱼ)`, (3.177).
+    Trace,
+}
+
+/// Which pairs the disagreement sums over.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PairSet {
+    /// `Σᵢ Σ_{j∈Nᵢ}`: each edge counted twice (as Ψ₂ of Fig. 3.12).
+    #[default]
+    Edges,
+    /// `Σᵢ Σⱼ` over all ordered pairs (as (3.177)).
+    All,
+}
+
+/// The observer's metrics.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverSpec {
+    /// The disagreement function.
+    #[serde(default)]
+    pub disagreement: DisagreementKind,
+    /// The pairs it sums over.
+    #[serde(default)]
+    pub pairs: PairSet,
+}
+
+fn default_rate_tol() -> f64 {
+    0.05
+}
+
+fn default_dis_tol() -> f64 {
+    1e-3
+}
+
+/// Thresholds of the summary.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SummarySpec {
+    /// Rate error `max_k ‖Ω_k − Ω_d‖` counted as converged [rad/s].
+    #[serde(default = "default_rate_tol")]
+    pub rate_tolerance: f64,
+    /// Disagreement counted as converged.
+    #[serde(default = "default_dis_tol")]
+    pub disagreement_tolerance: f64,
+    /// Start of the "tail" window whose worst values the summary reports [s]
+    /// (default: the last 20 % of the run).
+    #[serde(default)]
+    pub tail_from: Option<f64>,
+    /// Times at which the summary reports the metrics [s].
+    #[serde(default)]
+    pub checkpoints: Vec<f64>,
+}
+
+impl Default for SummarySpec {
+    fn default() -> Self {
+        Self {
+            rate_tolerance: default_rate_tol(),
+            disagreement_tolerance: default_dis_tol(),
+            tail_from: None,
+            checkpoints: Vec::new(),
+        }
+    }
+}
+
+/// The scenarios shipped with the binary: `(name, TOML text)`.
+pub const BUNDLED: &[(&str, &str)] = &[];
+
+/// A bundled scenario by name (with or without `.toml`).
+pub fn bundled(name: &str) -> Option<&'static str> {
+    let stem = name.strip_suffix(".toml").unwrap_or(name);
+    BUNDLED.iter().find(|(n, _)| *n == stem).map(|(_, t)| *t)
+}
+
+impl Scenario {
+    /// Parses and validates a scenario.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the key path, the value and what was expected.
+    pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
+        let scenario: Self =
+            toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Number of agents.
+    pub fn agent_count(&self) -> u32 {
+        match &self.agents {
+            AgentsSpec::RigidBody(a) => a.count,
+        }
+    }
+
+    /// Number of steps, `round(duration / step)`.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn steps(&self) -> u64 {
+        (self.duration / self.step).round() as u64
+    }
+
+    /// Checks every value, returning every problem found.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] with one entry per problem.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let mut v = Problems::default();
+        v.positive("duration", self.duration, "a positive duration in seconds");
+        v.positive("step", self.step, "a positive step in seconds");
+        if self.step.is_finite()
+            && self.duration.is_finite()
+            && self.step > self.duration
+            && self.duration > 0.0
+        {
+            v.push(
+                "step",
+                self.step,
+                format!("a step no longer than duration = {}", self.duration),
+            );
+        }
+        if self.record.every == 0 {
+            v.push("record.every", 0, "a sampling interval of at least 1 step");
+        }
+        let AgentsSpec::RigidBody(a) = &self.agents;
+        let n = a.count;
+        if n == 0 || n > MAX_AGENTS {
+            v.push(
+                "agents.count",
+                n,
+                format!("between 1 and {MAX_AGENTS} agents"),
+            );
+        }
+        match &a.inertia {
+            InertiaSpec::Principal { values } => v.principal("agents.inertia.values", values),
+            InertiaSpec::Matrix { values } => {
+                let m = Matrix3::from_fn(|i, j| values[i][j]);
+                if !m.iter().all(|x| x.is_finite()) || (m - m.transpose()).norm() > 1e-12 * m.norm()
+                {
+                    v.push(
+                        "agents.inertia.values",
+                        format!("{values:?}"),
+                        "a finite symmetric 3×3 matrix",
+                    );
+                } else if m.symmetric_eigenvalues().iter().any(|&e| e <= 0.0) {
+                    v.push(
+                        "agents.inertia.values",
+                        format!("{values:?}"),
+                        "a positive definite matrix",
+                    );
+                }
+            }
+            InertiaSpec::PerAgent { values } => {
+                v.count("agents.inertia.values", values.len(), n);
+                for (k, p) in values.iter().enumerate() {
+                    v.principal(&format!("agents.inertia.values[{k}]"), p);
+                }
+            }
+            InertiaSpec::Uniform { min, max } => {
+                v.positive("agents.inertia.min", *min, "a positive moment of inertia");
+                if !(max >= min && max.is_finite()) {
+                    v.push(
+                        "agents.inertia.max",
+                        max,
+                        format!("a finite bound ≥ min = {min}"),
+                    );
+                }
+            }
+        }
+        match &a.attitude {
+            AttitudeSpec::Quaternions { values } => {
+                v.count("agents.attitude.values", values.len(), n);
+                for (k, q) in values.iter().enumerate() {
+                    let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    if !(norm.is_finite() && norm > 0.0) {
+                        v.push(
+                            &format!("agents.attitude.values[{k}]"),
+                            format!("{q:?}"),
+                            "a non-zero finite quaternion",
+                        );
+                    }
+                }
+            }
+            AttitudeSpec::RotationVectors { values } => {
+                v.count("agents.attitude.values", values.len(), n);
+                for (k, r) in values.iter().enumerate() {
+                    v.finite3(&format!("agents.attitude.values[{k}]"), r);
+                }
+            }
+            AttitudeSpec::MinAngleFromFirst { min_angle } => {
+                if !(0.0..PI - 1e-6).contains(min_angle) {
+                    v.push(
+                        "agents.attitude.min_angle",
+                        min_angle,
+                        "an angle in [0, π) radians",
+                    );
+                }
+            }
+            AttitudeSpec::RandomAngle { max_angle } => {
+                if !(0.0..=PI).contains(max_angle) {
+                    v.push(
+                        "agents.attitude.max_angle",
+                        max_angle,
+                        "an angle in [0, π] radians",
+                    );
+                }
+            }
+            AttitudeSpec::Identity | AttitudeSpec::Uniform => {}
+        }
+        match &a.rate {
+            RateSpec::Zero => {}
+            RateSpec::Same { value } => v.finite3("agents.rate.value", value),
+            RateSpec::Given { values } => {
+                v.count("agents.rate.values", values.len(), n);
+                for (k, r) in values.iter().enumerate() {
+                    v.finite3(&format!("agents.rate.values[{k}]"), r);
+                }
+            }
+            RateSpec::UniformBall { max } => {
+                if !(max.is_finite() && *max >= 0.0) {
+                    v.push("agents.rate.max", max, "a finite radius ≥ 0 in rad/s");
+                }
+            }
+        }
+        match &self.graph {
+            GraphSpec::Tree { branching } if *branching == 0 => {
+                v.push("graph.branching", 0, "a branching factor ≥ 1")
+            }
+            GraphSpec::Diamond if n != 6 => {
+                v.push("agents.count", n, "6 agents for graph kind \"diamond\"")
+            }
+            GraphSpec::Cube if n != 8 => {
+                v.push("agents.count", n, "8 agents for graph kind \"cube\"")
+            }
+            GraphSpec::Edges { edges, weights } => {
+                let list = edge_list(edges, weights.as_deref());
+                if let Some(w) = weights {
+                    v.count(
+                        "graph.weights",
+                        w.len(),
+                        u32::try_from(edges.len()).unwrap_or(u32::MAX),
+                    );
+                }
+                if let Err(e) = Graph::check_edges(n as usize, &list) {
+                    v.push("graph.edges", "…", e);
+                }
+            }
+            GraphSpec::Random { p, .. } if !(0.0..=1.0).contains(p) => {
+                v.push("graph.p", p, "a probability in [0, 1]")
+            }
+            _ => {}
+        }
+        let g = self.law.gains();
+        v.positive("law.mu", g.mu, "a positive gain μ");
+        v.positive("law.alpha", g.alpha, "a positive gain α");
+        v.positive("law.l", g.l, "a positive weight l");
+        v.positive(
+            "law.adaptation",
+            g.adaptation,
+            "a positive adaptation gain d_k",
+        );
+        v.finite3("law.omega_d", &g.omega_d);
+        for (key, val) in [("law.delta", g.delta), ("law.epsilon", g.epsilon)] {
+            if let Some(x) = val {
+                v.positive(key, x, "a positive value");
+            }
+        }
+        for (key, val) in [
+            ("law.sigma", g.sigma),
+            ("law.boundary_layer", g.boundary_layer),
+        ] {
+            if let Some(x) = val {
+                if !(x.is_finite() && x >= 0.0) {
+                    v.push(key, x, "a finite value ≥ 0");
+                }
+            }
+        }
+        if let EstimateSpec::Scaled { factor } = g.estimate {
+            v.positive("law.estimate.factor", factor, "a positive factor");
+        }
+        if let EstimateSpec::Principal { values } = &g.estimate {
+            v.principal("law.estimate.values", values);
+        }
+        match &self.disturbance {
+            DisturbanceSpec::None => {}
+            DisturbanceSpec::Constant { value } => v.finite3("disturbance.value", value),
+            DisturbanceSpec::Sinusoidal {
+                amplitude,
+                frequency,
+                phase,
+            } => {
+                v.finite3("disturbance.amplitude", amplitude);
+                if !frequency.is_finite() {
+                    v.push(
+                        "disturbance.frequency",
+                        frequency,
+                        "a finite angular frequency in rad/s",
+                    );
+                }
+                if !phase.is_finite() {
+                    v.push("disturbance.phase", phase, "a finite phase in rad");
+                }
+            }
+            DisturbanceSpec::BoundedRandom { bound } => {
+                if !(bound.is_finite() && *bound >= 0.0) {
+                    v.push("disturbance.bound", bound, "a finite bound ≥ 0 in N·m");
+                }
+            }
+        }
+        v.positive(
+            "summary.rate_tolerance",
+            self.summary.rate_tolerance,
+            "a positive tolerance in rad/s",
+        );
+        v.positive(
+            "summary.disagreement_tolerance",
+            self.summary.disagreement_tolerance,
+            "a positive tolerance",
+        );
+        if let Some(t) = self.summary.tail_from {
+            if !(t.is_finite() && t >= 0.0 && t <= self.duration) {
+                v.push(
+                    "summary.tail_from",
+                    t,
+                    format!("a time in [0, duration = {}]", self.duration),
+                );
+            }
+        }
+        for (k, t) in self.summary.checkpoints.iter().enumerate() {
+            if !(t.is_finite() && *t >= 0.0 && *t <= self.duration) {
+                v.push(
+                    &format!("summary.checkpoints[{k}]"),
+                    t,
+                    format!("a time in [0, duration = {}]", self.duration),
+                );
+            }
+        }
+        if v.0.is_empty() {
+            // Graph-level checks need the graph itself.
+            if let Ok(graph) = self.graph() {
+                if !graph.is_connected() && self.law_needs_connected_graph() {
+                    v.push(
+                        "graph",
+                        self.graph_kind(),
+                        format!(
+                            "a connected graph for law \"{}\" (synchronization needs one)",
+                            self.law.kind()
+                        ),
+                    );
+                }
+            }
+        }
+        v.finish()
+    }
+
+    /// Whether the law's theorem asks for a connected graph.
+    pub fn law_needs_connected_graph(&self) -> bool {
+        true
+    }
+
+    fn graph_kind(&self) -> &'static str {
+        match &self.graph {
+            GraphSpec::Line => "line",
+            GraphSpec::Ring => "ring",
+            GraphSpec::Star => "star",
+            GraphSpec::Complete => "complete",
+            GraphSpec::Tree { .. } => "tree",
+            GraphSpec::Diamond => "diamond",
+            GraphSpec::Cube => "cube",
+            GraphSpec::Edges { .. } => "edges",
+            GraphSpec::Random { .. } => "random",
+        }
+    }
+
+    /// The communication graph.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] for a bad explicit edge list.
+    pub fn graph(&self) -> Result<Graph, ScenarioError> {
+        let n = self.agent_count() as usize;
+        Ok(match &self.graph {
+            GraphSpec::Line => Graph::line(n),
+            GraphSpec::Ring => Graph::ring(n),
+            GraphSpec::Star => Graph::star(n),
+            GraphSpec::Complete => Graph::complete(n),
+            GraphSpec::Tree { branching } => Graph::tree(n, *branching as usize),
+            GraphSpec::Diamond => Graph::diamond(),
+            GraphSpec::Cube => Graph::cube(),
+            GraphSpec::Edges { edges, weights } => {
+                let list = edge_list(edges, weights.as_deref());
+                Graph::check_edges(n, &list)
+                    .map_err(|e| ScenarioError::invalid("graph.edges", "…", e))?;
+                Graph::from_edges(n, &list)
+            }
+            GraphSpec::Random { p, seed } => Graph::random(
+                n,
+                *p,
+                &mut stream(seed.unwrap_or(self.seed), Purpose::Graph, 0),
+            ),
+        })
+    }
+
+    /// The true inertia of agent `k`.
+    pub fn inertia(&self, k: u32) -> Matrix3<f64> {
+        let AgentsSpec::RigidBody(a) = &self.agents;
+        match &a.inertia {
+            InertiaSpec::Principal { values } => Matrix3::from_diagonal(&Vector3::from(*values)),
+            InertiaSpec::Matrix { values } => Matrix3::from_fn(|i, j| values[i][j]),
+            InertiaSpec::PerAgent { values } => Matrix3::from_diagonal(&Vector3::from(
+                values.get(k as usize).copied().unwrap_or([1.0; 3]),
+            )),
+            InertiaSpec::Uniform { min, max } => {
+                let mut rng = stream(self.seed, Purpose::Inertia, k);
+                let mut d = [0.0; 3];
+                for x in &mut d {
+                    *x = min + (max - min) * rng.random::<f64>();
+                }
+                Matrix3::from_diagonal(&Vector3::from(d))
+            }
+        }
+    }
+
+    /// The initial attitude of agent `k`, computed from `k`'s own stream (and agent 0's
+    /// for [`AttitudeSpec::MinAngleFromFirst`]) only.
+    pub fn initial_attitude(&self, k: u32) -> SO3<f64> {
+        let AgentsSpec::RigidBody(a) = &self.agents;
+        let mut rng = stream(self.seed, Purpose::InitialConditions, k);
+        match &a.attitude {
+            AttitudeSpec::Identity => SO3::identity(),
+            AttitudeSpec::Quaternions { values } => {
+                let [w, x, y, z] = values
+                    .get(k as usize)
+                    .copied()
+                    .unwrap_or([1.0, 0.0, 0.0, 0.0]);
+                SO3::from_quaternion(&Quaternion::new(w, x, y, z)).unwrap_or_default()
+            }
+            AttitudeSpec::RotationVectors { values } => SO3::exp(&Vector3::from(
+                values.get(k as usize).copied().unwrap_or([0.0; 3]),
+            )),
+            AttitudeSpec::Uniform => uniform_so3(&mut rng),
+            AttitudeSpec::MinAngleFromFirst { min_angle } => {
+                let first = uniform_so3(&mut stream(self.seed, Purpose::InitialConditions, 0));
+                if k == 0 {
+                    return first;
+                }
+                // Haar measure conditioned on θ ≥ min_angle: axis uniform, angle with
+                // density ∝ 1 − cos θ on [min_angle, π] (rejection against 2).
+                let axis = unit_vector(&mut rng);
+                loop {
+                    let theta = min_angle + (PI - min_angle) * rng.random::<f64>();
+                    if 2.0 * rng.random::<f64>() <= 1.0 - theta.cos() {
+                        return first * SO3::exp(&(axis * theta));
+                    }
+                }
+            }
+            AttitudeSpec::RandomAngle { max_angle } => {
+                let axis = unit_vector(&mut rng);
+                SO3::exp(&(axis * (max_angle * rng.random::<f64>())))
+            }
+        }
+    }
+
+    /// The initial body rate of agent `k` [rad/s].
+    pub fn initial_rate(&self, k: u32) -> Vector3<f64> {
+        let AgentsSpec::RigidBody(a) = &self.agents;
+        match &a.rate {
+            RateSpec::Zero => Vector3::zeros(),
+            RateSpec::Same { value } => Vector3::from(*value),
+            RateSpec::Given { values } => {
+                Vector3::from(values.get(k as usize).copied().unwrap_or([0.0; 3]))
+            }
+            RateSpec::UniformBall { max } => {
+                // A separate sub-stream from the attitude's (offset by the agent count cap).
+                let mut rng = stream(
+                    self.seed,
+                    Purpose::InitialConditions,
+                    k.wrapping_add(MAX_AGENTS + 1),
+                );
+                loop {
+                    let v = Vector3::new(
+                        rng.random::<f64>() * 2.0 - 1.0,
+                        rng.random::<f64>() * 2.0 - 1.0,
+                        rng.random::<f64>() * 2.0 - 1.0,
+                    );
+                    if v.norm_squared() <= 1.0 {
+                        return v * *max;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The initial inertia estimate `Ĵ_k(0)` of agent `k`.
+    pub fn initial_estimate(&self, k: u32) -> Matrix3<f64> {
+        match &self.law.gains().estimate {
+            EstimateSpec::True => self.inertia(k),
+            EstimateSpec::Scaled { factor } => self.inertia(k) * *factor,
+            EstimateSpec::Principal { values } => Matrix3::from_diagonal(&Vector3::from(*values)),
+            EstimateSpec::Identity => Matrix3::identity(),
+        }
+    }
+}
+
+fn edge_list(edges: &[[u32; 2]], weights: Option<&[f64]>) -> Vec<(u32, u32, f64)> {
+    edges
+        .iter()
+        .enumerate()
+        .map(|(k, [i, j])| {
+            (
+                *i,
+                *j,
+                weights.and_then(|w| w.get(k)).copied().unwrap_or(1.0),
+            )
+        })
+        .collect()
+}
+
+/// Uniform (Haar) rotation from three uniforms (Shoemake's subgroup algorithm).
+fn uniform_so3(rng: &mut ChaCha8Rng) -> SO3<f64> {
+    let (u1, u2, u3) = (
+        rng.random::<f64>(),
+        rng.random::<f64>(),
+        rng.random::<f64>(),
+    );
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    let (t2, t3) = (2.0 * PI * u2, 2.0 * PI * u3);
+    let q = Quaternion::new(b * t3.cos(), a * t2.sin(), a * t2.cos(), b * t3.sin());
+    SO3::from_unit_quaternion_unchecked(&q)
+}
+
+/// Uniform unit vector (`z` uniform in `[−1, 1]`, azimuth uniform).
+fn unit_vector(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    let z = 2.0 * rng.random::<f64>() - 1.0;
+    let phi = 2.0 * PI * rng.random::<f64>();
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    Vector3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Collects validation problems.
+#[derive(Default)]
+struct Problems(Vec<crate::error::Problem>);
+
+impl Problems {
+    fn push(&mut self, path: &str, value: impl core::fmt::Display, expected: impl Into<String>) {
+        self.0.push(crate::error::Problem {
+            path: path.to_owned(),
+            value: value.to_string(),
+            expected: expected.into(),
+        });
+    }
+
+    fn positive(&mut self, path: &str, x: f64, expected: &str) {
+        if !(x.is_finite() && x > 0.0) {
+            self.push(path, x, expected);
+        }
+    }
+
+    fn principal(&mut self, path: &str, p: &[f64; 3]) {
+        if !p.iter().all(|x| x.is_finite() && *x > 0.0) {
+            self.push(
+                path,
+                format!("{p:?}"),
+                "three positive principal moments of inertia in kg·m²",
+            );
+        }
+    }
+
+    fn finite3(&mut self, path: &str, p: &[f64; 3]) {
+        if !p.iter().all(|x| x.is_finite()) {
+            self.push(path, format!("{p:?}"), "three finite numbers");
+        }
+    }
+
+    fn count(&mut self, path: &str, got: usize, n: u32) {
+        if got != n as usize {
+            self.push(
+                path,
+                format!("{got} entries"),
+                format!("one entry per agent ({n})"),
+            );
+        }
+    }
+
+    fn finish(self) -> Result<(), ScenarioError> {
+        if self.0.is_empty() {
+            Ok(())
+        } else {
+            Err(ScenarioError::Invalid(self.0))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: &str = r#"
+name = "t"
+duration = 1.0
+step = 0.01
+[agents]
+kind = "rigid_body"
+count = 3
+inertia = { kind = "principal", values = [1.0, 2.0, 3.0] }
+[graph]
+kind = "line"
+[law]
+kind = "optimal_norm"
+mu = 5.0
+alpha = 1.0
+"#;
+
+    #[test]
+    fn base_parses() {
+        let s = Scenario::from_toml(BASE).unwrap();
+        assert_eq!(s.agent_count(), 3);
+        assert_eq!(s.steps(), 100);
+        assert_eq!(s.law.gains().omega_d, [0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn unknown_key_names_its_path() {
+        let text = BASE.replace("alpha = 1.0", "alpha = 1.0\nalpah = 2.0");
+        let e = Scenario::from_toml(&text).unwrap_err().to_string();
+        assert!(e.starts_with("law"), "{e}");
+        assert!(e.contains("alpah"), "{e}");
+    }
+
+    #[test]
+    fn wrong_type_names_path_value_and_expectation() {
+        let text = BASE.replace("count = 3", "count = \"three\"");
+        let e = Scenario::from_toml(&text).unwrap_err().to_string();
+        assert!(e.contains("agents.count"), "{e}");
+        assert!(e.contains("three"), "{e}");
+        assert!(!e.contains('\n'), "{e}");
+    }
+
+    #[test]
+    fn negative_step_is_rejected() {
+        let text = BASE.replace("step = 0.01", "step = -0.01");
+        let e = Scenario::from_toml(&text).unwrap_err().to_string();
+        assert!(e.starts_with("step: -0.01"), "{e}");
+    }
+
+    #[test]
+    fn disconnected_graph_is_rejected() {
+        let text = BASE.replace("kind = \"line\"", "kind = \"edges\"\nedges = [[0, 1]]");
+        let e = Scenario::from_toml(&text).unwrap_err().to_string();
+        assert!(e.contains("connected"), "{e}");
+    }
+
+    #[test]
+    fn min_angle_from_first_holds() {
+        let text = BASE.replace(
+            "inertia = { kind = \"principal\", values = [1.0, 2.0, 3.0] }",
+            "inertia = { kind = \"principal\", values = [1.0, 2.0, 3.0] }\nattitude = { kind = \"min_angle_from_first\", min_angle = 2.8 }",
+        );
+        let s = Scenario::from_toml(&text).unwrap();
+        let r0 = s.initial_attitude(0);
+        for k in 1..3 {
+            assert!(r0.angle_to(&s.initial_attitude(k)) >= 2.8 - 1e-12);
+        }
+    }
+
+    #[test]
+    fn streams_are_per_agent_and_per_purpose() {
+        let a = stream(1, Purpose::InitialConditions, 0).random::<u64>();
+        let b = stream(1, Purpose::InitialConditions, 1).random::<u64>();
+        let c = stream(1, Purpose::Disturbance, 0).random::<u64>();
+        assert!(a != b && a != c && b != c);
+        assert_eq!(a, stream(1, Purpose::InitialConditions, 0).random::<u64>());
+    }
+}
