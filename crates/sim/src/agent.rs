@@ -58,14 +58,16 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         estimate_rate: &mut [f64],
     ) -> Vector3<f64>;
 
-    /// This agent's term of the law's Lyapunov function, evaluated by the observer with
-    /// the global view (the true `inertia` is known to it, not to the law).
-    fn lyapunov_term(
+    /// The law's Lyapunov function of the whole network, evaluated by the observer with
+    /// the global view (true inertias known to it, not to the law): `states`,
+    /// `inertias` and `estimates` (`Ĵ` per agent, for laws that have one, else empty)
+    /// indexed by agent, adjacency `weight(k, j) = a_kj`.
+    fn lyapunov(
         &self,
-        own: &RigidBodyState<f64>,
-        estimates: &[f64],
-        neighbors: &[Neighbor<f64>],
-        inertia: &Matrix3<f64>,
+        states: &[RigidBodyState<f64>],
+        inertias: &[Matrix3<f64>],
+        estimates: &[Matrix3<f64>],
+        weight: &dyn Fn(usize, usize) -> f64,
     ) -> f64;
 
     /// Whether the law's theorem needs a connected graph (all synchronization laws do).
@@ -116,9 +118,8 @@ impl Disturbance {
     /// The disturbance held over the step starting at `time` (advances the random stream).
     fn for_step(&mut self, time: f64) -> Vector3<f64> {
         match self {
-            Self::None => Vector3::zeros(),
+            Self::None | Self::Sinusoidal { .. } => Vector3::zeros(),
             Self::Constant(c) => *c,
-            Self::Sinusoidal { .. } => Vector3::zeros(),
             Self::BoundedRandom { bound, rng } => {
                 let _ = time;
                 // Rejection from the cube: uniform in the unit ball, ≈1.9 draws per value.

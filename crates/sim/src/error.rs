@@ -175,7 +175,7 @@ fn refine(root: &DeTable<'_>, path: &str, message: &str, text: &str) -> Option<(
     let mut table = root;
     if !path.is_empty() {
         for part in path.split('.') {
-            match table.get(part).map(|v| v.get_ref()) {
+            match table.get(part).map(toml::Spanned::get_ref) {
                 Some(DeValue::Table(t)) => table = t,
                 _ => return None,
             }
@@ -278,7 +278,9 @@ fn walk_value(value: &DeValue<'_>, offset: usize, path: &mut String) {
         DeValue::Array(a) => {
             for (k, item) in a.iter().enumerate() {
                 if item.span().contains(&offset) {
-                    path.push_str(&format!("[{k}]"));
+                    path.push('[');
+                    path.push_str(&k.to_string());
+                    path.push(']');
                     walk_value(item.get_ref(), offset, path);
                     return;
                 }

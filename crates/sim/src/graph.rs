@@ -231,12 +231,12 @@ impl Graph {
         while let Some(k) = stack.pop() {
             for l in self.neighbors(k) {
                 let j = l.agent as usize;
-                if let Some(s) = seen.get_mut(j) {
-                    if !*s {
-                        *s = true;
-                        count += 1;
-                        stack.push(j);
-                    }
+                if let Some(s) = seen.get_mut(j)
+                    && !*s
+                {
+                    *s = true;
+                    count += 1;
+                    stack.push(j);
                 }
             }
         }

@@ -11,7 +11,7 @@
 use std::sync::Arc;
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error};
-use formation_so3::law::{Neighbor, RigidBodyState};
+use formation_so3::law::RigidBodyState;
 use formation_so3::nalgebra::{Matrix3, Vector3};
 
 use crate::agent::{AgentConfig, AgentRunner, AttitudeLaw, Disturbance, attitude_of};
@@ -68,6 +68,7 @@ pub struct Observer {
     omega_d: Vector3<f64>,
     kind: DisagreementKind,
     pairs: PairSet,
+    lyapunov: bool,
 }
 
 impl Observer {
@@ -111,23 +112,34 @@ impl Observer {
                 }
             }
         }
-        let mut lyapunov = 0.0;
-        let mut neighbors: Vec<Neighbor<f64>> = Vec::new();
-        for (k, s) in samples.iter().enumerate() {
-            neighbors.clear();
-            neighbors.extend(self.graph.neighbors(k).iter().map(|l| Neighbor {
-                weight: l.weight,
-                attitude: attitudes[l.agent as usize],
-                omega: omegas[l.agent as usize],
-            }));
-            let own = RigidBodyState {
-                attitude: attitudes[k],
-                omega: omegas[k],
+        let lyapunov = if self.lyapunov {
+            let states: Vec<_> = attitudes
+                .iter()
+                .zip(&omegas)
+                .map(|(r, w)| RigidBodyState {
+                    attitude: *r,
+                    omega: *w,
+                })
+                .collect();
+            let estimates: Vec<_> = samples
+                .iter()
+                .filter(|s| s.estimates.len() == 9)
+                .map(|s| Matrix3::from_row_slice(&s.estimates))
+                .collect();
+            let weight = |k: usize, j: usize| {
+                self.graph
+                    .neighbors(k)
+                    .binary_search_by_key(&j, |l| l.agent as usize)
+                    .ok()
+                    .and_then(|i| self.graph.neighbors(k).get(i))
+                    .map_or(0.0, |l| l.weight)
             };
-            if let (Some(law), Some(j)) = (self.laws.get(k), self.inertias.get(k)) {
-                lyapunov += law.lyapunov_term(&own, &s.estimates, &neighbors, j);
-            }
-        }
+            self.laws.first().map_or(0.0, |law| {
+                law.lyapunov(&states, &self.inertias, &estimates, &weight)
+            })
+        } else {
+            0.0
+        };
         let rate_error = omegas
             .iter()
             .map(|w| (w - self.omega_d).norm())
@@ -211,6 +223,7 @@ impl Runner {
             omega_d: Vector3::from(s.law.gains().omega_d),
             kind: s.observer.disagreement,
             pairs: s.observer.pairs,
+            lyapunov: s.observer.lyapunov,
         }
     }
 

@@ -452,7 +452,7 @@ pub enum PairSet {
 }
 
 /// The observer's metrics.
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverSpec {
     /// The disagreement function.
@@ -461,6 +461,24 @@ pub struct ObserverSpec {
     /// The pairs it sums over.
     #[serde(default)]
     pub pairs: PairSet,
+    /// Whether to evaluate the law's Lyapunov function (the core's network function,
+    /// `O(m²)` per sample; switch off for very large networks, then reported as 0).
+    #[serde(default = "yes")]
+    pub lyapunov: bool,
+}
+
+impl Default for ObserverSpec {
+    fn default() -> Self {
+        Self {
+            disagreement: DisagreementKind::default(),
+            pairs: PairSet::default(),
+            lyapunov: true,
+        }
+    }
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn default_rate_tol() -> f64 {
@@ -539,6 +557,7 @@ impl Scenario {
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] with one entry per problem.
+    #[allow(clippy::too_many_lines)] // one flat list of checks reads best
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let mut v = Problems::default();
         v.positive("duration", self.duration, "a positive duration in seconds");
@@ -659,13 +678,13 @@ impl Scenario {
         }
         match &self.graph {
             GraphSpec::Tree { branching } if *branching == 0 => {
-                v.push("graph.branching", 0, "a branching factor ≥ 1")
+                v.push("graph.branching", 0, "a branching factor ≥ 1");
             }
             GraphSpec::Diamond if n != 6 => {
-                v.push("agents.count", n, "6 agents for graph kind \"diamond\"")
+                v.push("agents.count", n, "6 agents for graph kind \"diamond\"");
             }
             GraphSpec::Cube if n != 8 => {
-                v.push("agents.count", n, "8 agents for graph kind \"cube\"")
+                v.push("agents.count", n, "8 agents for graph kind \"cube\"");
             }
             GraphSpec::Edges { edges, weights } => {
                 let list = edge_list(edges, weights.as_deref());
@@ -681,7 +700,7 @@ impl Scenario {
                 }
             }
             GraphSpec::Random { p, .. } if !(0.0..=1.0).contains(p) => {
-                v.push("graph.p", p, "a probability in [0, 1]")
+                v.push("graph.p", p, "a probability in [0, 1]");
             }
             _ => {}
         }
@@ -704,10 +723,10 @@ impl Scenario {
             ("law.sigma", g.sigma),
             ("law.boundary_layer", g.boundary_layer),
         ] {
-            if let Some(x) = val {
-                if !(x.is_finite() && x >= 0.0) {
-                    v.push(key, x, "a finite value ≥ 0");
-                }
+            if let Some(x) = val
+                && !(x.is_finite() && x >= 0.0)
+            {
+                v.push(key, x, "a finite value ≥ 0");
             }
         }
         if let EstimateSpec::Scaled { factor } = g.estimate {
@@ -752,14 +771,14 @@ impl Scenario {
             self.summary.disagreement_tolerance,
             "a positive tolerance",
         );
-        if let Some(t) = self.summary.tail_from {
-            if !(t.is_finite() && t >= 0.0 && t <= self.duration) {
-                v.push(
-                    "summary.tail_from",
-                    t,
-                    format!("a time in [0, duration = {}]", self.duration),
-                );
-            }
+        if let Some(t) = self.summary.tail_from
+            && !(t.is_finite() && t >= 0.0 && t <= self.duration)
+        {
+            v.push(
+                "summary.tail_from",
+                t,
+                format!("a time in [0, duration = {}]", self.duration),
+            );
         }
         for (k, t) in self.summary.checkpoints.iter().enumerate() {
             if !(t.is_finite() && *t >= 0.0 && *t <= self.duration) {
@@ -772,17 +791,16 @@ impl Scenario {
         }
         if v.0.is_empty() {
             // Graph-level checks need the graph itself.
-            if let Ok(graph) = self.graph() {
-                if !graph.is_connected() && self.law_needs_connected_graph() {
-                    v.push(
-                        "graph",
-                        self.graph_kind(),
-                        format!(
-                            "a connected graph for law \"{}\" (synchronization needs one)",
-                            self.law.kind()
-                        ),
-                    );
-                }
+            if let Ok(graph) = self.graph()
+                && !graph.is_connected()
+                && self.law_needs_connected_graph()
+            {
+                let law = self.law.kind();
+                v.push(
+                    "graph",
+                    self.graph_kind(),
+                    format!("a connected graph for law \"{law}\" (synchronization needs one)"),
+                );
             }
         }
         v.finish()
@@ -1050,7 +1068,14 @@ alpha = 1.0
         let s = Scenario::from_toml(BASE).unwrap();
         assert_eq!(s.agent_count(), 3);
         assert_eq!(s.steps(), 100);
-        assert_eq!(s.law.gains().omega_d, [0.0, 0.0, 1.0]);
+        assert!(
+            s.law
+                .gains()
+                .omega_d
+                .iter()
+                .zip([0.0, 0.0, 1.0])
+                .all(|(a, b)| (a - b).abs() < 1e-15)
+        );
     }
 
     #[test]

@@ -62,16 +62,31 @@ impl AttitudeLaw for KnownInertia {
         let w = own.omega;
         -(self.j * w).cross(&w) + self.j * n + (m - w + self.omega_d) * self.mu
     }
-    fn lyapunov_term(
+    fn lyapunov(
         &self,
-        own: &RigidBodyState<f64>,
-        _e: &[f64],
-        nb: &[Neighbor<f64>],
-        j: &Matrix3<f64>,
+        states: &[RigidBodyState<f64>],
+        inertias: &[Matrix3<f64>],
+        _e: &[Matrix3<f64>],
+        weight: &dyn Fn(usize, usize) -> f64,
     ) -> f64 {
-        let (m, _, psi) = self.m_n(own, nb);
-        let s = own.omega - self.omega_d - m;
-        psi + 0.5 * s.dot(&(j * s))
+        // (3.48) with the ½ on the potential: Σₖ [½ Σⱼ aₖⱼ Ψₖⱼ + ½ sₖᵀ Jₖ sₖ]
+        let mut v = 0.0;
+        for (k, own) in states.iter().enumerate() {
+            let nb: Vec<_> = states
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != k && weight(k, *j) != 0.0)
+                .map(|(j, s)| Neighbor {
+                    weight: weight(k, j),
+                    attitude: s.attitude,
+                    omega: s.omega,
+                })
+                .collect();
+            let (m, _, psi) = self.m_n(own, &nb);
+            let s = own.omega - self.omega_d - m;
+            v += 0.5 * psi + 0.5 * s.dot(&(inertias[k] * s));
+        }
+        v
     }
 }
 
@@ -194,12 +209,12 @@ fn lie_group_rk4_is_fourth_order_on_a_free_rigid_body() {
         ) -> Vector3<f64> {
             Vector3::zeros()
         }
-        fn lyapunov_term(
+        fn lyapunov(
             &self,
-            _: &RigidBodyState<f64>,
-            _: &[f64],
-            _: &[Neighbor<f64>],
-            _: &Matrix3<f64>,
+            _: &[RigidBodyState<f64>],
+            _: &[Matrix3<f64>],
+            _: &[Matrix3<f64>],
+            _: &dyn Fn(usize, usize) -> f64,
         ) -> f64 {
             0.0
         }

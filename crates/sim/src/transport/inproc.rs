@@ -202,7 +202,7 @@ mod tests {
         StateMessage {
             agent,
             step,
-            time: step as f64,
+            time: 0.5,
             ..StateMessage::default()
         }
     }
@@ -230,7 +230,7 @@ mod tests {
         b.publish(&msg(1, 0)).unwrap();
         match a.barrier(0) {
             Err(TransportError::BarrierTimeout { step: 0, missing }) => {
-                assert_eq!(missing, vec![2])
+                assert_eq!(missing, vec![2]);
             }
             other => panic!("expected a timeout, got {other:?}"),
         }
