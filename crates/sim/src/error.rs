@@ -43,6 +43,13 @@ pub enum ScenarioError {
     },
     /// Parsed, but values break the rules: every problem found.
     Invalid(Vec<Problem>),
+    /// The core crate rejected a gain (its `try_new`), or a needed gain is missing.
+    Rejected {
+        /// Dotted key path, e.g. `law.mu`.
+        path: String,
+        /// The core's reason (it names the gain and its value).
+        reason: String,
+    },
     /// A law or agent kind this build cannot run.
     Unsupported {
         /// Dotted key path, e.g. `law.kind`.
@@ -80,6 +87,7 @@ impl fmt::Display for ScenarioError {
                 }
                 Ok(())
             }
+            Self::Rejected { path, reason } => write!(f, "{path}: {reason}"),
             Self::Unsupported {
                 path,
                 value,

@@ -1,39 +1,255 @@
-//! The scenario's law kinds, each wrapping a law of `formation-so3` as an
-//! [`AttitudeLaw`]. The wrappers only convert: the gains are validated by the core's
-//! `try_new`, the torque is the core's function.
+//! The scenario's law kinds, each a law of `formation-so3` driven as an
+//! [`AttitudeLaw`]. The wrappers only convert (flat estimate words ↔ `Ĵ`, gains from
+//! the scenario): gains are validated by the core's `try_new`, the torque is the
+//! core's function, and the Lyapunov value the core's network function.
 
 use std::sync::Arc;
 
+use formation_so3::attitude_error::AntipodalPolicy;
+use formation_so3::law::{Neighbor, RigidBodyState};
+use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::sync::{
+    Adaptation, GainError, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
+    HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
+    TraceRobustSign, TraceRobustSmooth, lyapunov_3_14, lyapunov_3_48, lyapunov_3_68,
+};
+
 use crate::agent::AttitudeLaw;
 use crate::error::{ScenarioError, SimError};
-use crate::scenario::Scenario;
+use crate::scenario::{Antipodal, LawSpec, Scenario};
 
-/// The law of agent `k` as the scenario names it.
+/// One of the core's synchronization laws, with its validated gains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    TraceAdaptive(TraceAdaptive<f64>),
+    TraceRobustSmooth(TraceRobustSmooth<f64>),
+    TraceRobustSign(TraceRobustSign<f64>),
+    HalfAngleKnown(HalfAngleKnownInertia<f64>),
+    HalfAngleAdaptive(HalfAngleAdaptive<f64>),
+    HalfAngleRobustSign(HalfAngleRobustSign<f64>),
+    HalfAngleRobustSmooth(HalfAngleRobustSmooth<f64>),
+}
+
+/// A Chapter 3 synchronization law of `formation-so3` as the simulator drives it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SyncLaw {
+    kind: Kind,
+    sync: SyncGains<f64>,
+    adaptation: Adaptation<f64>,
+    policy: AntipodalPolicy,
+}
+
+fn flat(m: &Matrix3<f64>, out: &mut [f64]) {
+    for (k, o) in out.iter_mut().enumerate().take(9) {
+        *o = m[(k / 3, k % 3)];
+    }
+}
+
+fn matrix(words: &[f64]) -> Matrix3<f64> {
+    Matrix3::from_fn(|r, c| words.get(3 * r + c).copied().unwrap_or(0.0))
+}
+
+impl AttitudeLaw for SyncLaw {
+    fn name(&self) -> &'static str {
+        match self.kind {
+            Kind::TraceAdaptive(_) => "(3.13)+(3.20)",
+            Kind::TraceRobustSmooth(_) => "(3.24)+(3.25)",
+            Kind::TraceRobustSign(_) => "(3.32)-(3.34)",
+            Kind::HalfAngleKnown(_) => "(3.47)",
+            Kind::HalfAngleAdaptive(_) => "(3.67)+(3.73)",
+            Kind::HalfAngleRobustSign(_) => "(3.77)-(3.79)",
+            Kind::HalfAngleRobustSmooth(_) => "(3.82)",
+        }
+    }
+
+    fn estimate_len(&self) -> usize {
+        match self.kind {
+            Kind::HalfAngleKnown(_) | Kind::HalfAngleRobustSmooth(_) => 0,
+            _ => 9,
+        }
+    }
+
+    fn torque(
+        &self,
+        _time: f64,
+        own: &RigidBodyState<f64>,
+        estimates: &[f64],
+        neighbors: &[Neighbor<f64>],
+        estimate_rate: &mut [f64],
+    ) -> Vector3<f64> {
+        let adaptive = |out: formation_so3::law::Output<Vector3<f64>, Matrix3<f64>>,
+                        rate: &mut [f64]| {
+            flat(&out.estimate_rate, rate);
+            out.command
+        };
+        match &self.kind {
+            Kind::TraceAdaptive(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::TraceRobustSmooth(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::TraceRobustSign(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::HalfAngleAdaptive(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::HalfAngleRobustSign(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::HalfAngleKnown(l) => l.torque(own, neighbors).command,
+            Kind::HalfAngleRobustSmooth(l) => l.torque(own, neighbors).command,
+        }
+    }
+
+    fn lyapunov(
+        &self,
+        states: &[RigidBodyState<f64>],
+        inertias: &[Matrix3<f64>],
+        estimates: &[Matrix3<f64>],
+        weight: &dyn Fn(usize, usize) -> f64,
+    ) -> f64 {
+        match self.kind {
+            Kind::TraceAdaptive(_) | Kind::TraceRobustSmooth(_) | Kind::TraceRobustSign(_) => {
+                lyapunov_3_14(
+                    states,
+                    inertias,
+                    estimates,
+                    weight,
+                    &self.sync,
+                    &self.adaptation,
+                )
+            }
+            Kind::HalfAngleKnown(_) | Kind::HalfAngleRobustSmooth(_) => {
+                lyapunov_3_48(states, inertias, weight, &self.sync, self.policy)
+            }
+            Kind::HalfAngleAdaptive(_) | Kind::HalfAngleRobustSign(_) => lyapunov_3_68(
+                states,
+                inertias,
+                estimates,
+                weight,
+                &self.sync,
+                &self.adaptation,
+                self.policy,
+            ),
+        }
+    }
+}
+
+/// The scenario key of a gain the core names.
+fn key_of(gain: &str) -> String {
+    match gain {
+        "d" => "law.adaptation".to_owned(),
+        "inertia" => "agents.inertia".to_owned(),
+        g => format!("law.{g}"),
+    }
+}
+
+fn rejected(e: GainError) -> SimError {
+    let path = match e {
+        GainError::NotFinite { gain, .. }
+        | GainError::NotPositive { gain, .. }
+        | GainError::Negative { gain, .. } => key_of(gain),
+        GainError::InertiaNotSymmetric { .. } | GainError::InertiaNotPositiveDefinite { .. } => {
+            key_of("inertia")
+        }
+        _ => "law.mu".to_owned(),
+    };
+    ScenarioError::Rejected {
+        path,
+        reason: e.to_string(),
+    }
+    .into()
+}
+
+fn needs(path: &str, kind: &str, value: Option<f64>) -> Result<f64, SimError> {
+    value.ok_or_else(|| {
+        ScenarioError::Rejected {
+            path: path.to_owned(),
+            reason: format!("missing, law \"{kind}\" needs it"),
+        }
+        .into()
+    })
+}
+
+/// The law of agent `k` as the scenario names it (the same for every agent except for
+/// its own inertia in the known-inertia laws).
 ///
 /// # Errors
-/// [`ScenarioError::Invalid`] for gains the core rejects, [`ScenarioError::Unsupported`]
-/// for a law kind this build does not have.
+/// [`ScenarioError::Rejected`] for gains the core's `try_new` rejects (naming the
+/// scenario key), or for a gain the law needs and the scenario does not give.
 pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimError> {
-    let _ = k;
-    Err(ScenarioError::Unsupported {
-        path: "law.kind".into(),
-        value: scenario.law.kind().into(),
-        reason: "is not available in this build of formation-so3".into(),
-    }
-    .into())
+    let g = scenario.law.gains();
+    let kind_name = scenario.law.kind();
+    let sync =
+        SyncGains::try_new(g.mu, g.alpha, g.l, Vector3::from(g.omega_d)).map_err(rejected)?;
+    let adaptation = Adaptation::try_new(g.adaptation, g.sigma.unwrap_or(0.0)).map_err(rejected)?;
+    let policy = match g.antipodal {
+        Antipodal::Printed => AntipodalPolicy::Printed,
+        Antipodal::Axis => AntipodalPolicy::Axis,
+    };
+    let inertia = || Inertia::try_new(scenario.inertia(k)).map_err(rejected);
+    let smooth = || -> Result<SmoothRobust<f64>, SimError> {
+        SmoothRobust::try_new(
+            needs("law.delta", kind_name, g.delta)?,
+            needs("law.epsilon", kind_name, g.epsilon)?,
+        )
+        .map_err(rejected)
+    };
+    let sign = || -> Result<SignRobust<f64>, SimError> {
+        let d = needs("law.delta", kind_name, g.delta)?;
+        SignRobust::try_new(Vector3::repeat(d), g.boundary_layer.unwrap_or(0.0)).map_err(rejected)
+    };
+    let kind = match &scenario.law {
+        LawSpec::TraceAdaptive(_) => Kind::TraceAdaptive(TraceAdaptive { sync, adaptation }),
+        LawSpec::TraceRobustAdaptive(_) => Kind::TraceRobustSmooth(TraceRobustSmooth {
+            sync,
+            adaptation,
+            robust: smooth()?,
+        }),
+        LawSpec::TraceRobustSign(_) => Kind::TraceRobustSign(TraceRobustSign {
+            sync,
+            adaptation,
+            sign: sign()?,
+        }),
+        LawSpec::OptimalNorm(_) => Kind::HalfAngleKnown(HalfAngleKnownInertia {
+            sync,
+            inertia: inertia()?,
+            policy,
+        }),
+        LawSpec::OptimalNormAdaptive(_) => Kind::HalfAngleAdaptive(HalfAngleAdaptive {
+            sync,
+            adaptation,
+            policy,
+        }),
+        LawSpec::OptimalNormRobustAdaptive(_) => Kind::HalfAngleRobustSign(HalfAngleRobustSign {
+            sync,
+            adaptation,
+            sign: sign()?,
+            policy,
+        }),
+        LawSpec::OptimalNormRobust(_) => Kind::HalfAngleRobustSmooth(HalfAngleRobustSmooth {
+            sync,
+            inertia: inertia()?,
+            robust: smooth()?,
+            policy,
+        }),
+    };
+    Ok(Arc::new(SyncLaw {
+        kind,
+        sync,
+        adaptation,
+        policy,
+    }))
 }
 
 /// The initial estimate words of agent `k` for a law integrating `len` of them:
 /// `Ĵ(0)` row-major for the inertia-adaptive laws (9 words), nothing for the others.
 pub fn initial_estimates(scenario: &Scenario, k: u32, len: usize) -> Vec<f64> {
     if len == 9 {
-        let j = scenario.initial_estimate(k);
-        let mut v = Vec::with_capacity(9);
-        for r in 0..3 {
-            for c in 0..3 {
-                v.push(j[(r, c)]);
-            }
-        }
+        let mut v = vec![0.0; 9];
+        flat(&scenario.initial_estimate(k), &mut v);
         v
     } else {
         vec![0.0; len]

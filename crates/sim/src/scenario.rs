@@ -324,6 +324,20 @@ pub struct SyncGains {
     /// Initial inertia estimates (adaptive laws).
     #[serde(default)]
     pub estimate: EstimateSpec,
+    /// What an exactly antipodal neighbour contributes (see the core's `AntipodalPolicy`).
+    #[serde(default)]
+    pub antipodal: Antipodal,
+}
+
+/// The policy at exactly `θ = π` of the half-angle laws.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Antipodal {
+    /// The printed "otherwise" branch of (3.47): no torque from an exact half-turn.
+    #[default]
+    Printed,
+    /// The unit axis of the half-turn.
+    Axis,
 }
 
 /// The law every agent runs, by kind (thesis equation in the doc of each variant).
@@ -337,8 +351,6 @@ pub enum LawSpec {
     TraceRobustAdaptive(SyncGains),
     /// Robust, element-wise sign term, (3.32)–(3.34).
     TraceRobustSign(SyncGains),
-    /// Trace-error law with known inertia (the comparison law of Fig. 3.3).
-    TraceKnown(SyncGains),
     /// Optimal-norm synchronization, known inertia, (3.47).
     OptimalNorm(SyncGains),
     /// Adaptive optimal-norm synchronization, (3.67) + (3.73).
@@ -356,7 +368,6 @@ impl LawSpec {
             Self::TraceAdaptive(g)
             | Self::TraceRobustAdaptive(g)
             | Self::TraceRobustSign(g)
-            | Self::TraceKnown(g)
             | Self::OptimalNorm(g)
             | Self::OptimalNormAdaptive(g)
             | Self::OptimalNormRobustAdaptive(g)
@@ -370,7 +381,6 @@ impl LawSpec {
             Self::TraceAdaptive(_) => "trace_adaptive",
             Self::TraceRobustAdaptive(_) => "trace_robust_adaptive",
             Self::TraceRobustSign(_) => "trace_robust_sign",
-            Self::TraceKnown(_) => "trace_known",
             Self::OptimalNorm(_) => "optimal_norm",
             Self::OptimalNormAdaptive(_) => "optimal_norm_adaptive",
             Self::OptimalNormRobustAdaptive(_) => "optimal_norm_robust_adaptive",
@@ -520,7 +530,48 @@ impl Default for SummarySpec {
 }
 
 /// The scenarios shipped with the binary: `(name, TOML text)`.
-pub const BUNDLED: &[(&str, &str)] = &[];
+pub const BUNDLED: &[(&str, &str)] = &[
+    (
+        "fig3_03a_line4_antipodal_optimal",
+        include_str!("../../../scenarios/fig3_03a_line4_antipodal_optimal.toml"),
+    ),
+    (
+        "fig3_03b_line4_antipodal_trace",
+        include_str!("../../../scenarios/fig3_03b_line4_antipodal_trace.toml"),
+    ),
+    (
+        "fig3_06_complete3_trace_adaptive",
+        include_str!("../../../scenarios/fig3_06_complete3_trace_adaptive.toml"),
+    ),
+    (
+        "fig3_08_line3_trace_robust",
+        include_str!("../../../scenarios/fig3_08_line3_trace_robust.toml"),
+    ),
+    (
+        "fig3_09_line3_trace_robust_tight",
+        include_str!("../../../scenarios/fig3_09_line3_trace_robust_tight.toml"),
+    ),
+    (
+        "fig3_10b_star13_optimal_adaptive",
+        include_str!("../../../scenarios/fig3_10b_star13_optimal_adaptive.toml"),
+    ),
+    (
+        "fig3_11_tree13_optimal_adaptive",
+        include_str!("../../../scenarios/fig3_11_tree13_optimal_adaptive.toml"),
+    ),
+    (
+        "fig3_13_tree13_robust_sign",
+        include_str!("../../../scenarios/fig3_13_tree13_robust_sign.toml"),
+    ),
+    (
+        "fig3_14a_line6_robust_smooth",
+        include_str!("../../../scenarios/fig3_14a_line6_robust_smooth.toml"),
+    ),
+    (
+        "fig3_14b_line6_robust_smooth_tight",
+        include_str!("../../../scenarios/fig3_14b_line6_robust_smooth_tight.toml"),
+    ),
+];
 
 /// A bundled scenario by name (with or without `.toml`).
 pub fn bundled(name: &str) -> Option<&'static str> {

@@ -42,6 +42,8 @@ pub struct Tail {
     pub max_disagreement: f64,
     /// Largest `|Ω_k,i − Ω_d,i|` over agents `k` and axes `i` in the window [rad/s].
     pub max_component_error: f64,
+    /// Per body axis `i`, the largest `|Ω_k,i − Ω_d,i|` over agents `k` in the window [rad/s].
+    pub max_axis_error: [f64; 3],
 }
 
 /// When the metrics entered their tolerance for good (first sample after which they
@@ -142,20 +144,22 @@ impl Summary {
             .tail_from
             .unwrap_or(0.8 * scenario.duration);
         let omega_d = scenario.law.gains().omega_d;
-        let mut max_component_error: f64 = 0.0;
+        let mut max_axis_error = [0.0_f64; 3];
         for series in &run.log.agents {
             for s in series.iter().filter(|s| s.time >= tail_from) {
-                for (w, d) in s.omega.iter().zip(omega_d) {
-                    max_component_error = max_component_error.max((w - d).abs());
+                for ((m, w), d) in max_axis_error.iter_mut().zip(s.omega).zip(omega_d) {
+                    *m = m.max((w - d).abs());
                 }
             }
         }
+        let max_component_error = max_axis_error.iter().copied().fold(0.0, f64::max);
         let in_tail = || net.iter().filter(|s| s.time >= tail_from);
         let tail = Tail {
             from: tail_from,
             max_rate_error: in_tail().map(|s| s.rate_error).fold(0.0, f64::max),
             max_disagreement: in_tail().map(|s| s.disagreement).fold(0.0, f64::max),
             max_component_error,
+            max_axis_error,
         };
         let settle = |tol: f64, f: fn(&NetworkSample) -> f64| -> Option<f64> {
             let mut t = None;

@@ -1,6 +1,7 @@
 //! The whole pipeline — scenario, runner, transport, observer, summary — driven by the
 //! simplest honest law: (3.47) with known inertia, written here from the core's
 //! half-angle error (test code only; the simulator's own law kinds call the core's laws).
+#![allow(clippy::unwrap_used, clippy::panic, clippy::unnecessary_wraps)] // test helpers
 
 use std::sync::Arc;
 

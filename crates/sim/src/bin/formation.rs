@@ -211,7 +211,7 @@ impl RunHooks for CliHooks {
     }
 
     fn progress(&mut self, done: u64, total: u64) {
-        if !self.interactive || done % 64 != 0 && done != total {
+        if !self.interactive || (!done.is_multiple_of(64) && done != total) {
             return;
         }
         if !self.shown && self.start.elapsed() > Duration::from_secs(1) {

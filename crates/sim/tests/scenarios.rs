@@ -1,0 +1,233 @@
+//! Every bundled Chapter 3 scenario checks the claim of its thesis figure from its
+//! summary (SCENARIOS.md, Chapter 3 rows).
+#![allow(clippy::unwrap_used, clippy::panic, clippy::unnecessary_wraps)] // test helpers
+
+use formation_sim::runner::NoHooks;
+use formation_sim::scenario::bundled;
+use formation_sim::{Runner, Scenario, Summary};
+use formation_so3::SO3;
+use formation_so3::law::RigidBodyState;
+use formation_so3::nalgebra::{Matrix3, Quaternion, Vector3};
+use formation_so3::sync::{
+    Adaptation, SmoothRobust, SyncGains, UltimateBound, trace_robust_bound, trace_robust_measure,
+};
+
+fn run(name: &str) -> (Scenario, Summary) {
+    let text = bundled(name).unwrap_or_else(|| panic!("no bundled scenario {name}"));
+    let runner = Runner::new(Scenario::from_toml(text).unwrap()).unwrap();
+    let run = runner.run(&mut NoHooks).unwrap();
+    assert!(!run.interrupted);
+    assert_eq!(run.missed_messages, 0);
+    let summary = Summary::new(
+        runner.scenario(),
+        runner.law_name(),
+        runner.graph().edge_count(),
+        &run,
+    );
+    (runner.scenario().clone(), summary)
+}
+
+fn sync_gains(s: &Scenario) -> SyncGains<f64> {
+    let g = s.law.gains();
+    SyncGains::try_new(g.mu, g.alpha, g.l, Vector3::from(g.omega_d)).unwrap()
+}
+
+fn adaptation(s: &Scenario) -> Adaptation<f64> {
+    let g = s.law.gains();
+    Adaptation::try_new(g.adaptation, g.sigma.unwrap_or(0.0)).unwrap()
+}
+
+/// The final network state from the summary: states and estimates.
+fn final_state(sum: &Summary) -> (Vec<RigidBodyState<f64>>, Vec<Matrix3<f64>>) {
+    let states = sum
+        .agents
+        .iter()
+        .map(|a| {
+            let [w, x, y, z] = a.attitude;
+            RigidBodyState {
+                attitude: SO3::from_quaternion(&Quaternion::new(w, x, y, z)).unwrap(),
+                omega: Vector3::from(a.omega),
+            }
+        })
+        .collect();
+    let estimates = sum
+        .agents
+        .iter()
+        .map(|a| Matrix3::from_row_slice(&a.estimates))
+        .collect();
+    (states, estimates)
+}
+
+#[test]
+fn fig3_06_trace_adaptive_complete_graph_synchronizes_within_two_seconds() {
+    // GIVEN (3.13)+(3.20) on three agents, complete graph, μ = 5, α = 1
+    let (_, s) = run("fig3_06_complete3_trace_adaptive");
+    // THEN Ω₃ of every agent is within 0.05 of 1 from t = 3 s on, settled by ≈ 2 s
+    assert!(s.tail.max_axis_error[2] < 0.05, "{:?}", s.tail);
+    assert!(
+        s.convergence.rate_time.is_some_and(|t| t <= 2.5),
+        "{:?}",
+        s.convergence
+    );
+    // AND the disagreement (3.177) vanishes
+    assert!(
+        s.last.disagreement < 1e-4 * s.initial.disagreement,
+        "{:?}",
+        s.last
+    );
+}
+
+fn trace_robust_w(name: &str) -> (f64, f64) {
+    let (sc, s) = run(name);
+    let (states, estimates) = final_state(&s);
+    let inertias: Vec<_> = (0..sc.agent_count()).map(|k| sc.inertia(k)).collect();
+    let g = sc.law.gains();
+    let graph = sc.graph().unwrap();
+    let weight = |k: usize, j: usize| {
+        if graph.neighbors(k).iter().any(|l| l.agent as usize == j) {
+            1.0
+        } else {
+            0.0
+        }
+    };
+    let w = trace_robust_measure(
+        &states,
+        &inertias,
+        &estimates,
+        weight,
+        &sync_gains(&sc),
+        &adaptation(&sc),
+    );
+    let robust = SmoothRobust::try_new(g.delta.unwrap(), g.epsilon.unwrap()).unwrap();
+    let bound = trace_robust_bound(&sync_gains(&sc), &adaptation(&sc), &robust, 1.0, 3);
+    (w, bound)
+}
+
+#[test]
+fn fig3_08_and_3_09_robust_trajectories_enter_the_ultimate_set_tighter_for_small_gains() {
+    // GIVEN (3.24)+(3.25), 3 agents on a line, ‖δ‖ ≤ 10√3, λ_{K,M} = 1
+    let (w8, b8) = trace_robust_w("fig3_08_line3_trace_robust");
+    let (w9, b9) = trace_robust_w("fig3_09_line3_trace_robust_tight");
+    // THEN the bounds are the thesis's 15/2 and 0.15/2
+    assert!(
+        (b8 - 7.5).abs() < 1e-12 && (b9 - 0.075).abs() < 1e-12,
+        "{b8} {b9}"
+    );
+    // AND the final state lies in the set (3.178)–(3.180), and ε = σ = 0.01 lands tighter
+    assert!(w8 <= b8, "W = {w8} > {b8}");
+    assert!(w9 <= b9, "W = {w9} > {b9}");
+    assert!(w9 < w8, "{w9} ≥ {w8}");
+}
+
+#[test]
+fn fig3_11_tree_starts_at_the_thesis_disagreement_and_synchronizes_after_eight_seconds() {
+    // GIVEN (3.67)+(3.73) on the 13-agent tree, seeded attitudes reproducing Ψ₂(0)
+    let (_, s) = run("fig3_11_tree13_optimal_adaptive");
+    assert!(
+        (s.initial.disagreement - 23.1443).abs() < 5e-5,
+        "Ψ₂(0) = {}",
+        s.initial.disagreement
+    );
+    assert_eq!((s.counts.agents, s.counts.edges), (13, 12));
+    // THEN Ω₃ of every agent within 0.05 of 1 after t = 8 s (and the other axes within 0.05 of 0)
+    assert!((s.tail.from - 8.0).abs() < 1e-12);
+    assert!(s.tail.max_axis_error[2] < 0.05, "{:?}", s.tail);
+    assert!(s.tail.max_component_error < 0.05, "{:?}", s.tail);
+    // AND the disagreement goes to zero while V (3.68) never increases
+    assert!(
+        s.last.disagreement < 0.01 * s.initial.disagreement,
+        "{:?}",
+        s.last
+    );
+    assert!(
+        s.max_lyapunov_increase <= 1e-9,
+        "{}",
+        s.max_lyapunov_increase
+    );
+}
+
+#[test]
+fn fig3_10b_star_behaves_like_the_tree() {
+    let (_, s) = run("fig3_10b_star13_optimal_adaptive");
+    assert!(s.tail.max_component_error < 0.05, "{:?}", s.tail);
+    assert!(
+        s.last.disagreement < 0.01 * s.initial.disagreement,
+        "{:?}",
+        s.last
+    );
+    assert!(
+        s.max_lyapunov_increase <= 1e-9,
+        "{}",
+        s.max_lyapunov_increase
+    );
+}
+
+#[test]
+fn fig3_13_robust_sign_law_synchronizes_despite_the_sinusoidal_disturbance() {
+    // GIVEN (3.77)+(3.78), the tree, δ = 10 sin(t)[1, 1, 1] N·m
+    let (sc, s) = run("fig3_13_tree13_robust_sign");
+    assert!(!matches!(
+        sc.disturbance,
+        formation_sim::scenario::DisturbanceSpec::None
+    ));
+    // THEN the network synchronizes anyway
+    assert!(
+        s.last.disagreement < 0.01 * s.initial.disagreement,
+        "{:?}",
+        s.last
+    );
+    assert!(s.tail.max_rate_error < 0.1, "{:?}", s.tail);
+    assert!(s.last.rate_error < 0.05, "{:?}", s.last);
+}
+
+fn smooth_bound(name: &str) -> (Summary, f64, f64) {
+    let (sc, s) = run(name);
+    let g = sc.law.gains();
+    // Line of 6: λ₂ = 2 − 2 cos(π/6); λ_max(J) = 2; Σε = 6ε
+    let lambda2 = 2.0 - 2.0 * (std::f64::consts::PI / 6.0).cos();
+    let b =
+        UltimateBound::try_new(&sync_gains(&sc), lambda2, 2.0, 6.0 * g.epsilon.unwrap()).unwrap();
+    let at_end = b.at(sc.duration, s.initial.lyapunov);
+    (s, at_end, b.limit())
+}
+
+#[test]
+fn fig3_14_smooth_robust_law_enters_the_bound_tighter_for_small_epsilon() {
+    // GIVEN (3.82) on a line of 6, Δ = 20, ε = 1 (a) and ε = 0.1 (b)
+    let (a, at_a, lim_a) = smooth_bound("fig3_14a_line6_robust_smooth");
+    let (b, at_b, lim_b) = smooth_bound("fig3_14b_line6_robust_smooth_tight");
+    // THEN V (3.48) ends below the bound (3.87)/(3.181), which is tighter for (b)
+    assert!(a.last.lyapunov <= at_a, "{} > {at_a}", a.last.lyapunov);
+    assert!(b.last.lyapunov <= at_b, "{} > {at_b}", b.last.lyapunov);
+    assert!(lim_b < lim_a);
+    // AND the measured tail is no worse for (b)
+    assert!(
+        b.tail.max_rate_error <= a.tail.max_rate_error,
+        "{:?} vs {:?}",
+        b.tail,
+        a.tail
+    );
+}
+
+#[test]
+fn fig3_3_optimal_norm_reduces_the_disagreement_faster_at_the_start() {
+    // GIVEN 4 agents on a line, neighbours ≈ π apart, equal gains
+    let (_, opt) = run("fig3_03a_line4_antipodal_optimal");
+    let (_, tr) = run("fig3_03b_line4_antipodal_trace");
+    assert_eq!(
+        opt.initial.disagreement.to_bits(),
+        tr.initial.disagreement.to_bits()
+    );
+    // THEN at 0.25 s and 0.5 s the optimal-norm law (3.47) has reduced the same
+    // disagreement further than the trace law
+    for (o, t) in opt.checkpoints.iter().zip(&tr.checkpoints).take(2) {
+        assert!(o.time <= 0.5 + 1e-9);
+        assert!(
+            o.disagreement < t.disagreement,
+            "t = {}: {} ≥ {}",
+            o.time,
+            o.disagreement,
+            t.disagreement
+        );
+    }
+}
