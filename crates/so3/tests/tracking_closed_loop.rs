@@ -12,8 +12,9 @@
 
 use formation_so3::law::RigidBodyState;
 use formation_so3::tracking::{
-    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, PerTerm, Reference,
-    TrackingGains, clamp_to_ball, lyapunov, solve_linear, torque_input_dependent, tracking_terms,
+    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, InertiaSignals, MovingMass,
+    PerTerm, Reference, TrackingGains, clamp_to_ball, lyapunov, solve_linear, torque,
+    torque_input_dependent, tracking_terms,
 };
 use formation_so3::weighted_error::{ErrorWeight, weighted_error};
 use formation_so3::{Real, SO3};
@@ -50,6 +51,9 @@ impl<T: Real> Flat<T> {
 struct Setup<T: Real> {
     gains: TrackingGains<T, 1>,
     tank: FuelTank<T, 1>,
+    /// `Some(mass)`: the inertia changes by a mass moving along a line with the
+    /// prescribed `ρ(t)` (3.93) instead of by fuel depletion.
+    moving: Option<MovingMass<T>>,
     model: InertiaModel<T, 1>,
     law: Law,
     disturbance: T,
@@ -90,7 +94,32 @@ fn law<T: Real>(
     state: &RigidBodyState<T>,
     reference: &Reference<T>,
     f: &Flat<T>,
+    t: T,
 ) -> (Vector3<T>, T, Estimates<T, 1>) {
+    if s.moving.is_some() {
+        let psi_dot = moving_signal(t).1;
+        let signals = InertiaSignals {
+            psi: [f.psi],
+            psi_dot: [psi_dot],
+        };
+        return match s.law {
+            Law::Derived => {
+                let out = torque(&s.gains, state, reference, &signals, &f.est);
+                (out.command, psi_dot, out.estimate_rate)
+            }
+            Law::Printed => {
+                let terms = tracking_terms(&s.gains, state, reference, &[f.psi], &f.est);
+                let command = terms.moment(&[-psi_dot]);
+                let k = s.gains.k();
+                let sym = |l: Matrix3<T>| l + l.transpose();
+                let rate = PerTerm {
+                    rigid: sym(terms.lambda0) * (-k.rigid * lit::<T>(0.5)),
+                    terms: [sym(-terms.lambda(f.psi, psi_dot)) * (-k.terms[0] * lit::<T>(0.5))],
+                };
+                (command, psi_dot, rate)
+            }
+        };
+    }
     match s.law {
         Law::Derived => {
             let out = torque_input_dependent(&s.gains, state, reference, &[f.psi], &f.est)
@@ -132,8 +161,12 @@ fn deriv<T: Real>(s: &Setup<T>, t: T, r: &SO3<T>, rr: &SO3<T>, f: &Flat<T>) -> D
         omega: wr,
         omega_dot: wrd,
     };
-    let (m, m_norm, est_rate) = law(s, &state, &reference, f);
-    let psi_dot = s.tank.psi_rate(m_norm, &[f.psi])[0];
+    let (m, m_norm, est_rate) = law(s, &state, &reference, f, t);
+    let psi_dot = if s.moving.is_some() {
+        m_norm
+    } else {
+        s.tank.psi_rate(m_norm, &[f.psi])[0]
+    };
     let i = s.model.inertia(&[f.psi]);
     let i_dot = s.model.rate(&[psi_dot]);
     let w = f.omega;
@@ -269,11 +302,53 @@ fn setup<T: Real>(law: Law, adaptation: Adaptation<T, 1>, disturbance: f64) -> S
     Setup {
         gains,
         tank,
+        moving: None,
         model,
         law,
         disturbance: lit(disturbance),
         clamp,
     }
+}
+
+/// `ψ = ρ²`, `ψ̇ = 2ρρ̇` for `ρ(t) = 1 + 0.5 sin(0.7t)` [m].
+fn moving_signal<T: Real>(t: T) -> (T, T) {
+    let w = lit::<T>(0.7);
+    let rho = T::one() + lit::<T>(0.5) * (w * t).sin();
+    let rho_dot = lit::<T>(0.5) * w * (w * t).cos();
+    MovingMass::signal(rho, rho_dot)
+}
+
+/// The fuel setup with the fuel replaced by a 5 kg mass moving along (0.6, 0.8, 0):
+/// `I₀ = I_dry + m₀α₁` (the tank is then just a fixed mass), `I₁ = m(dᵀd I − d dᵀ)`.
+fn setup_moving(law: Law) -> Setup<f64> {
+    let mut s = setup::<f64>(law, Adaptation::Gradient, 0.0);
+    let mass = MovingMass {
+        mass: 5.0,
+        direction: Vector3::new(0.6, 0.8, 0.0),
+    };
+    s.model = InertiaModel {
+        parameters: PerTerm {
+            rigid: s.model.parameters.rigid,
+            terms: [mass.parameter()],
+        },
+    };
+    s.moving = Some(mass);
+    let g = s.gains;
+    let k = PerTerm {
+        rigid: K0,
+        terms: [1.0],
+    };
+    s.gains = TrackingGains::try_new(
+        *g.weight(),
+        g.b1(),
+        g.d1(),
+        g.b2(),
+        *g.bounds(),
+        k,
+        Adaptation::Gradient,
+    )
+    .unwrap();
+    s
 }
 
 fn initial<T: Real>(est: Estimates<T, 1>) -> State<T> {
@@ -580,4 +655,45 @@ fn given_f32_when_tracking_then_converges() {
     );
     assert!(end.e_r < 1e-2 * trace[0].e_r && end.e_omega < 1e-2 * trace[0].e_omega);
     assert!(inc <= 1e-4 * v0);
+}
+
+/// GIVEN a mass moving along a line (3.93) with prescribed ρ(t) (İ up to ≈ 5 kg·m²/s)
+/// and wrong estimates WHEN the measured-ψ̇ law `torque` (3.108), (3.114), (3.116)
+/// tracks THEN V (3.106) never increases by more than 1e-8·V(0) per step, the
+/// errors fall by 100× in 60 s; from the reference with an error in Î₁ the printed
+/// signs make V grow (by more than 100× the tolerance).
+#[test]
+fn given_moving_mass_when_tracking_then_lyapunov_non_increasing_and_converges() {
+    let mut x0 = initial(wrong_estimates());
+    x0.flat.psi = moving_signal(0.0).0;
+    let s = setup_moving(Law::Derived);
+    let (trace, x_end) = run(&s, x0, H, 60.0);
+    let v0 = trace[0].v;
+    let inc = max_increase(&trace);
+    let end = trace.last().unwrap();
+    println!(
+        "moving mass: V(0) {v0:e}, max increase {inc:e}, e_R {:e}, e_w {:e}",
+        end.e_r, end.e_omega
+    );
+    assert!(inc <= V_TOL_F64 * v0);
+    assert!(end.e_r < 1e-2 * trace[0].e_r && end.e_omega < 1e-2 * trace[0].e_omega);
+    // ψ integrated from ψ̇ stays on ρ² (the harness is consistent)
+    assert!((x_end.flat.psi - moving_signal(60.0).0).abs() < 1e-8);
+    // From the reference with Î₁ = 2I₁: the derived law keeps V non-increasing, the
+    // printed signs make it grow.
+    let start = |s: &Setup<f64>| {
+        let mut x = on_reference(s);
+        x.flat.psi = moving_signal(0.0).0;
+        x
+    };
+    let (trace_d, _) = run(&s, start(&s), H, 20.0);
+    let p = setup_moving(Law::Printed);
+    let (trace_p, _) = run(&p, start(&p), H, 20.0);
+    let v0 = trace_p[0].v;
+    let (inc_d, inc_p) = (max_increase(&trace_d), max_increase(&trace_p));
+    println!(
+        "moving mass from the reference: V(0) {v0:e}, derived max increase {inc_d:e}, printed {inc_p:e}"
+    );
+    assert!(inc_d <= V_TOL_F64 * v0);
+    assert!(inc_p > 100.0 * V_TOL_F64 * v0);
 }
