@@ -388,7 +388,7 @@ fn max_increase<T: Real>(trace: &[Sample<T>]) -> T {
     trace
         .windows(2)
         .map(|w| w[1].v - w[0].v)
-        .fold(T::zero(), |a, b| a.max(b))
+        .fold(T::zero(), nalgebra::RealField::max)
 }
 
 const H: f64 = 0.01;
