@@ -223,7 +223,9 @@ pub struct InputDependentOutput<T: Real, const N: usize> {
 /// Misprint: the sufficient condition (3.164) for `‖α₃‖ < 1` reads
 /// `‖e_ω‖ ≤ 2/√ε − 2ω̄_r + b₂√(λ_max/c₁)`; from (3.163),
 /// `√ε(‖e_ω‖/2 + ω̄_r + (b₂/2)‖e_R‖) < 1` gives `‖e_ω‖ < 2/√ε − 2ω̄_r − b₂‖e_R‖`,
-/// a minus sign on the last term.
+/// a minus sign on the last term. The lower bound on `V(0)` before (3.165) also
+/// writes `b₂σ_min/2 ‖e_R‖²` for `b₂²σ_min/2 ‖e_R‖²` and drops the `1/(2kᵢ)` of the
+/// estimate terms.
 ///
 /// # Errors
 /// [`MomentError::Infeasible`] when `‖α₃‖ = ‖Î₁(ω − ½s)‖ ≥ 1`; the caller must then

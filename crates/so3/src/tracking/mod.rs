@@ -10,6 +10,13 @@
 //! The error functions (3.100)–(3.105), (3.120) live in
 //! [`weighted_error`](crate::weighted_error).
 //!
+//! # NaN policy
+//! Gains, weights and models are validated once (`try_new`, typed errors). The
+//! per-step functions never panic and allocate nothing; a NaN in the measured state
+//! propagates to the returned moment (the caller's measurement is at fault), except in
+//! the input-dependent solve, which returns [`MomentError::NonFinite`] or
+//! [`MomentError::Infeasible`] instead of a NaN moment.
+//!
 //! The robust bounds (3.178)–(3.181) of Section 3.5 belong to the synchronization laws
 //! of Sections 3.2–3.3, not to this tracking law; its ultimate set under
 //! σ-modification is (3.147).
