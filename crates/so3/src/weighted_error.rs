@@ -276,7 +276,7 @@ pub struct WeightedErrorEval<T: Real> {
     pub psi: T,
     /// `e_R = ½ (K_p R_rᵀR − RᵀR_r K_p)^∨` (3.104), body frame.
     pub e_r: Vector3<T>,
-    /// `e_ω = ω − RᵀR_r ω_r` (3.100) [rad/s], body frame.
+    /// `e_ω = ω − RᵀR_r ω_r` (3.100) \[rad/s\], body frame.
     pub e_omega: Vector3<T>,
     /// `E = ½ [tr(RᵀR_r K_p) I − RᵀR_r K_p]`, with `ė_R = E e_ω` (3.120).
     pub rate_matrix: Matrix3<T>,

@@ -24,9 +24,9 @@ pub enum GainError {
     },
     /// The inertia bounds do not satisfy `0 < σ_min ≤ σ_max`.
     InertiaBounds {
-        /// `σ_min` [kg·m²].
+        /// `σ_min` \[kg·m²\].
         sigma_min: f64,
-        /// `σ_max` [kg·m²].
+        /// `σ_max` \[kg·m²\].
         sigma_max: f64,
     },
     /// (3.124) fails: `Q` is not positive definite for this `b₂`.
@@ -83,14 +83,14 @@ impl fmt::Display for GainError {
 
 impl core::error::Error for GainError {}
 
-/// Known bounds `σ_min I ≤ I(t) ≤ σ_max I` on the true inertia [kg·m²], used by
+/// Known bounds `σ_min I ≤ I(t) ≤ σ_max I` on the true inertia \[kg·m²\], used by
 /// (3.107) and (3.123)–(3.126).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct InertiaBounds<T: Real> {
-    /// Lower eigenvalue bound `σ_min` [kg·m²].
+    /// Lower eigenvalue bound `σ_min` \[kg·m²\].
     pub sigma_min: T,
-    /// Upper eigenvalue bound `σ_max` [kg·m²].
+    /// Upper eigenvalue bound `σ_max` \[kg·m²\].
     pub sigma_max: T,
 }
 
@@ -249,13 +249,13 @@ pub enum Adaptation<T: Real, const N: usize> {
     SigmaModification {
         /// `σ₀ᵢ > 0`.
         sigma0: PerTerm<T, N>,
-        /// `M₀ᵢ > 0` [kg·m²].
+        /// `M₀ᵢ > 0` \[kg·m²\].
         m0: PerTerm<T, N>,
     },
     /// The Frobenius-norm projection (3.154) onto `‖Îᵢ‖²_F ≤ εᵢ`, with
     /// `‖Iᵢ‖²_F ≤ εᵢ` for the true parameters.
     Projection {
-        /// `εᵢ > 0` [(kg·m²)²].
+        /// `εᵢ > 0` \[(kg·m²)²\].
         epsilon: PerTerm<T, N>,
     },
 }

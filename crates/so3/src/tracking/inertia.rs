@@ -61,12 +61,12 @@ impl<U: Copy, const N: usize> PerTerm<U, N> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct InertiaModel<T: Real, const N: usize> {
-    /// `I₀` (rigid) and `I₁ … I_N` [kg·m²].
+    /// `I₀` (rigid) and `I₁ … I_N` \[kg·m²\].
     pub parameters: PerTerm<Matrix3<T>, N>,
 }
 
 impl<T: Real, const N: usize> InertiaModel<T, N> {
-    /// `I = I₀ + Σ ψᵢ Iᵢ` (3.92) [kg·m²].
+    /// `I = I₀ + Σ ψᵢ Iᵢ` (3.92) \[kg·m²\].
     pub fn inertia(&self, psi: &[T; N]) -> Matrix3<T> {
         let mut i = self.parameters.rigid;
         for (p, m) in psi.iter().zip(self.parameters.terms.iter()) {
@@ -75,7 +75,7 @@ impl<T: Real, const N: usize> InertiaModel<T, N> {
         i
     }
 
-    /// `İ = Σ ψ̇ᵢ Iᵢ` [kg·m²/s].
+    /// `İ = Σ ψ̇ᵢ Iᵢ` \[kg·m²/s\].
     pub fn rate(&self, psi_dot: &[T; N]) -> Matrix3<T> {
         let mut i = Matrix3::zeros();
         for (p, m) in psi_dot.iter().zip(self.parameters.terms.iter()) {
@@ -85,7 +85,7 @@ impl<T: Real, const N: usize> InertiaModel<T, N> {
     }
 }
 
-/// The parallel-axis term `m (rᵀr I − r rᵀ)` of (3.93) and (3.98) [kg·m²].
+/// The parallel-axis term `m (rᵀr I − r rᵀ)` of (3.93) and (3.98) \[kg·m²\].
 #[inline]
 pub fn parallel_axis<T: Real>(mass: T, r: &Vector3<T>) -> Matrix3<T> {
     (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * mass
@@ -100,19 +100,19 @@ pub fn parallel_axis<T: Real>(mass: T, r: &Vector3<T>) -> Matrix3<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MovingMass<T: Real> {
-    /// The mass `mᵢ` [kg].
+    /// The mass `mᵢ` \[kg\].
     pub mass: T,
-    /// The direction `d` of motion (body axes); `r = ρ d` [m].
+    /// The direction `d` of motion (body axes); `r = ρ d` \[m\].
     pub direction: Vector3<T>,
 }
 
 impl<T: Real> MovingMass<T> {
-    /// The constant matrix `Iᵢ = m(dᵀd I − d dᵀ)` of (3.92) for this body [kg·m²].
+    /// The constant matrix `Iᵢ = m(dᵀd I − d dᵀ)` of (3.92) for this body \[kg·m²\].
     pub fn parameter(&self) -> Matrix3<T> {
         parallel_axis(self.mass, &self.direction)
     }
 
-    /// The signal `ψ = ρ²` and its rate `ψ̇ = 2ρρ̇` for position `ρ` [m] and speed `ρ̇` [m/s].
+    /// The signal `ψ = ρ²` and its rate `ψ̇ = 2ρρ̇` for position `ρ` \[m\] and speed `ρ̇` \[m/s\].
     pub fn signal(position: T, speed: T) -> (T, T) {
         (position * position, T::lit(2.0) * position * speed)
     }
@@ -196,11 +196,11 @@ pub struct FuelTank<T: Real, const N: usize> {
 impl<T: Real, const N: usize> FuelTank<T, N> {
     /// Validates and builds the tank model.
     ///
-    /// * `dry_inertia` — inertia without fuel about the centre of mass [kg·m²],
-    /// * `initial_mass` — `m₀ > 0` [kg],
-    /// * `tank_position` — `r_T`, tank centre from the centre of mass [m],
-    /// * `shape` — principal moments per unit fuel mass `f` [m²], each `> 0`,
-    /// * `coefficients` — `[c₁, c₂, …, c_N]` of (3.95), `c₁ > 0` [kg/(N·m·s)].
+    /// * `dry_inertia` — inertia without fuel about the centre of mass \[kg·m²\],
+    /// * `initial_mass` — `m₀ > 0` \[kg\],
+    /// * `tank_position` — `r_T`, tank centre from the centre of mass \[m\],
+    /// * `shape` — principal moments per unit fuel mass `f` \[m²\], each `> 0`,
+    /// * `coefficients` — `[c₁, c₂, …, c_N]` of (3.95), `c₁ > 0` \[kg/(N·m·s)\].
     ///
     /// # Errors
     /// [`FuelTankError`] naming the field.
@@ -249,7 +249,7 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
         })
     }
 
-    /// The shape vector `f = (2/5) R² (1, 1, 1)` of a spherical tank of radius `R` [m].
+    /// The shape vector `f = (2/5) R² (1, 1, 1)` of a spherical tank of radius `R` \[m\].
     pub fn spherical_shape(radius: T) -> Vector3<T> {
         Vector3::repeat(T::lit(0.4) * radius * radius)
     }
@@ -257,7 +257,7 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
 
 /// # Model
 impl<T: Real, const N: usize> FuelTank<T, N> {
-    /// `α₁ = diag(f) + r_Tᵀr_T I − r_T r_Tᵀ` (3.98) [m²].
+    /// `α₁ = diag(f) + r_Tᵀr_T I − r_T r_Tᵀ` (3.98) \[m²\].
     pub fn alpha1(&self) -> Matrix3<T> {
         Matrix3::from_diagonal(&self.shape) + parallel_axis(T::one(), &self.tank_position)
     }
@@ -278,7 +278,7 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
         }
     }
 
-    /// The fuel mass `m_T = m₀ − c₁ψ₁ + Σ_{i≥2} cᵢψᵢ` [kg].
+    /// The fuel mass `m_T = m₀ − c₁ψ₁ + Σ_{i≥2} cᵢψᵢ` \[kg\].
     pub fn mass(&self, psi: &[T; N]) -> T {
         let mut m = self.initial_mass;
         for (i, (p, c)) in psi.iter().zip(self.coefficients.iter()).enumerate() {
@@ -287,7 +287,7 @@ impl<T: Real, const N: usize> FuelTank<T, N> {
         m
     }
 
-    /// `ψ̇ᵢ = ‖M‖ⁱ` (3.99) for the moment norm `‖M‖` [N·m], zero once the tank is empty.
+    /// `ψ̇ᵢ = ‖M‖ⁱ` (3.99) for the moment norm `‖M‖` \[N·m\], zero once the tank is empty.
     pub fn psi_rate(&self, moment_norm: T, psi: &[T; N]) -> [T; N] {
         let mut out = [T::zero(); N];
         if self.mass(psi) <= T::zero() {

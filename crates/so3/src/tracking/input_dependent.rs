@@ -27,7 +27,7 @@ pub enum MomentError {
     /// The Newton refinement of a higher-order model left a residual
     /// `|‖M(m)‖ − m|` above tolerance.
     NotConverged {
-        /// The remaining residual [N·m].
+        /// The remaining residual \[N·m\].
         residual: f64,
     },
     /// An input was NaN or infinite.
@@ -207,9 +207,9 @@ fn refine<T: Real, const N: usize>(
 /// What [`torque_input_dependent`] returns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InputDependentOutput<T: Real, const N: usize> {
-    /// The moment `M` [N·m] and the estimate rates.
+    /// The moment `M` \[N·m\] and the estimate rates.
     pub output: Output<Vector3<T>, Estimates<T, N>>,
-    /// `‖M‖` [N·m].
+    /// `‖M‖` \[N·m\].
     pub moment_norm: T,
     /// `ψ̇ᵢ = ‖M‖ⁱ` as used by the law (the caller integrates `ψ` with them).
     pub psi_dot: [T; N],

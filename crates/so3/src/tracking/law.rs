@@ -40,15 +40,15 @@ use crate::law::{Output, RigidBodyState};
 use crate::tracking::{Adaptation, PerTerm, TrackingGains};
 use crate::weighted_error::{WeightedErrorEval, weighted_error};
 
-/// The reference trajectory at one instant: `R_r` (3.91), `ω_r` [rad/s], `ω̇_r` [rad/s²].
+/// The reference trajectory at one instant: `R_r` (3.91), `ω_r` \[rad/s\], `ω̇_r` \[rad/s²\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reference<T: Real> {
     /// `R_r` (reference frame to inertial).
     pub attitude: crate::SO3<T>,
-    /// `ω_r` in the reference frame [rad/s].
+    /// `ω_r` in the reference frame \[rad/s\].
     pub omega: Vector3<T>,
-    /// `ω̇_r` in the reference frame [rad/s²].
+    /// `ω̇_r` in the reference frame \[rad/s²\].
     pub omega_dot: Vector3<T>,
 }
 
@@ -75,11 +75,11 @@ pub struct TrackingTerms<T: Real, const N: usize> {
     pub error: WeightedErrorEval<T>,
     /// `s = e_ω + b₂ e_R`.
     pub s: Vector3<T>,
-    /// `a = RᵀR_r ω̇_r − ω × RᵀR_r ω_r` [rad/s²].
+    /// `a = RᵀR_r ω̇_r − ω × RᵀR_r ω_r` \[rad/s²\].
     pub feedforward: Vector3<T>,
-    /// `−b₁e_R − d₁e_ω + Î a + ω × Îω`, the moment (3.108) without `ν` [N·m].
+    /// `−b₁e_R − d₁e_ω + Î a + ω × Îω`, the moment (3.108) without `ν` \[N·m\].
     pub base_moment: Vector3<T>,
-    /// `Îᵢ(ω − ½s)`, so that `ν = Σ ψ̇ᵢ Îᵢ(ω − ½s)` (3.161) [kg·m²/s].
+    /// `Îᵢ(ω − ½s)`, so that `ν = Σ ψ̇ᵢ Îᵢ(ω − ½s)` (3.161) \[kg·m²/s\].
     pub rate_directions: [Vector3<T>; N],
     /// `Λ₀ = a sᵀ + ω (s×ω)ᵀ` (3.116).
     pub lambda0: Matrix3<T>,
@@ -88,7 +88,7 @@ pub struct TrackingTerms<T: Real, const N: usize> {
 }
 
 impl<T: Real, const N: usize> TrackingTerms<T, N> {
-    /// The moment `M = base + Σ ψ̇ᵢ Îᵢ(ω − ½s)` of (3.108) with `ν` of (3.161) [N·m].
+    /// The moment `M = base + Σ ψ̇ᵢ Îᵢ(ω − ½s)` of (3.108) with `ν` of (3.161) \[N·m\].
     pub fn moment(&self, psi_dot: &[T; N]) -> Vector3<T> {
         let mut m = self.base_moment;
         for (p, d) in psi_dot.iter().zip(self.rate_directions.iter()) {
@@ -262,7 +262,7 @@ pub fn estimate_rate<T: Real, const N: usize>(
 /// M  = −b₁e_R − d₁e_ω + Î(RᵀR_rω̇_r − ω×RᵀR_rω_r) + ω×Îω + Σψ̇ᵢÎᵢ(ω − ½s)
 /// Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)   [+ σ-modification or projection]
 /// ```
-/// Returns the moment `M` [N·m] (body axes) and the estimate rates.
+/// Returns the moment `M` \[N·m\] (body axes) and the estimate rates.
 ///
 /// Misprints: (3.114) prints `ν` with both signs flipped and (3.116) prints `Λᵢ`
 /// (`i ≥ 1`) with every sign flipped; either one makes `V` (3.106) grow along the
