@@ -27,7 +27,7 @@ pub enum MomentError {
     /// The Newton refinement of a higher-order model left a residual
     /// `|‖M(m)‖ − m|` above tolerance.
     NotConverged {
-        /// The remaining residual [N·m].
+        /// The remaining residual \[N·m\].
         residual: f64,
     },
     /// An input was NaN or infinite.
@@ -207,9 +207,9 @@ fn refine<T: Real, const N: usize>(
 /// What [`torque_input_dependent`] returns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InputDependentOutput<T: Real, const N: usize> {
-    /// The moment `M` [N·m] and the estimate rates.
+    /// The moment `M` \[N·m\] and the estimate rates.
     pub output: Output<Vector3<T>, Estimates<T, N>>,
-    /// `‖M‖` [N·m].
+    /// `‖M‖` \[N·m\].
     pub moment_norm: T,
     /// `ψ̇ᵢ = ‖M‖ⁱ` as used by the law (the caller integrates `ψ` with them).
     pub psi_dot: [T; N],
@@ -223,7 +223,9 @@ pub struct InputDependentOutput<T: Real, const N: usize> {
 /// Misprint: the sufficient condition (3.164) for `‖α₃‖ < 1` reads
 /// `‖e_ω‖ ≤ 2/√ε − 2ω̄_r + b₂√(λ_max/c₁)`; from (3.163),
 /// `√ε(‖e_ω‖/2 + ω̄_r + (b₂/2)‖e_R‖) < 1` gives `‖e_ω‖ < 2/√ε − 2ω̄_r − b₂‖e_R‖`,
-/// a minus sign on the last term.
+/// a minus sign on the last term. The lower bound on `V(0)` before (3.165) also
+/// writes `b₂σ_min/2 ‖e_R‖²` for `b₂²σ_min/2 ‖e_R‖²` and drops the `1/(2kᵢ)` of the
+/// estimate terms.
 ///
 /// # Errors
 /// [`MomentError::Infeasible`] when `‖α₃‖ = ‖Î₁(ω − ½s)‖ ≥ 1`; the caller must then
