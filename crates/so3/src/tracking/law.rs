@@ -29,6 +29,9 @@
 //! - (3.115) cites `a·(b×c) = c·(a×c)`; the identity is `a·(b×c) = c·(a×b)`.
 //! - (3.128) should read `I ė_ω = −b₁e_R − d₁e_ω + ω×Ĩω + Ĩa + Σψ̇ᵢĨᵢω − ½Σψ̇ᵢÎᵢs`.
 //! - (3.138) writes `b₂² ė_RᵀIė_R` for `b₂² e_RᵀIė_R`.
+//! - (3.111) differentiates `Σ(1/2kᵢ)tr(ĨᵢᵀĨ̇ᵢ)` on its left side; the term of (3.106)
+//!   is `Σ(1/2kᵢ)tr(ĨᵢᵀĨᵢ)`.
+//! - (3.102) cites `ω̇_rᵀ = −ω̇_r`; it is the hat matrix that is skew, `hat(ω_r)ᵀ = −hat(ω_r)`.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -37,15 +40,15 @@ use crate::law::{Output, RigidBodyState};
 use crate::tracking::{Adaptation, PerTerm, TrackingGains};
 use crate::weighted_error::{WeightedErrorEval, weighted_error};
 
-/// The reference trajectory at one instant: `R_r` (3.91), `ω_r` [rad/s], `ω̇_r` [rad/s²].
+/// The reference trajectory at one instant: `R_r` (3.91), `ω_r` \[rad/s\], `ω̇_r` \[rad/s²\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reference<T: Real> {
     /// `R_r` (reference frame to inertial).
     pub attitude: crate::SO3<T>,
-    /// `ω_r` in the reference frame [rad/s].
+    /// `ω_r` in the reference frame \[rad/s\].
     pub omega: Vector3<T>,
-    /// `ω̇_r` in the reference frame [rad/s²].
+    /// `ω̇_r` in the reference frame \[rad/s²\].
     pub omega_dot: Vector3<T>,
 }
 
@@ -72,11 +75,11 @@ pub struct TrackingTerms<T: Real, const N: usize> {
     pub error: WeightedErrorEval<T>,
     /// `s = e_ω + b₂ e_R`.
     pub s: Vector3<T>,
-    /// `a = RᵀR_r ω̇_r − ω × RᵀR_r ω_r` [rad/s²].
+    /// `a = RᵀR_r ω̇_r − ω × RᵀR_r ω_r` \[rad/s²\].
     pub feedforward: Vector3<T>,
-    /// `−b₁e_R − d₁e_ω + Î a + ω × Îω`, the moment (3.108) without `ν` [N·m].
+    /// `−b₁e_R − d₁e_ω + Î a + ω × Îω`, the moment (3.108) without `ν` \[N·m\].
     pub base_moment: Vector3<T>,
-    /// `Îᵢ(ω − ½s)`, so that `ν = Σ ψ̇ᵢ Îᵢ(ω − ½s)` (3.161) [kg·m²/s].
+    /// `Îᵢ(ω − ½s)`, so that `ν = Σ ψ̇ᵢ Îᵢ(ω − ½s)` (3.161) \[kg·m²/s\].
     pub rate_directions: [Vector3<T>; N],
     /// `Λ₀ = a sᵀ + ω (s×ω)ᵀ` (3.116).
     pub lambda0: Matrix3<T>,
@@ -85,7 +88,7 @@ pub struct TrackingTerms<T: Real, const N: usize> {
 }
 
 impl<T: Real, const N: usize> TrackingTerms<T, N> {
-    /// The moment `M = base + Σ ψ̇ᵢ Îᵢ(ω − ½s)` of (3.108) with `ν` of (3.161) [N·m].
+    /// The moment `M = base + Σ ψ̇ᵢ Îᵢ(ω − ½s)` of (3.108) with `ν` of (3.161) \[N·m\].
     pub fn moment(&self, psi_dot: &[T; N]) -> Vector3<T> {
         let mut m = self.base_moment;
         for (p, d) in psi_dot.iter().zip(self.rate_directions.iter()) {
@@ -96,6 +99,10 @@ impl<T: Real, const N: usize> TrackingTerms<T, N> {
 
     /// `Λᵢ = ψᵢΛ₀ + ψ̇ᵢ(ω − ½s)sᵀ` (3.116, sign-corrected) for the term `i ≥ 1`
     /// with signals `ψᵢ`, `ψ̇ᵢ`.
+    ///
+    /// Misprint: (3.116) prints the negative of this (`−ψᵢΛ₀ − ψ̇ᵢ(ωsᵀ − ½ssᵀ)`, using
+    /// `ω sᵀ hat(ω) = ω(s×ω)ᵀ`); the `Ĩᵢ` terms of `V̇` are `tr(ĨᵢΛᵢ)` with the sign
+    /// used here, so only this sign is cancelled by `Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)`.
     pub fn lambda(&self, psi: T, psi_dot: T) -> Matrix3<T> {
         self.lambda0 * psi + self.rate_regressor * psi_dot
     }
@@ -255,7 +262,11 @@ pub fn estimate_rate<T: Real, const N: usize>(
 /// M  = −b₁e_R − d₁e_ω + Î(RᵀR_rω̇_r − ω×RᵀR_rω_r) + ω×Îω + Σψ̇ᵢÎᵢ(ω − ½s)
 /// Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)   [+ σ-modification or projection]
 /// ```
-/// Returns the moment `M` [N·m] (body axes) and the estimate rates.
+/// Returns the moment `M` \[N·m\] (body axes) and the estimate rates.
+///
+/// Misprints: (3.114) prints `ν` with both signs flipped and (3.116) prints `Λᵢ`
+/// (`i ≥ 1`) with every sign flipped; either one makes `V` (3.106) grow along the
+/// closed loop (see the module documentation for the derivation).
 ///
 /// # Examples
 /// ```
