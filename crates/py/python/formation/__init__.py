@@ -1,0 +1,36 @@
+"""formation: spatial formation control from numpy.
+
+The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy arrays:
+
+- :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
+  functions of Chapter 3, each on one item or a stack of N items.
+
+Conventions
+-----------
+- A rotation ``R`` maps body to inertial coordinates; kinematics ``Ṙ = R hat(Ω)``
+  (3.5) with the body rate ``Ω`` in body axes.
+- Quaternions are scalar-first ``(w, x, y, z)`` with ``w ≥ 0``; scipy's
+  ``Rotation.as_quat()`` is scalar-last ``(x, y, z, w)`` — every quaternion function
+  takes ``scalar_first=False`` for scipy's order.
+
+Every bad input raises ``ValueError`` (or one of its subclasses below) with a message
+naming the argument and, for stacks, the index of the offending element.
+"""
+
+from ._formation import (
+    GainError,
+    RecordingError,
+    RotationError,
+    ScenarioError,
+    __version__,
+)
+from . import so3
+
+__all__ = [
+    "GainError",
+    "RecordingError",
+    "RotationError",
+    "ScenarioError",
+    "__version__",
+    "so3",
+]

@@ -1,0 +1,664 @@
+//! `formation.so3`: hat, vee, exp, log, quaternions and the attitude error functions,
+//! vectorized over stacks.
+//!
+//! Each function is a pure Rust kernel on one item (`*_item`, testable without Python)
+//! plus a `#[pyfunction]` that reads the stack, loops with the GIL released and builds
+//! the numpy result.
+//!
+//! The doc comments of the `#[pyfunction]`s are the Python docstrings (numpydoc, with
+//! their "Raises" sections), hence no rustdoc `# Errors` headings there; pyo3 hands
+//! arguments over by value.
+#![allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
+
+use formation_so3::attitude_error::{AntipodalPolicy, ErrorEval, half_angle_error, trace_error};
+use formation_so3::nalgebra::{Quaternion, Vector3};
+use formation_so3::{SO3, hat, vee};
+use numpy::PyArrayDyn;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::convert::{
+    ArrayIn, Stack, broadcast, finite, item, mat, output, put_mat, put_vec3, stack, vec3,
+};
+use crate::error::{ElementError, ElementErrorKind};
+
+type Kind = ElementErrorKind;
+
+/// Applies `f` to every item of `input` (items of `I` numbers, results of `O`).
+///
+/// # Errors
+/// The first item `f` rejects, with its index.
+pub fn map_items<const I: usize, const O: usize>(
+    input: &Stack<'_>,
+    f: impl Fn(&[f64; I], &mut [f64; O]) -> Result<(), Kind>,
+) -> Result<Vec<f64>, ElementError> {
+    let (items, _) = input.data.as_chunks::<I>();
+    let mut out = vec![0.0; items.len() * O];
+    let (outs, _) = out.as_chunks_mut::<O>();
+    for (i, (x, y)) in items.iter().zip(outs.iter_mut()).enumerate() {
+        f(x, y).map_err(|kind| ElementError::new(input.name, i, input.single, kind))?;
+    }
+    Ok(out)
+}
+
+/// A checked rotation from a row-major matrix: finite always, a rotation if `check`.
+///
+/// # Errors
+/// [`Kind::NonFinite`] or [`Kind::NotRotation`].
+pub fn rotation(a: &[f64; 9], check: bool) -> Result<SO3<f64>, Kind> {
+    if !finite(a) {
+        return Err(Kind::NonFinite);
+    }
+    let m = mat(a);
+    if check {
+        SO3::try_from_matrix(m).map_err(Kind::NotRotation)
+    } else {
+        Ok(SO3::from_matrix_unchecked(m))
+    }
+}
+
+fn finite_vec(a: &[f64; 3]) -> Result<Vector3<f64>, Kind> {
+    if finite(a) {
+        Ok(vec3(a))
+    } else {
+        Err(Kind::NonFinite)
+    }
+}
+
+/// `hat(x)` of (3.1) on one item.
+///
+/// # Errors
+/// [`Kind::NonFinite`].
+pub fn hat_item(x: &[f64; 3], out: &mut [f64; 9]) -> Result<(), Kind> {
+    put_mat(&hat(&finite_vec(x)?), out);
+    Ok(())
+}
+
+/// `vee(M)` of (3.1) on one item (the vee of the skew part of `M`).
+///
+/// # Errors
+/// [`Kind::NonFinite`].
+pub fn vee_item(m: &[f64; 9], out: &mut [f64; 3]) -> Result<(), Kind> {
+    if !finite(m) {
+        return Err(Kind::NonFinite);
+    }
+    put_vec3(&vee(&mat(m)), out);
+    Ok(())
+}
+
+/// `exp(hat(ω))` on one item.
+///
+/// # Errors
+/// [`Kind::NonFinite`].
+pub fn exp_item(x: &[f64; 3], out: &mut [f64; 9]) -> Result<(), Kind> {
+    put_mat(SO3::exp(&finite_vec(x)?).matrix(), out);
+    Ok(())
+}
+
+/// `log(R)` on one item.
+///
+/// # Errors
+/// [`Kind::NonFinite`], [`Kind::NotRotation`] (if `check`).
+pub fn log_item(r: &[f64; 9], out: &mut [f64; 3], check: bool) -> Result<(), Kind> {
+    put_vec3(&rotation(r, check)?.log(), out);
+    Ok(())
+}
+
+/// The unit quaternion of one rotation, `w ≥ 0`, in the requested order.
+///
+/// # Errors
+/// [`Kind::NonFinite`], [`Kind::NotRotation`] (if `check`).
+pub fn as_quat_item(
+    r: &[f64; 9],
+    out: &mut [f64; 4],
+    check: bool,
+    scalar_first: bool,
+) -> Result<(), Kind> {
+    let q = rotation(r, check)?.quaternion();
+    *out = if scalar_first {
+        [q.w, q.i, q.j, q.k]
+    } else {
+        [q.i, q.j, q.k, q.w]
+    };
+    Ok(())
+}
+
+/// The rotation matrix of one quaternion (normalized first).
+///
+/// # Errors
+/// [`Kind::NonFinite`], [`Kind::NotRotation`] for a zero quaternion.
+pub fn from_quat_item(q: &[f64; 4], out: &mut [f64; 9], scalar_first: bool) -> Result<(), Kind> {
+    if !finite(q) {
+        return Err(Kind::NonFinite);
+    }
+    let [a, b, c, d] = *q;
+    let q = if scalar_first {
+        Quaternion::new(a, b, c, d)
+    } else {
+        Quaternion::new(d, a, b, c)
+    };
+    let r = SO3::from_quaternion(&q).map_err(Kind::NotRotation)?;
+    put_mat(r.matrix(), out);
+    Ok(())
+}
+
+/// The rotation nearest to one nearly orthogonal matrix.
+///
+/// # Errors
+/// [`Kind::NonFinite`], [`Kind::NotRotation`] for a matrix too far from a rotation.
+pub fn nearest_rotation_item(m: &[f64; 9], out: &mut [f64; 9]) -> Result<(), Kind> {
+    if !finite(m) {
+        return Err(Kind::NonFinite);
+    }
+    let r = SO3::from_matrix(&mat(m)).map_err(Kind::NotRotation)?;
+    put_mat(r.matrix(), out);
+    Ok(())
+}
+
+/// The rotation angle `θ ∈ [0, π]` of one rotation.
+///
+/// # Errors
+/// [`Kind::NonFinite`], [`Kind::NotRotation`] (if `check`).
+pub fn angle_item(r: &[f64; 9], out: &mut [f64; 1], check: bool) -> Result<(), Kind> {
+    *out = [rotation(r, check)?.angle()];
+    Ok(())
+}
+
+type Array<'py> = Bound<'py, PyArrayDyn<f64>>;
+
+fn run_map<'py, const I: usize, const O: usize>(
+    py: Python<'py>,
+    input: &Stack<'_>,
+    out_item: &[usize],
+    f: impl Fn(&[f64; I], &mut [f64; O]) -> Result<(), Kind> + Send + Sync,
+) -> PyResult<Array<'py>> {
+    let data = py.detach(|| map_items(input, f))?;
+    output(py, data, input.len, input.single, out_item)
+}
+
+/// hat(x, /)
+/// --
+///
+/// The skew-symmetric matrix of x, Eq. (3.1): ``hat(a) @ b == np.cross(a, b)`` (3.2).
+///
+/// Parameters
+/// ----------
+/// x : array_like, shape (3,) or (N, 3)
+///
+/// Returns
+/// -------
+/// ndarray, shape (3, 3) or (N, 3, 3)
+///
+/// Raises
+/// ------
+/// ValueError
+///     Wrong shape, or a NaN/infinite entry (the message gives its index).
+#[pyfunction(name = "hat")]
+#[pyo3(signature = (x, /))]
+pub fn hat_py<'py>(py: Python<'py>, x: ArrayIn<'py>) -> PyResult<Array<'py>> {
+    let s = stack(&x, "x", &[3])?;
+    run_map(py, &s, &[3, 3], hat_item)
+}
+
+/// vee(m, /)
+/// --
+///
+/// The inverse of :func:`hat`, Eq. (3.1). For a matrix that is not skew-symmetric it
+/// returns the vee of its skew part, ``vee(m) == vee((m - m.T) / 2)``.
+///
+/// Parameters
+/// ----------
+/// m : array_like, shape (3, 3) or (N, 3, 3)
+///
+/// Returns
+/// -------
+/// ndarray, shape (3,) or (N, 3)
+#[pyfunction(name = "vee")]
+#[pyo3(signature = (m, /))]
+pub fn vee_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Array<'py>> {
+    let s = stack(&m, "m", &[3, 3])?;
+    run_map(py, &s, &[3], vee_item)
+}
+
+/// exp(rotvec, /)
+/// --
+///
+/// The exponential map ``exp(hat(ω))`` (Rodrigues' formula): the rotation by the angle
+/// ``‖ω‖`` [rad] about the axis ``ω/‖ω‖``. Same as
+/// ``scipy.spatial.transform.Rotation.from_rotvec(ω).as_matrix()``; exact to rounding
+/// at every angle, including 0 and tiny angles (Taylor series below ε^¼).
+///
+/// Parameters
+/// ----------
+/// rotvec : array_like, shape (3,) or (N, 3)
+///
+/// Returns
+/// -------
+/// ndarray, shape (3, 3) or (N, 3, 3)
+#[pyfunction(name = "exp")]
+#[pyo3(signature = (rotvec, /))]
+pub fn exp_py<'py>(py: Python<'py>, rotvec: ArrayIn<'py>) -> PyResult<Array<'py>> {
+    let s = stack(&rotvec, "rotvec", &[3])?;
+    run_map(py, &s, &[3, 3], exp_item)
+}
+
+/// log(R, /, *, check=True)
+/// --
+///
+/// The rotation vector ``ω`` with ``exp(ω) == R`` and ``‖ω‖ = θ ∈ [0, π]``; same as
+/// ``Rotation.from_matrix(R).as_rotvec()``.
+///
+/// Computed through the unit quaternion (Shepperd's largest-pivot extraction), so it
+/// keeps full precision near θ = 0 and θ = π. At exactly θ = π both ω and −ω are
+/// logarithms; the one returned has its largest component positive.
+///
+/// Parameters
+/// ----------
+/// R : array_like, shape (3, 3) or (N, 3, 3)
+///     Rotation matrices (body to inertial).
+/// check : bool, default True
+///     Reject matrices with ``‖RᵀR − I‖_F > √ε ≈ 1.5e-8`` or ``det R < 0``
+///     (``RotationError``). With ``check=False`` only NaN/inf are rejected and a
+///     nearly orthogonal matrix is treated as its nearest rotation.
+///
+/// Returns
+/// -------
+/// ndarray, shape (3,) or (N, 3)
+///
+/// Raises
+/// ------
+/// ValueError
+///     Wrong shape, or a NaN/infinite entry.
+/// RotationError
+///     (a ValueError) an element is not a rotation; the message gives its index.
+#[pyfunction(name = "log")]
+#[pyo3(signature = (r, /, *, check = true))]
+pub fn log_py<'py>(py: Python<'py>, r: ArrayIn<'py>, check: bool) -> PyResult<Array<'py>> {
+    let s = stack(&r, "R", &[3, 3])?;
+    run_map(py, &s, &[3], move |a, o| log_item(a, o, check))
+}
+
+/// as_quat(R, /, *, scalar_first=True, check=True)
+/// --
+///
+/// The unit quaternion of each rotation, with the sign fixed by ``w ≥ 0`` (at w = 0,
+/// the largest vector component positive).
+///
+/// Order: this package's convention is scalar-first ``(w, x, y, z)``. scipy's
+/// ``Rotation.as_quat()`` is scalar-last ``(x, y, z, w)`` by default; pass
+/// ``scalar_first=False`` to get scipy's order (scipy's keyword has the same name and
+/// meaning). Note that scipy does not fix the sign: ``q`` and ``−q`` are the same rotation.
+///
+/// Parameters
+/// ----------
+/// R : array_like, shape (3, 3) or (N, 3, 3)
+/// scalar_first : bool, default True
+/// check : bool, default True
+///     As in :func:`log`.
+///
+/// Returns
+/// -------
+/// ndarray, shape (4,) or (N, 4)
+#[pyfunction(name = "as_quat")]
+#[pyo3(signature = (r, /, *, scalar_first = true, check = true))]
+pub fn as_quat_py<'py>(
+    py: Python<'py>,
+    r: ArrayIn<'py>,
+    scalar_first: bool,
+    check: bool,
+) -> PyResult<Array<'py>> {
+    let s = stack(&r, "R", &[3, 3])?;
+    run_map(py, &s, &[4], move |a, o| {
+        as_quat_item(a, o, check, scalar_first)
+    })
+}
+
+/// from_quat(q, /, *, scalar_first=True)
+/// --
+///
+/// The rotation matrix of each quaternion, normalized first (``q`` and ``−q`` give the
+/// same rotation).
+///
+/// Order: scalar-first ``(w, x, y, z)`` by default; ``scalar_first=False`` reads
+/// scipy's default scalar-last ``(x, y, z, w)``, so
+/// ``from_quat(Rotation.as_quat(), scalar_first=False) == Rotation.as_matrix()``.
+///
+/// Parameters
+/// ----------
+/// q : array_like, shape (4,) or (N, 4)
+/// scalar_first : bool, default True
+///
+/// Returns
+/// -------
+/// ndarray, shape (3, 3) or (N, 3, 3)
+///
+/// Raises
+/// ------
+/// RotationError
+///     (a ValueError) a quaternion of zero norm.
+#[pyfunction(name = "from_quat")]
+#[pyo3(signature = (q, /, *, scalar_first = true))]
+pub fn from_quat_py<'py>(
+    py: Python<'py>,
+    q: ArrayIn<'py>,
+    scalar_first: bool,
+) -> PyResult<Array<'py>> {
+    let s = stack(&q, "q", &[4])?;
+    run_map(py, &s, &[3, 3], move |a, o| {
+        from_quat_item(a, o, scalar_first)
+    })
+}
+
+/// nearest_rotation(m, /)
+/// --
+///
+/// Re-orthonormalizes nearly orthogonal matrices (for example integrated or rounded
+/// attitudes) to the nearest rotation, through the unit quaternion.
+///
+/// Raises
+/// ------
+/// RotationError
+///     (a ValueError) a matrix with ``‖mᵀm − I‖_F > 0.1`` or ``det ≤ 0``.
+#[pyfunction(name = "nearest_rotation")]
+#[pyo3(signature = (m, /))]
+pub fn nearest_rotation_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Array<'py>> {
+    let s = stack(&m, "m", &[3, 3])?;
+    run_map(py, &s, &[3, 3], nearest_rotation_item)
+}
+
+/// angle(R, /, *, check=True)
+/// --
+///
+/// The rotation angle ``θ = ‖log R‖ ∈ [0, π]`` [rad], the geodesic distance to the
+/// identity; ``Rotation.magnitude()`` in scipy.
+///
+/// Returns
+/// -------
+/// float or ndarray, shape (N,)
+#[pyfunction(name = "angle")]
+#[pyo3(signature = (r, /, *, check = true))]
+pub fn angle_py<'py>(py: Python<'py>, r: ArrayIn<'py>, check: bool) -> PyResult<Array<'py>> {
+    let s = stack(&r, "R", &[3, 3])?;
+    run_map(py, &s, &[], move |a, o: &mut [f64; 1]| {
+        angle_item(a, o, check)
+    })
+}
+
+/// Which error function of Chapter 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorFn {
+    /// (3.37)–(3.38).
+    Trace,
+    /// (3.41)–(3.43) with the policy at θ = π.
+    HalfAngle(AntipodalPolicy),
+}
+
+/// Flat result buffers of an error function over a stack.
+#[derive(Debug, Default, PartialEq)]
+pub struct ErrorBuffers {
+    /// `n` values.
+    pub values: Vec<f64>,
+    /// `3n` vector components.
+    pub vectors: Vec<f64>,
+    /// `3n` rate components.
+    pub rates: Vec<f64>,
+}
+
+/// The error function `f` between `R_i` and `R_j` over broadcast stacks.
+///
+/// # Errors
+/// The first rejected element.
+#[allow(clippy::too_many_arguments)]
+pub fn error_items(
+    f: ErrorFn,
+    n: usize,
+    r_i: &Stack<'_>,
+    r_j: &Stack<'_>,
+    w_i: Option<&Stack<'_>>,
+    w_j: Option<&Stack<'_>>,
+    single: bool,
+    check: bool,
+) -> Result<ErrorBuffers, ElementError> {
+    let (ri, _) = r_i.data.as_chunks::<9>();
+    let (rj, _) = r_j.data.as_chunks::<9>();
+    let zero = [[0.0; 3]];
+    let wi = w_i.map_or(&zero[..], |s| s.data.as_chunks::<3>().0);
+    let wj = w_j.map_or(&zero[..], |s| s.data.as_chunks::<3>().0);
+    let mut values = Vec::with_capacity(n);
+    let mut vectors = vec![0.0; 3 * n];
+    let mut rates = vec![0.0; 3 * n];
+    let (vo, _) = vectors.as_chunks_mut::<3>();
+    let (ro, _) = rates.as_chunks_mut::<3>();
+    let err =
+        |s: &Stack<'_>, i: usize, kind| ElementError::new(s.name, i, single || s.len == 1, kind);
+    for (i, (v_out, r_out)) in vo.iter_mut().zip(ro.iter_mut()).enumerate() {
+        let (Some(a), Some(b), Some(x), Some(y)) =
+            (item(ri, i), item(rj, i), item(wi, i), item(wj, i))
+        else {
+            break;
+        };
+        let a = rotation(a, check).map_err(|k| err(r_i, i, k))?;
+        let b = rotation(b, check).map_err(|k| err(r_j, i, k))?;
+        let x = finite_vec(x).map_err(|k| w_i.map_or_else(|| err(r_i, i, k), |s| err(s, i, k)))?;
+        let y = finite_vec(y).map_err(|k| w_j.map_or_else(|| err(r_j, i, k), |s| err(s, i, k)))?;
+        let e: ErrorEval<f64> = match f {
+            ErrorFn::Trace => trace_error(&a, &b, &x, &y),
+            ErrorFn::HalfAngle(p) => half_angle_error(&a, &b, &x, &y, p),
+        };
+        values.push(e.value);
+        put_vec3(&e.vector, v_out);
+        put_vec3(&e.rate, r_out);
+    }
+    Ok(ErrorBuffers {
+        values,
+        vectors,
+        rates,
+    })
+}
+
+/// The numpy result of an error function: `(value, vector, rate)`.
+pub type ErrorTuple<'py> = (Array<'py>, Array<'py>, Array<'py>);
+
+fn error_py<'py>(
+    py: Python<'py>,
+    f: ErrorFn,
+    r_i: ArrayIn<'py>,
+    r_j: ArrayIn<'py>,
+    omega_i: Option<ArrayIn<'py>>,
+    omega_j: Option<ArrayIn<'py>>,
+    check: bool,
+) -> PyResult<ErrorTuple<'py>> {
+    let si = stack(&r_i, "R_i", &[3, 3])?;
+    let sj = stack(&r_j, "R_j", &[3, 3])?;
+    let wi = omega_i
+        .as_ref()
+        .map(|a| stack(a, "omega_i", &[3]))
+        .transpose()?;
+    let wj = omega_j
+        .as_ref()
+        .map(|a| stack(a, "omega_j", &[3]))
+        .transpose()?;
+    let mut all = vec![&si, &sj];
+    all.extend(wi.as_ref());
+    all.extend(wj.as_ref());
+    let (n, single) = broadcast(&all)?;
+    let ErrorBuffers {
+        values: v,
+        vectors: e,
+        rates: r,
+    } = py.detach(|| error_items(f, n, &si, &sj, wi.as_ref(), wj.as_ref(), single, check))?;
+    Ok((
+        output(py, v, n, single, &[])?,
+        output(py, e, n, single, &[3])?,
+        output(py, r, n, single, &[3])?,
+    ))
+}
+
+/// Raw form of :func:`formation.so3.trace_error` (returns a plain tuple).
+#[pyfunction(name = "trace_error")]
+#[pyo3(signature = (r_i, r_j, /, omega_i = None, omega_j = None, *, check = true))]
+pub fn trace_error_py<'py>(
+    py: Python<'py>,
+    r_i: ArrayIn<'py>,
+    r_j: ArrayIn<'py>,
+    omega_i: Option<ArrayIn<'py>>,
+    omega_j: Option<ArrayIn<'py>>,
+    check: bool,
+) -> PyResult<ErrorTuple<'py>> {
+    error_py(py, ErrorFn::Trace, r_i, r_j, omega_i, omega_j, check)
+}
+
+/// Raw form of :func:`formation.so3.half_angle_error` (returns a plain tuple).
+#[pyfunction(name = "half_angle_error")]
+#[pyo3(signature = (r_i, r_j, /, omega_i = None, omega_j = None, *, antipodal = "printed", check = true))]
+#[allow(clippy::too_many_arguments)]
+pub fn half_angle_error_py<'py>(
+    py: Python<'py>,
+    r_i: ArrayIn<'py>,
+    r_j: ArrayIn<'py>,
+    omega_i: Option<ArrayIn<'py>>,
+    omega_j: Option<ArrayIn<'py>>,
+    antipodal: &str,
+    check: bool,
+) -> PyResult<ErrorTuple<'py>> {
+    let policy = match antipodal {
+        "printed" => AntipodalPolicy::Printed,
+        "axis" => AntipodalPolicy::Axis,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "antipodal must be \"printed\" or \"axis\", got {other:?}"
+            )));
+        }
+    };
+    error_py(
+        py,
+        ErrorFn::HalfAngle(policy),
+        r_i,
+        r_j,
+        omega_i,
+        omega_j,
+        check,
+    )
+}
+
+/// Registers the functions of this module.
+///
+/// # Errors
+/// If registration fails (out of memory).
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(hat_py, m)?)?;
+    m.add_function(wrap_pyfunction!(vee_py, m)?)?;
+    m.add_function(wrap_pyfunction!(exp_py, m)?)?;
+    m.add_function(wrap_pyfunction!(log_py, m)?)?;
+    m.add_function(wrap_pyfunction!(as_quat_py, m)?)?;
+    m.add_function(wrap_pyfunction!(from_quat_py, m)?)?;
+    m.add_function(wrap_pyfunction!(nearest_rotation_py, m)?)?;
+    m.add_function(wrap_pyfunction!(angle_py, m)?)?;
+    m.add_function(wrap_pyfunction!(trace_error_py, m)?)?;
+    m.add_function(wrap_pyfunction!(half_angle_error_py, m)?)?;
+    Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)]
+mod tests {
+    use super::*;
+
+    fn rz(t: f64) -> [f64; 9] {
+        let (s, c) = t.sin_cos();
+        [c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]
+    }
+
+    #[test]
+    fn log_of_exp_is_identity_on_one_item() {
+        let mut r = [0.0; 9];
+        exp_item(&[0.1, -0.2, 0.3], &mut r).unwrap();
+        let mut w = [0.0; 3];
+        log_item(&r, &mut w, true).unwrap();
+        assert!(
+            (w[0] - 0.1).abs() < 1e-15 && (w[1] + 0.2).abs() < 1e-15 && (w[2] - 0.3).abs() < 1e-15
+        );
+    }
+
+    #[test]
+    fn log_rejects_non_rotations_and_nan() {
+        let mut w = [0.0; 3];
+        let scaled = [2.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 2.0];
+        assert!(matches!(
+            log_item(&scaled, &mut w, true),
+            Err(Kind::NotRotation(_))
+        ));
+        assert!(log_item(&scaled, &mut w, false).is_ok());
+        let mut nan = rz(0.3);
+        nan[4] = f64::NAN;
+        assert_eq!(log_item(&nan, &mut w, false), Err(Kind::NonFinite));
+    }
+
+    #[test]
+    fn quaternion_orders_round_trip() {
+        let r = rz(0.5);
+        let mut q = [0.0; 4];
+        as_quat_item(&r, &mut q, true, true).unwrap();
+        assert!((q[0] - 0.25_f64.cos()).abs() < 1e-15 && (q[3] - 0.25_f64.sin()).abs() < 1e-15);
+        let mut last = [0.0; 4];
+        as_quat_item(&r, &mut last, true, false).unwrap();
+        assert_eq!(last, [q[1], q[2], q[3], q[0]]);
+        let mut back = [0.0; 9];
+        from_quat_item(&last, &mut back, false).unwrap();
+        assert!(
+            back.iter()
+                .zip(r.iter())
+                .all(|(a, b)| (a - b).abs() < 1e-15)
+        );
+        assert_eq!(
+            from_quat_item(&[0.0; 4], &mut back, true),
+            Err(Kind::NotRotation(formation_so3::SO3Error::ZeroQuaternion))
+        );
+    }
+
+    #[test]
+    fn map_items_reports_the_failing_index() {
+        let data = [rz(0.1), rz(0.2), [f64::NAN; 9]].concat();
+        let s = Stack {
+            name: "R",
+            data: data.into(),
+            len: 3,
+            single: false,
+        };
+        let e = map_items(&s, |a: &[f64; 9], o: &mut [f64; 3]| log_item(a, o, true)).unwrap_err();
+        assert_eq!(e.to_string(), "R[2] has a NaN or infinite entry");
+    }
+
+    #[test]
+    fn error_items_broadcast_a_single_reference() {
+        let ri = Stack {
+            name: "R_i",
+            data: rz(0.0).to_vec().into(),
+            len: 1,
+            single: true,
+        };
+        let rj = Stack {
+            name: "R_j",
+            data: [rz(0.2), rz(-0.4)].concat().into(),
+            len: 2,
+            single: false,
+        };
+        let ErrorBuffers {
+            values: v,
+            vectors: e,
+            ..
+        } = error_items(
+            ErrorFn::HalfAngle(AntipodalPolicy::Printed),
+            2,
+            &ri,
+            &rj,
+            None,
+            None,
+            false,
+            true,
+        )
+        .unwrap();
+        assert!((v[0] - (2.0 - 2.0 * 0.1_f64.cos())).abs() < 1e-15);
+        assert!((e[5] + 0.2_f64.sin()).abs() < 1e-15);
+    }
+}
