@@ -8,7 +8,9 @@
 //! The doc comments of the `#[pyfunction]`s are the Python docstrings (numpydoc, with
 //! their "Raises" sections), hence no rustdoc `# Errors` headings there; pyo3 hands
 //! arguments over by value.
+//! Units in brackets (`[rad]`) are text in Python, not rustdoc links.
 #![allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
+#![allow(rustdoc::broken_intra_doc_links)]
 
 use formation_so3::attitude_error::{AntipodalPolicy, ErrorEval, half_angle_error, trace_error};
 use formation_so3::nalgebra::{Quaternion, Vector3};
@@ -176,9 +178,6 @@ fn run_map<'py, const I: usize, const O: usize>(
     output(py, data, input.len, input.single, out_item)
 }
 
-/// hat(x, /)
-/// --
-///
 /// The skew-symmetric matrix of x, Eq. (3.1): ``hat(a) @ b == np.cross(a, b)`` (3.2).
 ///
 /// Parameters
@@ -195,14 +194,12 @@ fn run_map<'py, const I: usize, const O: usize>(
 ///     Wrong shape, or a NaN/infinite entry (the message gives its index).
 #[pyfunction(name = "hat")]
 #[pyo3(signature = (x, /))]
+#[pyo3(text_signature = "(x, /)")]
 pub fn hat_py<'py>(py: Python<'py>, x: ArrayIn<'py>) -> PyResult<Array<'py>> {
     let s = stack(&x, "x", &[3])?;
     run_map(py, &s, &[3, 3], hat_item)
 }
 
-/// vee(m, /)
-/// --
-///
 /// The inverse of :func:`hat`, Eq. (3.1). For a matrix that is not skew-symmetric it
 /// returns the vee of its skew part, ``vee(m) == vee((m - m.T) / 2)``.
 ///
@@ -215,14 +212,12 @@ pub fn hat_py<'py>(py: Python<'py>, x: ArrayIn<'py>) -> PyResult<Array<'py>> {
 /// ndarray, shape (3,) or (N, 3)
 #[pyfunction(name = "vee")]
 #[pyo3(signature = (m, /))]
+#[pyo3(text_signature = "(m, /)")]
 pub fn vee_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Array<'py>> {
     let s = stack(&m, "m", &[3, 3])?;
     run_map(py, &s, &[3], vee_item)
 }
 
-/// exp(rotvec, /)
-/// --
-///
 /// The exponential map ``exp(hat(ω))`` (Rodrigues' formula): the rotation by the angle
 /// ``‖ω‖`` [rad] about the axis ``ω/‖ω‖``. Same as
 /// ``scipy.spatial.transform.Rotation.from_rotvec(ω).as_matrix()``; exact to rounding
@@ -237,14 +232,12 @@ pub fn vee_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Array<'py>> {
 /// ndarray, shape (3, 3) or (N, 3, 3)
 #[pyfunction(name = "exp")]
 #[pyo3(signature = (rotvec, /))]
+#[pyo3(text_signature = "(rotvec, /)")]
 pub fn exp_py<'py>(py: Python<'py>, rotvec: ArrayIn<'py>) -> PyResult<Array<'py>> {
     let s = stack(&rotvec, "rotvec", &[3])?;
     run_map(py, &s, &[3, 3], exp_item)
 }
 
-/// log(R, /, *, check=True)
-/// --
-///
 /// The rotation vector ``ω`` with ``exp(ω) == R`` and ``‖ω‖ = θ ∈ [0, π]``; same as
 /// ``Rotation.from_matrix(R).as_rotvec()``.
 ///
@@ -273,14 +266,12 @@ pub fn exp_py<'py>(py: Python<'py>, rotvec: ArrayIn<'py>) -> PyResult<Array<'py>
 ///     (a ValueError) an element is not a rotation; the message gives its index.
 #[pyfunction(name = "log")]
 #[pyo3(signature = (r, /, *, check = true))]
+#[pyo3(text_signature = "(R, /, *, check=True)")]
 pub fn log_py<'py>(py: Python<'py>, r: ArrayIn<'py>, check: bool) -> PyResult<Array<'py>> {
     let s = stack(&r, "R", &[3, 3])?;
     run_map(py, &s, &[3], move |a, o| log_item(a, o, check))
 }
 
-/// as_quat(R, /, *, scalar_first=True, check=True)
-/// --
-///
 /// The unit quaternion of each rotation, with the sign fixed by ``w ≥ 0`` (at w = 0,
 /// the largest vector component positive).
 ///
@@ -301,6 +292,7 @@ pub fn log_py<'py>(py: Python<'py>, r: ArrayIn<'py>, check: bool) -> PyResult<Ar
 /// ndarray, shape (4,) or (N, 4)
 #[pyfunction(name = "as_quat")]
 #[pyo3(signature = (r, /, *, scalar_first = true, check = true))]
+#[pyo3(text_signature = "(R, /, *, scalar_first=True, check=True)")]
 pub fn as_quat_py<'py>(
     py: Python<'py>,
     r: ArrayIn<'py>,
@@ -313,9 +305,6 @@ pub fn as_quat_py<'py>(
     })
 }
 
-/// from_quat(q, /, *, scalar_first=True)
-/// --
-///
 /// The rotation matrix of each quaternion, normalized first (``q`` and ``−q`` give the
 /// same rotation).
 ///
@@ -338,6 +327,7 @@ pub fn as_quat_py<'py>(
 ///     (a ValueError) a quaternion of zero norm.
 #[pyfunction(name = "from_quat")]
 #[pyo3(signature = (q, /, *, scalar_first = true))]
+#[pyo3(text_signature = "(q, /, *, scalar_first=True)")]
 pub fn from_quat_py<'py>(
     py: Python<'py>,
     q: ArrayIn<'py>,
@@ -349,9 +339,6 @@ pub fn from_quat_py<'py>(
     })
 }
 
-/// nearest_rotation(m, /)
-/// --
-///
 /// Re-orthonormalizes nearly orthogonal matrices (for example integrated or rounded
 /// attitudes) to the nearest rotation, through the unit quaternion.
 ///
@@ -361,14 +348,12 @@ pub fn from_quat_py<'py>(
 ///     (a ValueError) a matrix with ``‖mᵀm − I‖_F > 0.1`` or ``det ≤ 0``.
 #[pyfunction(name = "nearest_rotation")]
 #[pyo3(signature = (m, /))]
+#[pyo3(text_signature = "(m, /)")]
 pub fn nearest_rotation_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Array<'py>> {
     let s = stack(&m, "m", &[3, 3])?;
     run_map(py, &s, &[3, 3], nearest_rotation_item)
 }
 
-/// angle(R, /, *, check=True)
-/// --
-///
 /// The rotation angle ``θ = ‖log R‖ ∈ [0, π]`` [rad], the geodesic distance to the
 /// identity; ``Rotation.magnitude()`` in scipy.
 ///
@@ -377,6 +362,7 @@ pub fn nearest_rotation_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Ar
 /// float or ndarray, shape (N,)
 #[pyfunction(name = "angle")]
 #[pyo3(signature = (r, /, *, check = true))]
+#[pyo3(text_signature = "(R, /, *, check=True)")]
 pub fn angle_py<'py>(py: Python<'py>, r: ArrayIn<'py>, check: bool) -> PyResult<Array<'py>> {
     let s = stack(&r, "R", &[3, 3])?;
     run_map(py, &s, &[], move |a, o: &mut [f64; 1]| {
@@ -497,6 +483,7 @@ fn error_py<'py>(
 /// Raw form of :func:`formation.so3.trace_error` (returns a plain tuple).
 #[pyfunction(name = "trace_error")]
 #[pyo3(signature = (r_i, r_j, /, omega_i = None, omega_j = None, *, check = true))]
+#[pyo3(text_signature = "(R_i, R_j, /, omega_i=None, omega_j=None, *, check=True)")]
 pub fn trace_error_py<'py>(
     py: Python<'py>,
     r_i: ArrayIn<'py>,
@@ -511,6 +498,9 @@ pub fn trace_error_py<'py>(
 /// Raw form of :func:`formation.so3.half_angle_error` (returns a plain tuple).
 #[pyfunction(name = "half_angle_error")]
 #[pyo3(signature = (r_i, r_j, /, omega_i = None, omega_j = None, *, antipodal = "printed", check = true))]
+#[pyo3(
+    text_signature = "(R_i, R_j, /, omega_i=None, omega_j=None, *, antipodal=\"printed\", check=True)"
+)]
 #[allow(clippy::too_many_arguments)]
 pub fn half_angle_error_py<'py>(
     py: Python<'py>,

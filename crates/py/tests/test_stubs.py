@@ -1,0 +1,17 @@
+"""The hand-written stubs of the extension module match what it exports."""
+
+import subprocess
+import sys
+
+import pytest
+
+
+def test_stubtest_finds_no_mismatch():
+    pytest.importorskip("mypy")
+    result = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "formation._formation"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
