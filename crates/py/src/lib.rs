@@ -8,6 +8,7 @@
 
 pub mod convert;
 pub mod error;
+pub mod sim;
 pub mod so3;
 
 use pyo3::prelude::*;
