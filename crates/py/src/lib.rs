@@ -6,6 +6,7 @@
 //! Vectorized functions accept one item or a stack of items and loop in Rust with the
 //! GIL released; bad input raises `ValueError` (or a subclass) naming the argument.
 
+pub mod attitude;
 pub mod convert;
 pub mod error;
 pub mod sim;
@@ -27,5 +28,6 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RecordingError", py.get_type::<error::RecordingError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     so3::register(m)?;
+    attitude::register(m)?;
     Ok(())
 }

@@ -251,8 +251,9 @@ pub fn exp_py<'py>(py: Python<'py>, rotvec: ArrayIn<'py>) -> PyResult<Array<'py>
 ///     Rotation matrices (body to inertial).
 /// check : bool, default True
 ///     Reject matrices with ``‖RᵀR − I‖_F > √ε ≈ 1.5e-8`` or ``det R < 0``
-///     (``RotationError``). With ``check=False`` only NaN/inf are rejected and a
-///     nearly orthogonal matrix is treated as its nearest rotation.
+///     (``RotationError``). With ``check=False`` only NaN/inf are rejected; a
+///     matrix off orthogonal by δ gives a result off by O(δ) (its quaternion is
+///     normalized), so repair drifted matrices with :func:`nearest_rotation` first.
 ///
 /// Returns
 /// -------
@@ -340,7 +341,7 @@ pub fn from_quat_py<'py>(
 }
 
 /// Re-orthonormalizes nearly orthogonal matrices (for example integrated or rounded
-/// attitudes) to the nearest rotation, through the unit quaternion.
+/// attitudes): the nearest rotation in the Frobenius norm, the orthogonal polar factor.
 ///
 /// Raises
 /// ------

@@ -284,7 +284,7 @@ def test_check_false_accepts_slightly_non_orthogonal_matrices(rng):
     r = so3.exp(random_rotvecs(rng, 3)) * (1 + 1e-6)
     with pytest.raises(formation.RotationError):
         so3.log(r)
-    np.testing.assert_allclose(so3.log(r, check=False), so3.log(so3.nearest_rotation(r)), atol=1e-9)
+    np.testing.assert_allclose(so3.log(r, check=False), so3.log(so3.nearest_rotation(r)), atol=1e-5)
 
 
 def test_mismatched_stacks_raise_value_error(rng):

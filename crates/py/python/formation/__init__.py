@@ -2,6 +2,7 @@
 
 The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy arrays:
 
+- :mod:`formation.attitude` — the synchronization laws of Chapter 3, per agent and per network;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
 
@@ -24,7 +25,7 @@ from ._formation import (
     ScenarioError,
     __version__,
 )
-from . import so3
+from . import attitude, so3
 
 __all__ = [
     "GainError",
@@ -32,5 +33,6 @@ __all__ = [
     "RotationError",
     "ScenarioError",
     "__version__",
+    "attitude",
     "so3",
 ]

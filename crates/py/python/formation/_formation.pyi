@@ -1,6 +1,6 @@
 """Type stubs of the extension module ``formation._formation`` (use the public modules)."""
 
-from typing import Optional, Tuple
+from typing import Optional, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
@@ -11,15 +11,18 @@ __all__ = [
     "RecordingError",
     "RotationError",
     "ScenarioError",
+    "SyncLaw",
     "__version__",
     "angle",
     "as_quat",
     "exp",
     "from_quat",
+    "half_angle_disagreement",
     "half_angle_error",
     "hat",
     "log",
     "nearest_rotation",
+    "trace_disagreement",
     "trace_error",
     "vee",
 ]
@@ -59,3 +62,55 @@ def half_angle_error(
     antipodal: str = "printed",
     check: bool = True,
 ) -> Tuple[_F, _F, _F]: ...
+
+# --- formation.attitude --------------------------------------------------------------
+@final
+class SyncLaw:
+    def __new__(
+        cls,
+        kind: str,
+        *,
+        mu: float,
+        alpha: float,
+        l: float = 1.0,
+        omega_d: Optional[npt.ArrayLike] = None,
+        inertia: Optional[npt.ArrayLike] = None,
+        d: Optional[float] = None,
+        sigma: float = 0.0,
+        delta: Optional[npt.ArrayLike] = None,
+        epsilon: Optional[float] = None,
+        boundary_layer: float = 0.0,
+        antipodal: str = "printed",
+    ) -> SyncLaw: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def adaptive(self) -> bool: ...
+    def torque(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        r_neighbors: npt.ArrayLike,
+        omega_neighbors: npt.ArrayLike,
+        weights: npt.ArrayLike,
+        j_hat: Optional[npt.ArrayLike] = None,
+    ) -> Tuple[_F, Optional[_F]]: ...
+    def network(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        adjacency: npt.ArrayLike,
+        j_hat: Optional[npt.ArrayLike] = None,
+        inertia: Optional[npt.ArrayLike] = None,
+    ) -> Tuple[_F, Optional[_F]]: ...
+    def lyapunov(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        adjacency: npt.ArrayLike,
+        inertia: Optional[npt.ArrayLike] = None,
+        j_hat: Optional[npt.ArrayLike] = None,
+    ) -> float: ...
+
+def trace_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
+def half_angle_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
