@@ -36,9 +36,9 @@ pub enum LayoutError {
         agent: usize,
         /// The sample index.
         index: usize,
-        /// Its time [s].
+        /// Its time \[s\].
         got: f64,
-        /// Agent 0's time [s].
+        /// Agent 0's time \[s\].
         expected: f64,
     },
     /// The estimate vectors do not all have the same length.
@@ -74,7 +74,7 @@ pub struct RunArrays {
     pub agents: usize,
     /// Estimates per agent `K`.
     pub estimates_len: usize,
-    /// `T` times [s].
+    /// `T` times \[s\].
     pub t: Vec<f64>,
     /// `T·A·4` quaternions `(w, x, y, z)`.
     pub quaternion: Vec<f64>,
@@ -86,7 +86,7 @@ pub struct RunArrays {
     pub torque: Vec<f64>,
     /// `T·A·K` estimates.
     pub estimates: Vec<f64>,
-    /// Network sample times [s].
+    /// Network sample times \[s\].
     pub t_network: Vec<f64>,
     /// Disagreement per network sample.
     pub disagreement: Vec<f64>,
