@@ -14,6 +14,7 @@
 
 use formation_so3::attitude_error::{AntipodalPolicy, ErrorEval, half_angle_error, trace_error};
 use formation_so3::nalgebra::{Quaternion, Vector3};
+use formation_so3::weighted_error::{ErrorWeight, weighted_error};
 use formation_so3::{SO3, hat, vee};
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
@@ -22,7 +23,7 @@ use pyo3::prelude::*;
 use crate::convert::{
     ArrayIn, Stack, broadcast, finite, item, mat, output, put_mat, put_vec3, stack, vec3,
 };
-use crate::error::{ElementError, ElementErrorKind};
+use crate::error::{ElementError, ElementErrorKind, GainError};
 
 type Kind = ElementErrorKind;
 
@@ -532,6 +533,133 @@ pub fn half_angle_error_py<'py>(
     )
 }
 
+/// Flat result buffers of the weighted error over a stack.
+#[derive(Debug, Default, PartialEq)]
+pub struct WeightedBuffers {
+    /// `n` values `Ψ`.
+    pub psi: Vec<f64>,
+    /// `3n` components of `e_R`.
+    pub e_r: Vec<f64>,
+    /// `3n` components of `ė_R`.
+    pub e_r_dot: Vec<f64>,
+    /// `3n` components of `e_ω`.
+    pub e_omega: Vec<f64>,
+}
+
+/// The weighted tracking error (3.100)–(3.104), (3.120) over broadcast stacks.
+///
+/// # Errors
+/// The first rejected element.
+#[allow(clippy::too_many_arguments)]
+pub fn weighted_items(
+    weight: &ErrorWeight<f64>,
+    n: usize,
+    r: &Stack<'_>,
+    r_ref: &Stack<'_>,
+    w: Option<&Stack<'_>>,
+    w_ref: Option<&Stack<'_>>,
+    single: bool,
+    check: bool,
+) -> Result<WeightedBuffers, ElementError> {
+    let (rs, _) = r.data.as_chunks::<9>();
+    let (rr, _) = r_ref.data.as_chunks::<9>();
+    let zero = [[0.0; 3]];
+    let ws = w.map_or(&zero[..], |s| s.data.as_chunks::<3>().0);
+    let wr = w_ref.map_or(&zero[..], |s| s.data.as_chunks::<3>().0);
+    let mut out = WeightedBuffers {
+        psi: Vec::with_capacity(n),
+        e_r: vec![0.0; 3 * n],
+        e_r_dot: vec![0.0; 3 * n],
+        e_omega: vec![0.0; 3 * n],
+    };
+    let err =
+        |s: &Stack<'_>, i: usize, kind| ElementError::new(s.name, i, single || s.len == 1, kind);
+    let (a_out, _) = out.e_r.as_chunks_mut::<3>();
+    let (b_out, _) = out.e_r_dot.as_chunks_mut::<3>();
+    let (c_out, _) = out.e_omega.as_chunks_mut::<3>();
+    for (i, ((a_o, b_o), c_o)) in a_out
+        .iter_mut()
+        .zip(b_out.iter_mut())
+        .zip(c_out.iter_mut())
+        .enumerate()
+    {
+        let (Some(a), Some(b), Some(x), Some(y)) =
+            (item(rs, i), item(rr, i), item(ws, i), item(wr, i))
+        else {
+            break;
+        };
+        let a = rotation(a, check).map_err(|k| err(r, i, k))?;
+        let b = rotation(b, check).map_err(|k| err(r_ref, i, k))?;
+        let x = finite_vec(x).map_err(|k| w.map_or_else(|| err(r, i, k), |s| err(s, i, k)))?;
+        let y =
+            finite_vec(y).map_err(|k| w_ref.map_or_else(|| err(r_ref, i, k), |s| err(s, i, k)))?;
+        let e = weighted_error(weight, &a, &x, &b, &y);
+        out.psi.push(e.psi);
+        put_vec3(&e.e_r, a_o);
+        put_vec3(&e.e_r_dot, b_o);
+        put_vec3(&e.e_omega, c_o);
+    }
+    Ok(out)
+}
+
+/// The numpy result of the weighted error: `(psi, e_R, e_R_dot, e_omega)`.
+pub type WeightedTuple<'py> = (Array<'py>, Array<'py>, Array<'py>, Array<'py>);
+
+/// Raw form of :func:`formation.so3.weighted_error` (returns a plain tuple).
+#[pyfunction(name = "weighted_error")]
+#[pyo3(signature = (k_p, r, r_ref, /, omega = None, omega_ref = None, *, check = true))]
+#[pyo3(text_signature = "(K_p, R, R_ref, /, omega=None, omega_ref=None, *, check=True)")]
+#[allow(clippy::too_many_arguments)]
+pub fn weighted_error_py<'py>(
+    py: Python<'py>,
+    k_p: ArrayIn<'py>,
+    r: ArrayIn<'py>,
+    r_ref: ArrayIn<'py>,
+    omega: Option<ArrayIn<'py>>,
+    omega_ref: Option<ArrayIn<'py>>,
+    check: bool,
+) -> PyResult<WeightedTuple<'py>> {
+    let sk = stack(&k_p, "K_p", &[3, 3])?;
+    let (km, _) = sk.data.as_chunks::<9>();
+    let k = match (sk.single, km.first()) {
+        (true, Some(k)) => mat(k),
+        _ => return Err(PyValueError::new_err("K_p must have shape (3, 3)")),
+    };
+    let weight = ErrorWeight::try_new(k).map_err(|e| GainError::new_err(e.to_string()))?;
+    let sr = stack(&r, "R", &[3, 3])?;
+    let srr = stack(&r_ref, "R_ref", &[3, 3])?;
+    let sw = omega
+        .as_ref()
+        .map(|a| stack(a, "omega", &[3]))
+        .transpose()?;
+    let swr = omega_ref
+        .as_ref()
+        .map(|a| stack(a, "omega_ref", &[3]))
+        .transpose()?;
+    let mut all = vec![&sr, &srr];
+    all.extend(sw.as_ref());
+    all.extend(swr.as_ref());
+    let (n, single) = broadcast(&all)?;
+    let b = py.detach(|| {
+        weighted_items(
+            &weight,
+            n,
+            &sr,
+            &srr,
+            sw.as_ref(),
+            swr.as_ref(),
+            single,
+            check,
+        )
+    })?;
+    Ok((
+        output(py, b.psi, n, single, &[])?,
+        output(py, b.e_r, n, single, &[3])?,
+        output(py, b.e_r_dot, n, single, &[3])?,
+        output(py, b.e_omega, n, single, &[3])?,
+    ))
+}
+
 /// Registers the functions of this module.
 ///
 /// # Errors
@@ -547,6 +675,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(angle_py, m)?)?;
     m.add_function(wrap_pyfunction!(trace_error_py, m)?)?;
     m.add_function(wrap_pyfunction!(half_angle_error_py, m)?)?;
+    m.add_function(wrap_pyfunction!(weighted_error_py, m)?)?;
     Ok(())
 }
 

@@ -299,3 +299,48 @@ def test_unconvertible_input_raises():
         so3.exp(["a", "b", "c"])
     with pytest.raises((TypeError, ValueError)):
         so3.exp(None)
+
+
+KP = np.diag([1.0, 2.0, 3.5])
+
+
+def test_weighted_error_matches_its_definition(rng):
+    r = so3.exp(random_rotvecs(rng, 100))
+    rr = so3.exp(random_rotvecs(rng, 100))
+    w = rng.normal(size=(100, 3))
+    wr = rng.normal(size=(100, 3))
+    e = so3.weighted_error(KP, r, rr, w, wr)
+    q = np.einsum("nji,njk->nik", rr, r)  # R_rᵀ R
+    np.testing.assert_allclose(e.value, 0.5 * np.trace(KP @ (np.eye(3) - q), axis1=1, axis2=2), atol=1e-13)
+    kq = KP @ q
+    np.testing.assert_allclose(e.vector, 0.5 * so3.vee(kq - np.swapaxes(kq, 1, 2)), atol=1e-13)
+    np.testing.assert_allclose(e.e_omega, w - np.einsum("nji,nj->ni", q, wr), atol=1e-13)
+
+
+def test_weighted_error_rate_is_the_time_derivative(rng):
+    r, rr = so3.exp(random_rotvecs(rng, 2))
+    w, wr = rng.normal(size=(2, 3))
+    e = so3.weighted_error(KP, r, rr, w, wr)
+    h = 1e-6
+    plus = so3.weighted_error(KP, r @ so3.exp(h * w), rr @ so3.exp(h * wr)).vector
+    minus = so3.weighted_error(KP, r @ so3.exp(-h * w), rr @ so3.exp(-h * wr)).vector
+    np.testing.assert_allclose(e.rate, (plus - minus) / (2 * h), atol=1e-8)
+
+
+def test_weighted_error_value_at_undesired_equilibria_is_trace_minus_eigenvalue():
+    """(3.130)–(3.131): at R = R_r exp(π e_j), Ψ = tr K_p − λ_j and e_R = 0."""
+    for j, lam in enumerate(np.diag(KP)):
+        axis = np.zeros(3)
+        axis[j] = math.pi
+        e = so3.weighted_error(KP, so3.exp(axis), np.eye(3))
+        assert abs(e.value - (np.trace(KP) - lam)) < 1e-12
+        assert np.max(np.abs(e.vector)) < 1e-12
+
+
+def test_weighted_error_rejects_bad_weights():
+    with pytest.raises(formation.GainError, match=r"K_p needs three distinct eigenvalues"):
+        so3.weighted_error(np.eye(3), np.eye(3), np.eye(3))
+    with pytest.raises(formation.GainError, match=r"K_p is not positive definite"):
+        so3.weighted_error(-KP, np.eye(3), np.eye(3))
+    with pytest.raises(ValueError, match=r"K_p must have shape \(3, 3\)"):
+        so3.weighted_error(np.stack([KP, KP]), np.eye(3), np.eye(3))

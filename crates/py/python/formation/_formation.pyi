@@ -25,6 +25,7 @@ __all__ = [
     "trace_disagreement",
     "trace_error",
     "vee",
+    "weighted_error",
 ]
 
 class RotationError(ValueError): ...
@@ -62,6 +63,16 @@ def half_angle_error(
     antipodal: str = "printed",
     check: bool = True,
 ) -> Tuple[_F, _F, _F]: ...
+def weighted_error(
+    K_p: npt.ArrayLike,
+    R: npt.ArrayLike,
+    R_ref: npt.ArrayLike,
+    /,
+    omega: Optional[npt.ArrayLike] = None,
+    omega_ref: Optional[npt.ArrayLike] = None,
+    *,
+    check: bool = True,
+) -> Tuple[_F, _F, _F, _F]: ...
 
 # --- formation.attitude --------------------------------------------------------------
 @final

@@ -29,6 +29,7 @@ from ._formation import as_quat, exp, from_quat, hat, log, nearest_rotation, vee
 from ._formation import angle as _angle
 from ._formation import half_angle_error as _half_angle_error
 from ._formation import trace_error as _trace_error
+from ._formation import weighted_error as _weighted_error
 
 __all__ = [
     "ErrorEval",
@@ -44,6 +45,8 @@ __all__ = [
     "to_scalar_last",
     "trace_error",
     "vee",
+    "weighted_error",
+    "WeightedErrorEval",
 ]
 
 ArrayLike = npt.ArrayLike
@@ -173,3 +176,52 @@ def to_scalar_first(q: ArrayLike, /) -> np.ndarray:
     if q.shape[-1:] != (4,):
         raise ValueError(f"q must have shape (4,) or (N, 4), got {q.shape}")
     return np.roll(q, 1, axis=-1)
+
+
+class WeightedErrorEval(NamedTuple):
+    """The weighted tracking error of Section 3.4 evaluated along the flow.
+
+    Attributes
+    ----------
+    value : float or ndarray (N,)
+        ``Ψ = ½ tr(K_p (I − R_rᵀR))`` (3.101).
+    vector : ndarray (3,) or (N, 3)
+        ``e_R = ½ (K_p R_rᵀR − RᵀR_r K_p)^∨`` (3.104), body frame.
+    rate : ndarray (3,) or (N, 3)
+        ``ė_R = ½ [tr(RᵀR_r K_p) I − RᵀR_r K_p] e_ω`` (3.120).
+    e_omega : ndarray (3,) or (N, 3)
+        ``e_ω = ω − RᵀR_r ω_r`` (3.100) [rad/s].
+    """
+
+    value: FloatOrArray
+    vector: np.ndarray
+    rate: np.ndarray
+    e_omega: np.ndarray
+
+
+def weighted_error(
+    K_p: ArrayLike,
+    R: ArrayLike,
+    R_ref: ArrayLike,
+    /,
+    omega: Optional[ArrayLike] = None,
+    omega_ref: Optional[ArrayLike] = None,
+    *,
+    check: bool = True,
+) -> WeightedErrorEval:
+    """The weighted attitude tracking error, Eqs. (3.100)–(3.104) and (3.120).
+
+    Parameters
+    ----------
+    K_p : array_like, (3, 3)
+        Symmetric positive definite weight with three distinct eigenvalues
+        (``GainError`` otherwise).
+    R, R_ref : array_like, (3, 3) or (N, 3, 3)
+        Body and reference attitudes; a single matrix broadcasts against a stack.
+    omega, omega_ref : array_like, (3,) or (N, 3), optional
+        Body and reference rates [rad/s]; zero if omitted.
+    check : bool, default True
+        Reject non-rotations (``RotationError``).
+    """
+    v, e, r, w = _weighted_error(K_p, R, R_ref, omega, omega_ref, check=check)
+    return WeightedErrorEval(_scalar(v), e, r, w)
