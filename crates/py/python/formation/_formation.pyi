@@ -1,0 +1,127 @@
+"""Type stubs of the extension module ``formation._formation`` (use the public modules)."""
+
+from typing import Optional, Tuple, final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+__all__ = [
+    "GainError",
+    "RecordingError",
+    "RotationError",
+    "ScenarioError",
+    "SyncLaw",
+    "__version__",
+    "angle",
+    "as_quat",
+    "exp",
+    "from_quat",
+    "half_angle_disagreement",
+    "half_angle_error",
+    "hat",
+    "log",
+    "nearest_rotation",
+    "trace_disagreement",
+    "trace_error",
+    "vee",
+    "weighted_error",
+]
+
+class RotationError(ValueError): ...
+class GainError(ValueError): ...
+class ScenarioError(ValueError): ...
+class RecordingError(ValueError): ...
+
+_F = npt.NDArray[np.float64]
+
+# --- formation.so3 -------------------------------------------------------------------
+def hat(x: npt.ArrayLike, /) -> _F: ...
+def vee(m: npt.ArrayLike, /) -> _F: ...
+def exp(rotvec: npt.ArrayLike, /) -> _F: ...
+def log(R: npt.ArrayLike, /, *, check: bool = True) -> _F: ...
+def as_quat(R: npt.ArrayLike, /, *, scalar_first: bool = True, check: bool = True) -> _F: ...
+def from_quat(q: npt.ArrayLike, /, *, scalar_first: bool = True) -> _F: ...
+def nearest_rotation(m: npt.ArrayLike, /) -> _F: ...
+def angle(R: npt.ArrayLike, /, *, check: bool = True) -> _F: ...
+def trace_error(
+    R_i: npt.ArrayLike,
+    R_j: npt.ArrayLike,
+    /,
+    omega_i: Optional[npt.ArrayLike] = None,
+    omega_j: Optional[npt.ArrayLike] = None,
+    *,
+    check: bool = True,
+) -> Tuple[_F, _F, _F]: ...
+def half_angle_error(
+    R_i: npt.ArrayLike,
+    R_j: npt.ArrayLike,
+    /,
+    omega_i: Optional[npt.ArrayLike] = None,
+    omega_j: Optional[npt.ArrayLike] = None,
+    *,
+    antipodal: str = "printed",
+    check: bool = True,
+) -> Tuple[_F, _F, _F]: ...
+def weighted_error(
+    K_p: npt.ArrayLike,
+    R: npt.ArrayLike,
+    R_ref: npt.ArrayLike,
+    /,
+    omega: Optional[npt.ArrayLike] = None,
+    omega_ref: Optional[npt.ArrayLike] = None,
+    *,
+    check: bool = True,
+) -> Tuple[_F, _F, _F, _F]: ...
+
+# --- formation.attitude --------------------------------------------------------------
+@final
+class SyncLaw:
+    def __new__(
+        cls,
+        kind: str,
+        *,
+        mu: float,
+        alpha: float,
+        l: float = 1.0,
+        omega_d: Optional[npt.ArrayLike] = None,
+        inertia: Optional[npt.ArrayLike] = None,
+        d: Optional[float] = None,
+        sigma: float = 0.0,
+        delta: Optional[npt.ArrayLike] = None,
+        epsilon: Optional[float] = None,
+        boundary_layer: float = 0.0,
+        antipodal: str = "printed",
+    ) -> SyncLaw: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def adaptive(self) -> bool: ...
+    def torque(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        r_neighbors: npt.ArrayLike,
+        omega_neighbors: npt.ArrayLike,
+        weights: npt.ArrayLike,
+        j_hat: Optional[npt.ArrayLike] = None,
+    ) -> Tuple[_F, Optional[_F]]: ...
+    def network(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        adjacency: npt.ArrayLike,
+        j_hat: Optional[npt.ArrayLike] = None,
+        inertia: Optional[npt.ArrayLike] = None,
+    ) -> Tuple[_F, Optional[_F]]: ...
+    def lyapunov(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        adjacency: npt.ArrayLike,
+        inertia: Optional[npt.ArrayLike] = None,
+        j_hat: Optional[npt.ArrayLike] = None,
+    ) -> float: ...
+
+def trace_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
+def half_angle_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
