@@ -115,13 +115,42 @@ pub(crate) fn half_angle_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
     let mut value = Vector3::zeros();
     let mut rate = Vector3::zeros();
     for n in neighbours {
-        let e = half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, policy);
-        value += e.vector * n.weight;
-        rate += e.rate * n.weight;
+        let (v, r) = half_angle_vector_rate(own, &n, policy);
+        value += v * n.weight;
+        rate += r * n.weight;
     }
     Coupling {
         value: value * alpha,
         rate: rate * alpha,
+    }
+}
+
+/// The half-angle error vector `v` and its rate `v̇` of
+/// [`half_angle_error`](crate::attitude_error::half_angle_error), with a fast path.
+///
+/// When `tr Q` is at least every diagonal entry, `w` is the largest quaternion
+/// component (`w ≥ ½`, `θ ≤ 2π/3`) and Shepperd's first branch is exact without the
+/// final normalization: `4w = 2√(1 + tr Q)`, `v = (Q − Qᵀ)^∨ / (4w)` (one square root,
+/// one division). Elsewhere, including near and at `θ = π`, the general function
+/// decides. The two agree to a few ulps (tested).
+#[inline]
+pub(crate) fn half_angle_vector_rate<T: Real>(
+    own: &RigidBodyState<T>,
+    n: &Neighbor<T>,
+    policy: AntipodalPolicy,
+) -> (Vector3<T>, Vector3<T>) {
+    let q = own.attitude.matrix().tr_mul(n.attitude.matrix());
+    let tr = q.m11 + q.m22 + q.m33;
+    if tr >= q.m11 && tr >= q.m22 && tr >= q.m33 {
+        let four_w = (T::one() + tr).sqrt() * T::lit(2.0);
+        let inv = T::one() / four_w;
+        let v = Vector3::new(q.m32 - q.m23, q.m13 - q.m31, q.m21 - q.m12) * inv;
+        let w = four_w * T::lit(0.25);
+        let om = n.omega - q.tr_mul(&own.omega);
+        (v, (om * w + v.cross(&om)) * T::lit(0.5))
+    } else {
+        let e = half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, policy);
+        (e.vector, e.rate)
     }
 }
 
@@ -166,4 +195,53 @@ pub(crate) fn adaptation_rate<T: Real>(
         g
     };
     -(g * (a.d() * l)) - j_hat * (a.d() * a.sigma())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SO3;
+
+    #[test]
+    fn fast_half_angle_path_matches_the_general_error_function() {
+        let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            4.0 * u - 2.0
+        };
+        let mut fast = 0;
+        for _ in 0..2000 {
+            let own = RigidBodyState {
+                attitude: SO3::exp(&Vector3::new(next(), next(), next())),
+                omega: Vector3::new(next(), next(), next()),
+            };
+            let n = Neighbor {
+                weight: 1.0,
+                attitude: SO3::exp(&Vector3::new(next(), next(), next())),
+                omega: Vector3::new(next(), next(), next()),
+            };
+            let (v, r) = half_angle_vector_rate(&own, &n, AntipodalPolicy::Printed);
+            let e = half_angle_error(
+                &own.attitude,
+                &n.attitude,
+                &own.omega,
+                &n.omega,
+                AntipodalPolicy::Printed,
+            );
+            assert!((v - e.vector).norm() <= 1e-14, "{v} vs {}", e.vector);
+            assert!(
+                (r - e.rate).norm() <= 1e-14 * (1.0 + e.rate.norm()),
+                "{r} vs {}",
+                e.rate
+            );
+            if own.attitude.angle_to(&n.attitude) < 2.0 {
+                fast += 1;
+            }
+        }
+        assert!(fast > 200, "the fast path must be exercised ({fast})");
+    }
 }

@@ -198,7 +198,7 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
             // Project onto SO(3) (through the quaternion) so that rounding does not
             // accumulate a non-orthogonal part, which the laws (skew parts only)
             // cannot see and the disagreement measures would.
-            a.state.attitude = SO3::from_matrix(&(r0[k] * SO3::exp(&du)).matrix()).unwrap();
+            a.state.attitude = SO3::from_matrix((r0[k] * SO3::exp(&du)).matrix()).unwrap();
             a.state.omega = w0[k] + dw;
             a.estimate = e0[k]
                 .add_scaled(&e1[k], sixth)
