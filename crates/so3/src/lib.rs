@@ -32,11 +32,11 @@ pub mod integrator;
 pub mod law;
 mod real;
 mod so3;
+pub mod sync;
 #[cfg(feature = "test-util")]
 pub mod testing;
 pub mod tracking;
 pub mod weighted_error;
-pub mod sync;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};

@@ -55,6 +55,7 @@ macro_rules! robust_tests {
                 let we = rate_error(&net, &omega_d.map(T::lit));
                 eprintln!("(3.77) tree, {}: Ψ₂ {psi0} → {psi}, ‖Ω − Ω_d‖ = {we} at 30 s", stringify!($t));
                 assert!(psi < psi0 * T::lit(1e-3), "Ψ₂ = {psi} (from {psi0})");
+                // Inside the layer |sᵢ| ≤ φ, so ‖Ωʳ‖ ≤ √3 φ + ‖G‖ (measured 0.167 for φ = 0.1).
                 assert!(we < T::lit(2.0 * phi), "‖Ω − Ω_d‖ = {we}");
             }
 

@@ -340,3 +340,66 @@ impl<T: Real> SignRobust<T> {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sign_term_opposes_s_and_saturates_in_its_boundary_layer() {
+        let pure = SignRobust::try_new(Vector3::new(1.0, 2.0, 3.0), 0.0).unwrap();
+        let s = Vector3::new(0.5, -1e-9, 0.0);
+        assert_eq!(pure.term(&s), Vector3::new(-1.0, 2.0, 0.0));
+        let layer = SignRobust::try_new(Vector3::new(1.0, 2.0, 3.0), 0.1).unwrap();
+        assert_eq!(
+            layer.term(&Vector3::new(0.5, -0.05, 0.0)),
+            Vector3::new(-1.0, 1.0, 0.0)
+        );
+        // Residual of the layer: Δ(|x| − x sat(x/φ)) ≤ Δφ/4 for every x.
+        for i in -100..=100 {
+            let x = f64::from(i) * 0.003;
+            let t = layer.term(&Vector3::new(x, 0.0, 0.0)).x;
+            assert!(x.abs() + x * t <= 0.1 / 4.0 + 1e-15);
+        }
+    }
+
+    #[test]
+    fn smooth_term_costs_at_most_epsilon() {
+        let r = SmoothRobust::try_new(10.0, 0.5).unwrap();
+        for i in 0..200 {
+            let s = Vector3::new(f64::from(i) * 0.01, -0.3, 0.2);
+            // sᵀδ_max + sᵀ term = Δ‖s‖ − Δ²‖s‖²/(Δ‖s‖ + ε) ≤ ε
+            let cost = 10.0 * s.norm() + s.dot(&r.term(&s));
+            assert!(cost <= 0.5 + 1e-12, "{cost}");
+        }
+        assert_eq!(r.term(&Vector3::zeros()), Vector3::zeros());
+    }
+
+    #[test]
+    fn every_gain_error_names_its_gain() {
+        let errs = [
+            SyncGains::try_new(f64::INFINITY, 1.0, 1.0, Vector3::z()).unwrap_err(),
+            SyncGains::try_new(1.0, 0.0, 1.0, Vector3::z()).unwrap_err(),
+            SyncGains::try_new(1.0, 1.0, -2.0, Vector3::z()).unwrap_err(),
+            SyncGains::try_new(1.0, 1.0, 1.0, Vector3::new(0.0, f64::NAN, 1.0)).unwrap_err(),
+            Adaptation::try_new(0.0, 0.0).unwrap_err(),
+            SmoothRobust::try_new(-1.0, 1.0).unwrap_err(),
+            SmoothRobust::try_new(1.0, 0.0).unwrap_err(),
+            SignRobust::try_new(Vector3::repeat(1.0), -0.1).unwrap_err(),
+        ];
+        let names = [
+            "mu",
+            "alpha",
+            "l",
+            "omega_d",
+            "d",
+            "delta",
+            "epsilon",
+            "boundary_layer",
+        ];
+        for (e, n) in errs.iter().zip(names) {
+            let msg = e.to_string();
+            assert!(msg.contains(&format!("`{n}`")), "{msg} should name {n}");
+        }
+    }
+}

@@ -25,6 +25,14 @@
 //! unit quaternion `(w, v)`, `w ≥ 0`, of `Qₖⱼ = RₖᵀRⱼ`, which equals the printed
 //! `(Q − Qᵀ)^∨/(2√(1 + tr Q))` of (3.42)/(3.47) and stays exact near `θ = π`.
 //!
+//! # No panic, no heap
+//! Every torque function is checked at link time with `#[no_panic]` for `f32` and
+//! `f64` by the separate crate `crates/so3/nopanic-check` (`cargo build --release
+//! --manifest-path crates/so3/nopanic-check/Cargo.toml`; its `deliberate-panic`
+//! feature adds a slice index and makes that build fail). Non-finite inputs are not
+//! rejected on the control path: they propagate to a non-finite command, which the
+//! caller detects with `is_finite`.
+//!
 //! # Estimates and their sign
 //! The thesis adapts `J̃ = J − Ĵ`; the code integrates the estimate `Ĵ` itself and
 //! returns `Ĵ̇ = −J̃̇`.
