@@ -342,3 +342,53 @@ fn given_two_agents_near_pi_when_the_kinematic_controllers_3_64_and_trace_act_th
         }
     }
 }
+
+#[test]
+fn given_fig_3_10b_star_when_law_3_67_3_73_runs_then_v_3_68_never_increases_and_agents_synchronize()
+{
+    let omega_d = Vector3::z();
+    let edges: Vec<_> = (1..7).map(|k| (0, k)).collect();
+    let mut rng = Rng(8);
+    let w0: Vec<_> = (0..7).map(|_| omega_d + rng.vec3() * 0.5).collect();
+    let j0 = Matrix3::<f64>::identity() * 0.5;
+    let mut net: Net<f64, Matrix3<f64>> = network(&attitudes(19, 7, 2.0), &w0, &edges, |_| j0);
+    let g = sync::<f64>(omega_d);
+    let a = Adaptation::try_new(1.0, 0.0).unwrap();
+    let laws = vec![
+        HalfAngleAdaptive {
+            sync: g,
+            adaptation: a,
+            policy: AntipodalPolicy::Printed
+        };
+        7
+    ];
+    let v = |n: &Net<f64, Matrix3<f64>>| {
+        lyapunov_3_68(
+            &n.states(),
+            &n.inertias(),
+            &n.estimates(),
+            n.weight(),
+            &g,
+            &a,
+            AntipodalPolicy::Printed,
+        )
+    };
+    let v0 = v(&net);
+    let mut prev = v0;
+    for _ in 0..3000 {
+        net.step(&laws, 0.01, &no_disturbance, &mut identity_recv);
+        let now = v(&net);
+        assert!(
+            now <= prev + 1e-9 * v0,
+            "V rose from {prev} to {now} at t = {}",
+            net.t
+        );
+        prev = now;
+    }
+    let (we, psi) = (
+        rate_error(&net, &omega_d),
+        half_angle_disagreement(&net.states(), net.weight()),
+    );
+    eprintln!("(3.67) star: ‖Ω − Ω_d‖ = {we}, Ψ₂ = {psi} at 30 s");
+    assert!(we < 5e-3 && psi < 1e-3, "‖Ω − Ω_d‖ = {we}, Ψ₂ = {psi}");
+}
