@@ -1,0 +1,174 @@
+//! The `formation` binary: listing, validation, runs, sweeps, and one clear error line
+//! with exit code 2 for each kind of bad scenario.
+#![allow(clippy::unwrap_used, clippy::panic)] // test helpers
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn formation(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_formation"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const GOOD: &str = r#"name = "small"
+seed = 5
+duration = 1.0
+step = 0.01
+
+[agents]
+kind = "rigid_body"
+count = 4
+inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
+attitude = { kind = "uniform" }
+
+[graph]
+kind = "ring"
+
+[law]
+kind = "optimal_norm_adaptive"
+mu = 5.0
+alpha = 1.0
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+/// Runs `validate` and `run` on a bad scenario: both exit 2 with exactly one line on
+/// stderr that contains every `needle`.
+fn assert_bad(text: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "bad.toml", text);
+    for cmd in ["validate", "run"] {
+        let o = formation(&[cmd, &path]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{cmd}: not one line: {err:?}"
+        );
+        for n in needles {
+            assert!(err.contains(n), "{cmd}: {err:?} lacks {n:?}");
+        }
+    }
+}
+
+#[test]
+fn unknown_key_is_one_line_naming_the_key_and_exit_2() {
+    assert_bad(
+        &GOOD.replace("alpha = 1.0", "alpha = 1.0\ngamma = 2.0"),
+        &["law", "gamma", "unknown field"],
+    );
+}
+
+#[test]
+fn wrong_type_is_one_line_naming_path_value_and_expectation_and_exit_2() {
+    assert_bad(
+        &GOOD.replace("count = 4", "count = \"four\""),
+        &["agents.count", "\"four\"", "expected"],
+    );
+}
+
+#[test]
+fn disconnected_graph_is_one_line_and_exit_2() {
+    let text = GOOD.replace(
+        "kind = \"ring\"",
+        "kind = \"edges\"\nedges = [[0, 1], [2, 3]]",
+    );
+    assert_bad(&text, &["graph", "connected"]);
+}
+
+#[test]
+fn negative_step_is_one_line_naming_the_value_and_exit_2() {
+    assert_bad(
+        &GOOD.replace("step = 0.01", "step = -0.01"),
+        &["step", "-0.01", "positive"],
+    );
+}
+
+#[test]
+fn gain_rejected_by_the_core_is_one_line_and_exit_2() {
+    // μ l = 0.1 < 1/(2α) = 0.5: the core's try_new refuses it (Theorem 3.2)
+    assert_bad(&GOOD.replace("mu = 5.0", "mu = 0.1"), &["law.mu", "1/(2α)"]);
+}
+
+#[test]
+fn missing_file_is_exit_2() {
+    let o = formation(&["run", "no-such-scenario.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no such file"));
+}
+
+#[test]
+fn list_names_every_bundled_scenario_and_each_validates() {
+    let o = formation(&["list"]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    let names: Vec<_> = out
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert!(names.len() >= 10, "{out}");
+    assert!(names.contains(&"fig3_11_tree13_optimal_adaptive"));
+    for n in names {
+        let v = formation(&["validate", n]);
+        assert!(v.status.success(), "{n}: {}", stderr(&v));
+    }
+}
+
+#[test]
+fn run_writes_a_summary_and_two_runs_are_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "good.toml", GOOD);
+    let s1 = dir.path().join("s1.json");
+    let s2 = dir.path().join("s2.json");
+    for s in [&s1, &s2] {
+        let o = formation(&[
+            "run",
+            &path,
+            "--summary",
+            s.to_str().unwrap(),
+            "--transport",
+            "inproc",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let a = std::fs::read_to_string(&s1).unwrap();
+    assert_eq!(a, std::fs::read_to_string(&s2).unwrap());
+    let v: serde_json::Value = serde_json::from_str(&a).unwrap();
+    assert_eq!(v["counts"]["agents"], 4);
+    assert_eq!(v["counts"]["steps"], 100);
+    assert!(
+        v["final"]["disagreement"].as_f64().unwrap()
+            < v["initial"]["disagreement"].as_f64().unwrap()
+    );
+    assert_eq!(v["agents"].as_array().unwrap().len(), 4);
+    // no wall-clock in the summary
+    assert!(!a.contains("elapsed") && !a.contains("wall"));
+}
+
+#[test]
+fn sweep_tabulates_every_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "good.toml", GOOD);
+    let o = formation(&["sweep", &path, "--seeds", "3", "--threads", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    for seed in ["5", "6", "7"] {
+        assert!(
+            out.lines()
+                .any(|l| l.split_whitespace().next() == Some(seed)),
+            "{out}"
+        );
+    }
+    assert!(out.contains("converged"), "{out}");
+}
