@@ -11,6 +11,8 @@ pub mod agent;
 pub mod error;
 pub mod graph;
 pub mod laws;
+pub mod plot;
+pub mod record;
 pub mod runner;
 pub mod sample;
 pub mod scenario;

@@ -213,6 +213,19 @@ impl Runner {
         self.laws.first().map_or("", |l| l.name())
     }
 
+    /// Names of the estimate words of agent 0's law: `J_hat_rc` (row, column, 1-based)
+    /// for the 9 words of an inertia estimate, `e0, e1, …` otherwise.
+    pub fn estimate_names(&self) -> Vec<String> {
+        let n = self.laws.first().map_or(0, |l| l.estimate_len());
+        if n == 9 {
+            (0..9)
+                .map(|i| format!("J_hat_{}{}", i / 3 + 1, i % 3 + 1))
+                .collect()
+        } else {
+            (0..n).map(|i| format!("e{i}")).collect()
+        }
+    }
+
     /// The observer of this run.
     pub fn observer(&self) -> Observer {
         let s = &self.scenario;

@@ -172,3 +172,42 @@ fn sweep_tabulates_every_seed() {
     }
     assert!(out.contains("converged"), "{out}");
 }
+
+#[test]
+fn bundled_tree_records_and_plots_and_recordings_are_identical_across_runs() {
+    // The README's main command, from a directory without the scenarios.
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = Vec::new();
+    for i in 0..2 {
+        let rec = dir.path().join(format!("r{i}.mcap"));
+        let png = dir.path().join(format!("p{i}.png"));
+        let svg = dir.path().join(format!("p{i}.svg"));
+        let sum = dir.path().join(format!("s{i}.json"));
+        let plot = if i == 0 { &png } else { &svg };
+        let o = Command::new(env!("CARGO_BIN_EXE_formation"))
+            .current_dir(dir.path())
+            .args(["run", "fig3_11_tree13_optimal_adaptive", "--record"])
+            .arg(&rec)
+            .arg("--plot")
+            .arg(plot)
+            .arg("--summary")
+            .arg(&sum)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(std::fs::metadata(plot).unwrap().len() > 10_000);
+        let log = formation_sim::record::read(&rec).unwrap();
+        assert_eq!(log.agents.len(), 13);
+        assert_eq!(log.network.len(), 1201);
+        assert!(
+            log.agents
+                .iter()
+                .all(|a| a.len() == 1201 && a[0].estimates.len() == 9)
+        );
+        bytes.push((std::fs::read(&rec).unwrap(), std::fs::read(&sum).unwrap()));
+    }
+    assert!(
+        bytes[0] == bytes[1],
+        "recordings or summaries differ between runs"
+    );
+}
