@@ -11,6 +11,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand, ValueEnum};
+use formation_sim::plot::{self, PlotOptions};
+use formation_sim::record::{AgentChannel, RecordOptions, Recorder};
 use formation_sim::runner::RunHooks;
 use formation_sim::sample::{AgentSample, NetworkSample};
 use formation_sim::scenario::{BUNDLED, bundled};
@@ -198,6 +200,8 @@ fn validate(source: &str) -> Result<(), Failure> {
 /// Progress on stderr for runs longer than a second, only on a terminal; Ctrl-C stops
 /// the run cleanly (the summary says `interrupted`).
 struct CliHooks {
+    recorder: Option<Recorder>,
+    record_error: Option<String>,
     bar: ProgressBar,
     shown: bool,
     start: Instant,
@@ -207,7 +211,19 @@ struct CliHooks {
 
 impl RunHooks for CliHooks {
     fn sample(&mut self, agents: &[AgentSample], network: &NetworkSample) {
-        let _ = (agents, network);
+        let Some(rec) = self.recorder.as_mut() else {
+            return;
+        };
+        if self.record_error.is_some() {
+            return;
+        }
+        let result = agents
+            .iter()
+            .try_for_each(|a| rec.record_agent(a))
+            .and_then(|()| rec.record_network(network));
+        if let Err(e) = result {
+            self.record_error = Some(e.to_string());
+        }
     }
 
     fn progress(&mut self, done: u64, total: u64) {
@@ -237,30 +253,31 @@ fn run(
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
     let TransportKind::Inproc = transport;
-    if record.is_some() {
-        return Err(fail(
-            1,
-            "--record: MCAP recording is not available in this build yet",
-        ));
-    }
-    if plot.is_some() {
-        return Err(fail(
-            1,
-            "--plot: plotting is not available in this build yet",
-        ));
-    }
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = Arc::clone(&stop);
-        // A second handler (e.g. in a test harness) is not an error worth failing a run for.
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
-    }
+    // Ctrl-C stops the run between steps; the recording is then finished and indexed.
+    let stop = formation_sim::record::interrupt_flag()
+        .unwrap_or_else(|_| Arc::new(AtomicBool::new(false)));
+    let recorder = match record {
+        Some(path) => {
+            let channels: Vec<_> = (0..runner.scenario().agent_count())
+                .map(|k| {
+                    AgentChannel::new(format!("agent_{k}")).with_estimates(runner.estimate_names())
+                })
+                .collect();
+            Some(
+                Recorder::create(path, &channels, &RecordOptions::default())
+                    .map_err(|e| fail(1, e.to_string()))?,
+            )
+        }
+        None => None,
+    };
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} steps ({eta})")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let mut hooks = CliHooks {
+        recorder,
+        record_error: None,
         bar,
         shown: false,
         start: Instant::now(),
@@ -297,6 +314,22 @@ fn run(
     if let Some(path) = summary {
         std::fs::write(path, sum.to_json() + "\n")
             .map_err(|e| fail(1, format!("{}: {e}", path.display())))?;
+    }
+    if let Some(rec) = hooks.recorder.take() {
+        let path = rec.path().display().to_string();
+        let stats = rec.finish().map_err(|e| fail(1, e.to_string()))?;
+        if let Some(e) = hooks.record_error.take() {
+            return Err(fail(1, e));
+        }
+        eprintln!("{path}: {} messages", stats.messages);
+    }
+    if let Some(path) = plot {
+        let options = PlotOptions {
+            title: Some(format!("{} — {}", s.name, runner.law_name())),
+            ..PlotOptions::default()
+        };
+        plot::render(&result.log, path, &options).map_err(|e| fail(1, e.to_string()))?;
+        eprintln!("{}: plot written", path.display());
     }
     if result.interrupted {
         return Err(fail(130, "interrupted"));
