@@ -32,10 +32,10 @@ fn assert_indexed(path: &Path) -> usize {
 
 fn record_steps(recorder: &mut Recorder, steps: u32) {
     for i in 0..steps {
-        for k in 0..AGENTS {
-            recorder.record_agent(&agent_sample(k, i)).unwrap();
-        }
-        recorder.record_network(&network_sample(i)).unwrap();
+        let agents: Vec<_> = (0..AGENTS).map(|k| agent_sample(k, i)).collect();
+        recorder
+            .record_instant(&agents, &network_sample(i))
+            .unwrap();
     }
 }
 
@@ -75,8 +75,9 @@ fn given_the_interrupt_flag_twice_then_it_is_the_same_flag() {
 /// Environment variable telling the child process where to record.
 const CHILD_ENV: &str = "FORMATION_SIM_INTERRUPT_CHILD";
 
-/// In the child: records until Ctrl-C, then finishes. In the parent: nothing.
+/// The child process of the Ctrl-C test: records until Ctrl-C, then finishes.
 #[test]
+#[ignore = "run as a child process by the Ctrl-C test"]
 fn interrupt_child() {
     use std::io::Write;
     use std::sync::atomic::Ordering;

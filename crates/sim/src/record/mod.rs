@@ -588,6 +588,23 @@ impl Recorder {
         Ok(())
     }
 
+    /// Writes one sampling instant: every agent's sample (with its frame transform), then
+    /// the network sample.
+    ///
+    /// # Errors
+    /// As [`record_agent`](Self::record_agent) and [`record_network`](Self::record_network);
+    /// the samples before the failing one are written.
+    pub fn record_instant(
+        &mut self,
+        agents: &[AgentSample],
+        network: &NetworkSample,
+    ) -> Result<()> {
+        for sample in agents {
+            self.record_agent(sample)?;
+        }
+        self.record_network(network)
+    }
+
     /// Writes a whole [`RunLog`], merging its series in time order (agents before the
     /// network sample and events of the same instant).
     ///
