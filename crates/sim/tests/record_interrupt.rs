@@ -122,6 +122,7 @@ fn given_ctrl_c_during_a_run_then_the_run_stops_and_the_file_is_indexed() {
     let path = dir.path().join("interrupted.mcap");
     let mut child = Command::new(std::env::current_exe().unwrap())
         .args([
+            "--ignored",
             "--exact",
             "interrupt_child",
             "--nocapture",
