@@ -9,9 +9,11 @@
 #[allow(dead_code, reason = "shared with the example and other tests")]
 mod record_support;
 
+use std::collections::BTreeSet;
+
 use formation_sim::record::{
     self, AGENT_STATE_SCHEMA, AgentChannel, Compression, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA,
-    NETWORK_SCHEMA, RecordErrorKind, RecordOptions, Recorder,
+    LOG_SCHEMA, NETWORK_SCHEMA, RecordErrorKind, RecordOptions, Recorder,
 };
 use formation_sim::sample::{AgentSample, RunLog};
 use record_support::synthetic::{AGENTS, SAMPLES, synthetic_agents, synthetic_log};
@@ -33,6 +35,11 @@ fn given_a_synthetic_run_when_recorded_and_read_back_then_it_is_equal() {
     assert_eq!(stats.frame_transforms, u64::from(AGENTS * SAMPLES));
     assert_eq!(stats.network, u64::from(SAMPLES));
     assert_eq!(stats.events, 2);
+    assert_eq!(stats.log_lines, 2);
+    assert_eq!(
+        stats.messages,
+        u64::from(2 * AGENTS * SAMPLES + SAMPLES) + 4
+    );
 
     let back = record::read_recording(&path).unwrap();
     assert_eq!(back.log, log);
@@ -99,23 +106,16 @@ fn given_a_recording_then_the_summary_lists_channels_schemas_counts_and_time_ran
     assert_eq!(count(record::TF_TOPIC), u64::from(AGENTS * SAMPLES));
     assert_eq!(count(record::NETWORK_TOPIC), u64::from(SAMPLES));
     assert_eq!(count(record::EVENTS_TOPIC), 2);
-    let mut names: Vec<_> = summary.schemas.values().map(|s| s.name.clone()).collect();
-    names.sort();
-    names.dedup();
-    assert_eq!(
-        names,
-        [
-            AGENT_STATE_SCHEMA,
-            EVENT_SCHEMA,
-            NETWORK_SCHEMA,
-            FRAME_TRANSFORM_SCHEMA
-        ]
-        .map(String::from)
-        .into_iter()
-        .collect::<std::collections::BTreeSet<_>>()
-        .into_iter()
-        .collect::<Vec<_>>()
-    );
+    assert_eq!(count(record::LOG_TOPIC), 2);
+    let names: BTreeSet<_> = summary.schemas.values().map(|s| s.name.as_str()).collect();
+    let expected = [
+        AGENT_STATE_SCHEMA,
+        EVENT_SCHEMA,
+        NETWORK_SCHEMA,
+        FRAME_TRANSFORM_SCHEMA,
+        LOG_SCHEMA,
+    ];
+    assert_eq!(names, BTreeSet::from(expected));
     assert!(summary.schemas.values().all(|s| s.encoding == "jsonschema"));
     assert!(
         summary
@@ -149,6 +149,35 @@ fn given_a_frame_transform_then_it_carries_the_attitude_in_xyzw_order() {
     assert_eq!(m["translation"]["x"].as_f64(), Some(4.0));
     assert_eq!(m["timestamp"]["sec"], 0);
     assert_eq!(m["timestamp"]["nsec"], 350_000_000);
+}
+
+#[test]
+fn given_an_event_then_it_is_also_a_foxglove_warning_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.mcap");
+    record::write(
+        &path,
+        &synthetic_log(),
+        &synthetic_agents(),
+        &RecordOptions::default(),
+    )
+    .unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let lines: Vec<serde_json::Value> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .filter(|m| m.channel.topic == record::LOG_TOPIC)
+        .map(|m| serde_json::from_slice(&m.data).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["level"], 3);
+    assert_eq!(lines[0]["name"], "agent_1");
+    assert_eq!(
+        lines[0]["message"],
+        "message_rejected: stale sequence number"
+    );
+    assert_eq!(lines[1]["timestamp"]["sec"], 2);
+    assert_eq!(lines[1]["timestamp"]["nsec"], 500_000_000);
 }
 
 #[test]

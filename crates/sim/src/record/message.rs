@@ -16,6 +16,8 @@ pub const AGENT_STATE_SCHEMA: &str = "formation.AgentState";
 pub const NETWORK_SCHEMA: &str = "formation.NetworkMetrics";
 /// Schema name of the event messages.
 pub const EVENT_SCHEMA: &str = "formation.Event";
+/// Schema name of Foxglove's log lines.
+pub const LOG_SCHEMA: &str = "foxglove.Log";
 /// Schema name of Foxglove's frame transforms.
 pub const FRAME_TRANSFORM_SCHEMA: &str = "foxglove.FrameTransform";
 
@@ -190,6 +192,26 @@ pub struct EventMessage {
     pub detail: String,
 }
 
+/// Foxglove's `foxglove.Log` message: an event as a line in Foxglove's log panel.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Log<'a> {
+    /// Time stamp of the line.
+    pub timestamp: Stamp,
+    /// Foxglove's log level: 1 debug, 2 info, 3 warning, 4 error, 5 fatal.
+    pub level: u8,
+    /// The line: `kind: detail`.
+    pub message: String,
+    /// The source: the agent's frame name.
+    pub name: &'a str,
+    /// Source file (empty).
+    pub file: &'a str,
+    /// Source line (0).
+    pub line: u32,
+}
+
+/// Foxglove's `warning` log level.
+pub const LOG_WARNING: u8 = 3;
+
 /// Foxglove's `foxglove.FrameTransform` message.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct FrameTransform {
@@ -302,6 +324,34 @@ pub fn event_schema() -> Value {
     })
 }
 
+/// The JSON schema of `foxglove.Log`, from its documented fields.
+pub fn log_schema() -> Value {
+    json!({
+        "title": LOG_SCHEMA,
+        "description": "A log message",
+        "type": "object",
+        "properties": {
+            "timestamp": stamp_schema("Timestamp of log message"),
+            "level": {
+                "title": "foxglove.LogLevel",
+                "description": "Log level",
+                "oneOf": [
+                    { "title": "UNKNOWN", "const": 0 },
+                    { "title": "DEBUG", "const": 1 },
+                    { "title": "INFO", "const": 2 },
+                    { "title": "WARNING", "const": 3 },
+                    { "title": "ERROR", "const": 4 },
+                    { "title": "FATAL", "const": 5 }
+                ]
+            },
+            "message": { "type": "string", "description": "Log message" },
+            "name": { "type": "string", "description": "Process or node name" },
+            "file": { "type": "string", "description": "Filename" },
+            "line": { "type": "integer", "minimum": 0, "description": "Line number in the file" }
+        }
+    })
+}
+
 /// The JSON schema of `foxglove.FrameTransform`, from its documented fields.
 pub fn frame_transform_schema() -> Value {
     json!({
@@ -361,6 +411,7 @@ mod tests {
         assert_eq!(frame_transform_schema()["title"], FRAME_TRANSFORM_SCHEMA);
         assert_eq!(network_schema()["title"], NETWORK_SCHEMA);
         assert_eq!(event_schema()["title"], EVENT_SCHEMA);
+        assert_eq!(log_schema()["title"], LOG_SCHEMA);
         let s = agent_state_schema(&["J11".to_owned()]);
         assert_eq!(s["title"], AGENT_STATE_SCHEMA);
         assert_eq!(

@@ -8,6 +8,7 @@
 //! | `/network` | `formation.NetworkMetrics` | sample: disagreement, Lyapunov value, rate error |
 //! | `/events` | `formation.Event` | event |
 //! | `/tf` | `foxglove.FrameTransform` | agent and sample: frame `agent_<k>` in `world` |
+//! | `/log` | `foxglove.Log` | event, as a warning line for Foxglove's log panel |
 //!
 //! Messages are JSON (`message_encoding = "json"`) with their JSON schema embedded
 //! (`schema encoding = "jsonschema"`). The log time and publish time of a message are the
@@ -59,7 +60,9 @@ mod recorder;
 
 pub use error::{RecordError, RecordErrorKind, Result};
 pub use interrupt::interrupt_flag;
-pub use message::{AGENT_STATE_SCHEMA, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA, NETWORK_SCHEMA};
+pub use message::{
+    AGENT_STATE_SCHEMA, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA, LOG_SCHEMA, NETWORK_SCHEMA,
+};
 pub use read::{Recording, read, read_recording};
 pub use recorder::{AgentChannel, Compression, RecordOptions, RecordStats, Recorder, write};
 
@@ -67,6 +70,8 @@ pub use recorder::{AgentChannel, Compression, RecordOptions, RecordStats, Record
 pub const NETWORK_TOPIC: &str = "/network";
 /// Topic of the events.
 pub const EVENTS_TOPIC: &str = "/events";
+/// Topic of the events as Foxglove log lines.
+pub const LOG_TOPIC: &str = "/log";
 /// Topic of the frame transforms.
 pub const TF_TOPIC: &str = "/tf";
 /// Name of the fixed frame the agents' frames hang from.

@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 use mcap::records::MessageHeader;
 
 use super::message::{
-    self, AGENT_STATE_SCHEMA, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA, NETWORK_SCHEMA,
+    self, AGENT_STATE_SCHEMA, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA, LOG_SCHEMA, NETWORK_SCHEMA,
 };
 use super::{
-    EVENTS_TOPIC, NETWORK_TOPIC, RecordError, RecordErrorKind, Result, TF_TOPIC, WORLD_FRAME,
-    agent_frame, agent_topic,
+    EVENTS_TOPIC, LOG_TOPIC, NETWORK_TOPIC, RecordError, RecordErrorKind, Result, TF_TOPIC,
+    WORLD_FRAME, agent_frame, agent_topic,
 };
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
 
@@ -102,8 +102,10 @@ pub struct RecordStats {
     pub frame_transforms: u64,
     /// Network samples.
     pub network: u64,
-    /// Events.
+    /// Events (each also written as a Foxglove log line).
     pub events: u64,
+    /// Foxglove log lines.
+    pub log_lines: u64,
 }
 
 struct AgentOut {
@@ -123,6 +125,7 @@ pub struct Recorder {
     agents: Vec<AgentOut>,
     network: (u16, u32),
     events: (u16, u32),
+    log: (u16, u32),
     tf: (u16, u32),
     stats: RecordStats,
 }
@@ -160,6 +163,29 @@ fn stamp(ns: u64) -> Result<message::Stamp, RecordErrorKind> {
     })
 }
 
+/// Checks the agent declarations a recorder is created with.
+fn validate(agents: &[AgentChannel]) -> Result<(), RecordErrorKind> {
+    const MAX_AGENTS: usize = 65_000;
+    if agents.len() > MAX_AGENTS {
+        return Err(RecordErrorKind::TooManyAgents {
+            count: agents.len(),
+            max: MAX_AGENTS,
+        });
+    }
+    for (k, agent) in (0u32..).zip(agents) {
+        let mut seen = BTreeSet::new();
+        for name in &agent.estimate_names {
+            if name.is_empty() || !seen.insert(name.as_str()) {
+                return Err(RecordErrorKind::BadEstimateName {
+                    agent: k,
+                    name: name.clone(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 impl Recorder {
     /// Creates (truncates) the file at `path` and writes the schemas and channels for
     /// `agents` (agent `k` is `agents[k]`).
@@ -182,25 +208,7 @@ impl Recorder {
         agents: &[AgentChannel],
         options: &RecordOptions,
     ) -> Result<Self, RecordErrorKind> {
-        const MAX_AGENTS: usize = 65_000;
-        if agents.len() > MAX_AGENTS {
-            return Err(RecordErrorKind::TooManyAgents {
-                count: agents.len(),
-                max: MAX_AGENTS,
-            });
-        }
-        for (k, agent) in (0u32..).zip(agents) {
-            let mut seen = BTreeSet::new();
-            for name in &agent.estimate_names {
-                if name.is_empty() || !seen.insert(name.as_str()) {
-                    return Err(RecordErrorKind::BadEstimateName {
-                        agent: k,
-                        name: name.clone(),
-                    });
-                }
-            }
-        }
-
+        validate(agents)?;
         let compression = match options.compression {
             Compression::None => None,
             Compression::Zstd => Some(mcap::Compression::Zstd),
@@ -268,6 +276,13 @@ impl Recorder {
             EVENTS_TOPIC,
             &none,
         )?;
+        let log = json_channel(
+            &mut writer,
+            LOG_SCHEMA,
+            &message::log_schema(),
+            LOG_TOPIC,
+            &none,
+        )?;
         let tf = json_channel(
             &mut writer,
             FRAME_TRANSFORM_SCHEMA,
@@ -281,6 +296,7 @@ impl Recorder {
             agents: outs,
             network: (network, 0),
             events: (events, 0),
+            log: (log, 0),
             tf: (tf, 0),
             stats: RecordStats::default(),
         })
@@ -420,11 +436,22 @@ impl Recorder {
                 kind: event.kind.clone(),
                 detail: event.detail.clone(),
             };
-            Self::write_json(&mut self.writer, &mut self.events, ns, &message)
+            Self::write_json(&mut self.writer, &mut self.events, ns, &message)?;
+            let frame = agent_frame(event.agent);
+            let line = message::Log {
+                timestamp: message.timestamp,
+                level: message::LOG_WARNING,
+                message: format!("{}: {}", event.kind, event.detail),
+                name: &frame,
+                file: "",
+                line: 0,
+            };
+            Self::write_json(&mut self.writer, &mut self.log, ns, &line)
         })();
         result.map_err(|kind| self.err(kind))?;
         self.stats.events += 1;
-        self.stats.messages += 1;
+        self.stats.log_lines += 1;
+        self.stats.messages += 2;
         Ok(())
     }
 

@@ -22,7 +22,7 @@ def test_summary_counts_messages_per_channel(sample_mcap: Path) -> None:
         summary.channels[cid].topic: n for cid, n in summary.statistics.channel_message_counts.items()
     }
     expected = {f"/agent_{k}/state": SAMPLES for k in range(AGENTS)}
-    expected |= {"/tf": AGENTS * SAMPLES, "/network": SAMPLES, "/events": 2}
+    expected |= {"/tf": AGENTS * SAMPLES, "/network": SAMPLES, "/events": 2, "/log": 2}
     assert counts == expected
     assert summary.statistics.message_count == sum(expected.values())
     assert summary.chunk_indexes, "chunks are indexed"
@@ -46,6 +46,7 @@ def test_schemas_are_embedded_json_schemas(sample_mcap: Path) -> None:
         "formation.NetworkMetrics",
         "formation.Event",
         "foxglove.FrameTransform",
+        "foxglove.Log",
     }
     for schema in summary.schemas.values():
         assert schema.encoding == "jsonschema"
@@ -111,3 +112,10 @@ def test_events_are_recorded(sample_mcap: Path) -> None:
         (1.0, 1, "message_rejected"),
         (2.5, 2, "topology_switch"),
     ]
+
+
+def test_events_are_foxglove_log_lines(sample_mcap: Path) -> None:
+    with sample_mcap.open("rb") as f:
+        lines = [json.loads(m.data) for _, _, m in make_reader(f).iter_messages(topics=["/log"])]
+    assert [(line["level"], line["name"]) for line in lines] == [(3, "agent_1"), (3, "agent_2")]
+    assert lines[1]["message"] == "topology_switch: edge (1, 2) dropped"
