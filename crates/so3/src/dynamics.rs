@@ -158,7 +158,7 @@ impl<T: Real> Inertia<T> {
         Ok(Self { matrix: m, chol })
     }
 
-    /// The diagonal inertia `diag(J₁, J₂, J₃)` of the principal moments [kg·m²].
+    /// The diagonal inertia `diag(J₁, J₂, J₃)` of the principal moments \[kg·m²\].
     ///
     /// # Errors
     /// As [`Inertia::try_new`]: every moment must be finite and positive.
@@ -186,7 +186,7 @@ impl<T: Real> Inertia<T> {
         Vector3::new(x1, x2, x3)
     }
 
-    /// The angular momentum `J Ω` [kg·m²/s] in body axes.
+    /// The angular momentum `J Ω` \[kg·m²/s\] in body axes.
     #[inline]
     pub fn angular_momentum(&self, omega: &Vector3<T>) -> Vector3<T> {
         self.matrix * omega
@@ -199,13 +199,13 @@ impl<T: Real> Inertia<T> {
     }
 }
 
-/// The angular acceleration `Ω̇` [rad/s²] of a rigid body, Eq. (3.4):
+/// The angular acceleration `Ω̇` \[rad/s²\] of a rigid body, Eq. (3.4):
 ///
 /// ```text
 /// J Ω̇ = (JΩ) × Ω + u
 /// ```
 ///
-/// for the body rate `Ω` [rad/s] and the body torque `u` [N·m]. The thesis writes
+/// for the body rate `Ω` \[rad/s\] and the body torque `u` \[N·m\]. The thesis writes
 /// `[JΩ]^ Ω`, which is `(JΩ) × Ω = −Ω × JΩ` (Euler's equation).
 ///
 /// # Examples
@@ -224,7 +224,7 @@ pub fn angular_acceleration<T: Real>(
     inertia.solve(&(inertia.angular_momentum(omega).cross(omega) + torque))
 }
 
-/// The angular acceleration `ω̇` [rad/s²] of a body whose inertia changes in time,
+/// The angular acceleration `ω̇` \[rad/s²\] of a body whose inertia changes in time,
 /// Eq. (3.90):
 ///
 /// ```text
@@ -232,8 +232,8 @@ pub fn angular_acceleration<T: Real>(
 /// ```
 ///
 /// `inertia` is `I(t)` (validate it with [`Inertia::try_new`] when it changes),
-/// `inertia_rate` is `İ(t)` [kg·m²/s] (any finite matrix), `moment` the external torque
-/// `M` [N·m]; everything in body axes. With `İ = 0` this is (3.4).
+/// `inertia_rate` is `İ(t)` \[kg·m²/s\] (any finite matrix), `moment` the external torque
+/// `M` \[N·m\]; everything in body axes. With `İ = 0` this is (3.4).
 ///
 /// # Examples
 /// ```

@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 
 use crate::{Real, SO3, hat};
 
-/// One Lie–Euler (exponential) step of `Ṙ = R hat(Ω)` with `Ω` [rad/s] held constant
+/// One Lie–Euler (exponential) step of `Ṙ = R hat(Ω)` with `Ω` \[rad/s\] held constant
 /// over the step `h` \[s\]:
 ///
 /// ```text

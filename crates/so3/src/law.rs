@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use crate::{Real, SO3};
 
 /// What agent `k` holds about one neighbour `j`: the edge weight `a_kj` and `j`'s
-/// broadcast attitude `R_j` and body rate `Ω_j` [rad/s].
+/// broadcast attitude `R_j` and body rate `Ω_j` \[rad/s\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Neighbor<T: Real> {
@@ -19,24 +19,24 @@ pub struct Neighbor<T: Real> {
     pub weight: T,
     /// The neighbour's attitude `R_j` (body to inertial).
     pub attitude: SO3<T>,
-    /// The neighbour's body rate `Ω_j` [rad/s].
+    /// The neighbour's body rate `Ω_j` \[rad/s\].
     pub omega: Vector3<T>,
 }
 
-/// The measured state of one rigid-body agent: attitude `R` and body rate `Ω` [rad/s].
+/// The measured state of one rigid-body agent: attitude `R` and body rate `Ω` \[rad/s\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RigidBodyState<T: Real> {
     /// Attitude `R` (body to inertial).
     pub attitude: SO3<T>,
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: Vector3<T>,
 }
 
 /// What a law returns: the command and the time derivative of the agent's estimates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output<C, D> {
-    /// The command, for the attitude laws the control torque `u` [N·m] in body axes.
+    /// The command, for the attitude laws the control torque `u` \[N·m\] in body axes.
     pub command: C,
     /// The time derivative of the estimates (`()` for laws without adaptation).
     pub estimate_rate: D,
@@ -72,10 +72,10 @@ pub trait AgentLaw<T: Real> {
     type Message;
     /// The agent's estimates (`()` for laws without adaptation).
     type Estimate;
-    /// The command (for the attitude laws the torque in body axes [N·m]).
+    /// The command (for the attitude laws the torque in body axes \[N·m\]).
     type Command;
 
-    /// The command and the estimate rate at time `t` [s].
+    /// The command and the estimate rate at time `t` \[s\].
     fn output(
         &self,
         t: T,

@@ -31,6 +31,8 @@ mod hat;
 pub mod integrator;
 pub mod law;
 mod real;
+#[cfg(feature = "serde")]
+mod serde_array;
 mod so3;
 pub mod sync;
 #[cfg(feature = "test-util")]

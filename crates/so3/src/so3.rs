@@ -370,7 +370,7 @@ impl<T: Real> SO3<T> {
         }
     }
 
-    /// `R hat(Ω)`, the attitude rate of the kinematics (3.5) for the body rate `Ω` [rad/s].
+    /// `R hat(Ω)`, the attitude rate of the kinematics (3.5) for the body rate `Ω` \[rad/s\].
     #[inline]
     pub fn kinematics(&self, omega: &Vector3<T>) -> Matrix3<T> {
         self.matrix * crate::hat(omega)

@@ -50,12 +50,12 @@ fn non_negative<T: Real>(gain: &'static str, value: T) -> Result<T, GainError> {
 
 /// The backstepping gains every synchronization law of Chapter 3 shares.
 ///
-/// * `mu` (`μ > 0`): the damping gain on `s = Ωʳ − F` (or `Ωʳ − G`) [N·m·s/rad];
-/// * `alpha` (`α > 0`): the coupling gain of the virtual rate `F` (3.13) or `G` (3.47) [1/s];
+/// * `mu` (`μ > 0`): the damping gain on `s = Ωʳ − F` (or `Ωʳ − G`) \[N·m·s/rad\];
+/// * `alpha` (`α > 0`): the coupling gain of the virtual rate `F` (3.13) or `G` (3.47) \[1/s\];
 /// * `l` (`l > 0`): the weight of the kinetic term of the Lyapunov functions (3.14),
 ///   (3.48), (3.68). It enters the adaptation laws (`Ĵ̇ ∝ d l`) and the certificates,
 ///   not the torque;
-/// * `omega_d` (`Ω_d`): the common desired body rate [rad/s].
+/// * `omega_d` (`Ω_d`): the common desired body rate \[rad/s\].
 ///
 /// `try_new` checks the condition `μ l ≥ 1/(2α)` of Theorems 3.1–3.3. Re-deriving
 /// `V̇` gives this same condition for the trace-error laws (3.13), (3.24), (3.32):
@@ -120,7 +120,7 @@ impl<T: Real> SyncGains<T> {
     pub fn l(&self) -> T {
         self.l
     }
-    /// `Ω_d` [rad/s].
+    /// `Ω_d` \[rad/s\].
     pub fn omega_d(&self) -> Vector3<T> {
         self.omega_d
     }
@@ -216,7 +216,7 @@ impl<T: Real> Adaptation<T> {
 }
 
 /// The smooth robust term of (3.24) and (3.82): `−Δ² s / (Δ‖s‖ + ε)`, for a
-/// disturbance with `‖δ‖ ≤ Δ` [N·m]; it costs at most `l ε` in `V̇`.
+/// disturbance with `‖δ‖ ≤ Δ` \[N·m\]; it costs at most `l ε` in `V̇`.
 ///
 /// # Examples
 /// ```
@@ -241,7 +241,7 @@ impl<T: Real> SmoothRobust<T> {
         positive("epsilon", epsilon)?;
         Ok(Self { delta, epsilon })
     }
-    /// `Δ` [N·m].
+    /// `Δ` \[N·m\].
     pub fn delta(&self) -> T {
         self.delta
     }
@@ -259,7 +259,7 @@ impl<T: Real> SmoothRobust<T> {
 }
 
 /// The element-wise sign term of (3.32)–(3.34) and (3.77)–(3.79), for a disturbance
-/// with `|δᵢ| ≤ Δᵢ` [N·m], with an optional boundary layer `φ ≥ 0` [rad/s].
+/// with `|δᵢ| ≤ Δᵢ` \[N·m\], with an optional boundary layer `φ ≥ 0` \[rad/s\].
 ///
 /// The term is `−Δᵢ sat(sᵢ/φ)` (`φ = 0`: `−Δᵢ sign(sᵢ)`, with `sign(0) = 0`, the
 /// selection of the Filippov set used by the theorems). A boundary layer removes the
@@ -300,11 +300,11 @@ impl<T: Real> SignRobust<T> {
             boundary_layer,
         })
     }
-    /// `(Δ₁, Δ₂, Δ₃)` [N·m].
+    /// `(Δ₁, Δ₂, Δ₃)` \[N·m\].
     pub fn delta(&self) -> Vector3<T> {
         self.delta
     }
-    /// `φ` [rad/s].
+    /// `φ` \[rad/s\].
     pub fn boundary_layer(&self) -> T {
         self.boundary_layer
     }

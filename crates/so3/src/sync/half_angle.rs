@@ -60,7 +60,7 @@ pub struct HalfAngleKnownInertia<T: Real> {
 }
 
 impl<T: Real> HalfAngleKnownInertia<T> {
-    /// Torque `u` [N·m].
+    /// Torque `u` \[N·m\].
     #[inline]
     pub fn torque(
         &self,
@@ -107,7 +107,7 @@ pub struct HalfAngleAdaptive<T: Real> {
 }
 
 impl<T: Real> HalfAngleAdaptive<T> {
-    /// Torque `u` [N·m] and the symmetric `Ĵ̇`.
+    /// Torque `u` \[N·m\] and the symmetric `Ĵ̇`.
     #[inline]
     pub fn torque(
         &self,
@@ -163,7 +163,7 @@ pub struct HalfAngleRobustSign<T: Real> {
 }
 
 impl<T: Real> HalfAngleRobustSign<T> {
-    /// Torque `u` [N·m] and `Ĵ̇`.
+    /// Torque `u` \[N·m\] and `Ĵ̇`.
     #[inline]
     pub fn torque(
         &self,
@@ -217,7 +217,7 @@ pub struct HalfAngleRobustSmooth<T: Real> {
 }
 
 impl<T: Real> HalfAngleRobustSmooth<T> {
-    /// Torque `u` [N·m].
+    /// Torque `u` \[N·m\].
     #[inline]
     pub fn torque(
         &self,

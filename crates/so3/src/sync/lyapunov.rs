@@ -305,12 +305,12 @@ impl<T: Real> UltimateBound<T> {
         })
     }
 
-    /// The decay rate `β` [1/s].
+    /// The decay rate `β` \[1/s\].
     pub fn beta(&self) -> T {
         self.beta
     }
 
-    /// The bound on `V(t)` given `V(0) = v0`, `t ≥ 0` [s].
+    /// The bound on `V(t)` given `V(0) = v0`, `t ≥ 0` \[s\].
     pub fn at(&self, t: T, v0: T) -> T {
         let e = (-self.beta * t).exp();
         e * v0 + self.limit() * (T::one() - e)

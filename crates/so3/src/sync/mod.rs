@@ -1,8 +1,8 @@
 //! The attitude synchronization laws of Chapter 3 (Sections 3.2–3.3), per agent.
 //!
-//! Agent `k` knows its attitude `Rₖ`, body rate `Ωₖ` [rad/s], its inertia `Jₖ` or an
+//! Agent `k` knows its attitude `Rₖ`, body rate `Ωₖ` \[rad/s\], its inertia `Jₖ` or an
 //! estimate `Ĵₖ`, and from each neighbour `j` the message `(aₖⱼ, Rⱼ, Ωⱼ)`
-//! ([`Neighbor`](crate::law::Neighbor)). Every law is a pure function of these: no
+//! ([`Neighbor`]). Every law is a pure function of these: no
 //! heap, no panic, `f32` and `f64`, gains validated once in blocks ([`SyncGains`],
 //! [`Inertia`], [`Adaptation`], [`SmoothRobust`], [`SignRobust`]).
 //!

@@ -50,7 +50,7 @@ pub struct TraceAdaptive<T: Real> {
 }
 
 impl<T: Real> TraceAdaptive<T> {
-    /// Torque `u` [N·m] and `Ĵ̇` for agent `own` with inertia estimate `j_hat`.
+    /// Torque `u` \[N·m\] and `Ĵ̇` for agent `own` with inertia estimate `j_hat`.
     #[inline]
     pub fn torque(
         &self,
@@ -101,7 +101,7 @@ pub struct TraceRobustSmooth<T: Real> {
 }
 
 impl<T: Real> TraceRobustSmooth<T> {
-    /// Torque `u` [N·m] and `Ĵ̇`.
+    /// Torque `u` \[N·m\] and `Ĵ̇`.
     #[inline]
     pub fn torque(
         &self,
@@ -150,7 +150,7 @@ pub struct TraceRobustSign<T: Real> {
 }
 
 impl<T: Real> TraceRobustSign<T> {
-    /// Torque `u` [N·m] and `Ĵ̇`.
+    /// Torque `u` \[N·m\] and `Ĵ̇`.
     #[inline]
     pub fn torque(
         &self,

@@ -13,10 +13,18 @@ use crate::weighted_error::to_f64;
 /// inertia parameters `I_i` or their estimates `Î_i`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "U: serde::Serialize",
+        deserialize = "U: serde::Deserialize<'de> + Copy"
+    ))
+)]
 pub struct PerTerm<U, const N: usize> {
     /// The value for the rigid part, `i = 0`.
     pub rigid: U,
     /// The values for the terms `i = 1..=N` (`terms[i − 1]` belongs to `ψᵢ`).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub terms: [U; N],
 }
 
@@ -183,12 +191,20 @@ impl core::error::Error for FuelTankError {}
 /// When the tank is empty (`m_T ≤ 0`) the flow stops: [`FuelTank::psi_rate`] returns zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: serde::Serialize",
+        deserialize = "T: serde::Deserialize<'de>"
+    ))
+)]
 pub struct FuelTank<T: Real, const N: usize> {
     dry_inertia: Matrix3<T>,
     initial_mass: T,
     tank_position: Vector3<T>,
     shape: Vector3<T>,
     /// `c₁` (depletion, > 0) then `c₂ … c_N` (small corrections).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     coefficients: [T; N],
 }
 

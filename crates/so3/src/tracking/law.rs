@@ -55,10 +55,19 @@ pub struct Reference<T: Real> {
 /// The measured inertia signals `ψᵢ` and `ψ̇ᵢ` of (3.92).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: serde::Serialize",
+        deserialize = "T: serde::Deserialize<'de>"
+    ))
+)]
 pub struct InertiaSignals<T: Real, const N: usize> {
     /// `ψᵢ`.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub psi: [T; N],
     /// `ψ̇ᵢ`.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub psi_dot: [T; N],
 }
 
