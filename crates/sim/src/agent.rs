@@ -6,6 +6,41 @@
 //! its own thread; a shared-memory transport can give each its own process. The
 //! arithmetic is the same in all three, so the results are bit-identical.
 //!
+//! # One agent per thread or per process
+//! A process that runs only agent `k` builds the same slice from the scenario and `k`
+//! ([`crate::runner::Runner::agent_config`]) and drives it through its own endpoint:
+//! ```
+//! use formation_sim::agent::AgentRunner;
+//! use formation_sim::scenario::bundled;
+//! use formation_sim::transport::inproc::InprocBus;
+//! use formation_sim::{Runner, Scenario};
+//!
+//! let mut scenario = Scenario::from_toml(bundled("tree13").unwrap()).unwrap();
+//! scenario.duration = 0.05;
+//! let runner = Runner::new(scenario).unwrap();
+//! let bus = InprocBus::new(13);
+//! let finals: Vec<_> = std::thread::scope(|s| {
+//!     let handles: Vec<_> = (0..13)
+//!         .map(|k| {
+//!             let cfg = runner.agent_config(k).unwrap();
+//!             let endpoint = bus.endpoint(k, cfg.neighbors.iter().map(|l| l.agent).collect());
+//!             s.spawn(move || {
+//!                 let mut agent = AgentRunner::new(cfg, endpoint).unwrap();
+//!                 let mut last = None;
+//!                 agent.run(10, |sample| last = Some(sample)).unwrap();
+//!                 last.unwrap()
+//!             })
+//!         })
+//!         .collect();
+//!     handles.into_iter().map(|h| h.join().unwrap()).collect()
+//! });
+//! // the same bits as the sequential runner
+//! let seq = runner.run(&mut formation_sim::runner::NoHooks).unwrap();
+//! for (k, f) in finals.iter().enumerate() {
+//!     assert_eq!(seq.log.agents[k].last(), Some(f));
+//! }
+//! ```
+//!
 //! # Exchange timing (zero-order hold)
 //! Step `k` (from `t_{k−1} = (k−1)h` to `t_k = kh`) reads the neighbours' messages of
 //! exchange `k − 1` (their states at `t_{k−1}`) and holds them constant over all four

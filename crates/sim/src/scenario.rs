@@ -573,9 +573,29 @@ pub const BUNDLED: &[(&str, &str)] = &[
     ),
 ];
 
-/// A bundled scenario by name (with or without `.toml`).
+/// Short names of bundled scenarios: `(alias, name)`.
+pub const ALIASES: &[(&str, &str)] = &[
+    ("tree13", "fig3_11_tree13_optimal_adaptive"),
+    ("star13", "fig3_10b_star13_optimal_adaptive"),
+];
+
+/// A bundled scenario by name or alias, with or without a directory and `.toml`
+/// (so `scenarios/fig3_11_tree13_optimal_adaptive.toml` resolves from any directory).
+///
+/// # Examples
+/// ```
+/// use formation_sim::scenario::bundled;
+/// assert!(bundled("tree13").is_some());
+/// assert_eq!(bundled("scenarios/tree13.toml"), bundled("fig3_11_tree13_optimal_adaptive"));
+/// assert!(bundled("no-such").is_none());
+/// ```
 pub fn bundled(name: &str) -> Option<&'static str> {
-    let stem = name.strip_suffix(".toml").unwrap_or(name);
+    let file = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    let stem = file.strip_suffix(".toml").unwrap_or(file);
+    let stem = ALIASES
+        .iter()
+        .find(|(a, _)| *a == stem)
+        .map_or(stem, |(_, n)| *n);
     BUNDLED.iter().find(|(n, _)| *n == stem).map(|(_, t)| *t)
 }
 

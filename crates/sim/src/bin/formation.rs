@@ -15,7 +15,7 @@ use formation_sim::plot::{self, PlotOptions};
 use formation_sim::record::{AgentChannel, RecordOptions, Recorder};
 use formation_sim::runner::RunHooks;
 use formation_sim::sample::{AgentSample, NetworkSample};
-use formation_sim::scenario::{BUNDLED, bundled};
+use formation_sim::scenario::{ALIASES, BUNDLED, bundled};
 use formation_sim::{Runner, Scenario, SimError, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -178,7 +178,11 @@ fn list() {
         let description = Scenario::from_toml(text)
             .map(|s| s.description)
             .unwrap_or_default();
-        println!("{name:width$}  {description}");
+        let alias = ALIASES
+            .iter()
+            .find(|(_, n)| n == name)
+            .map_or(String::new(), |(a, _)| format!(" (alias: {a})"));
+        println!("{name:width$}  {description}{alias}");
     }
 }
 
