@@ -406,7 +406,8 @@ impl<T: Transport> AgentRunner<T> {
     /// own state over `h` (RKMK4, neighbours held), publish exchange `k`.
     ///
     /// # Errors
-    /// [`SimError::Transport`] when the transport fails.
+    /// [`SimError::Transport`] when the transport fails, [`SimError::Diverged`] when
+    /// the new state is not finite (a step too large for the gains, for example).
     pub fn step(&mut self) -> Result<(), SimError> {
         self.gather()?;
         let h = self.config.step;
@@ -441,6 +442,15 @@ impl<T: Transport> AgentRunner<T> {
                 + (d1.omega_dot + (d2.omega_dot + d3.omega_dot) * 2.0 + d4.omega_dot) * sixth,
             estimates: est,
         };
+        let finite = self.state.omega.iter().all(|x| x.is_finite())
+            && self.state.attitude.matrix().iter().all(|x| x.is_finite())
+            && self.state.estimates.iter().all(|x| x.is_finite());
+        if !finite {
+            return Err(SimError::Diverged {
+                agent: self.config.index,
+                time: self.time_of(self.step + 1),
+            });
+        }
         self.sample_state = s0;
         self.sample_torque = d1.torque;
         self.sample_step = self.step;

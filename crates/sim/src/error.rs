@@ -319,6 +319,17 @@ pub enum SimError {
         /// The cause.
         source: std::io::Error,
     },
+    /// An agent's state stopped being finite: the run diverged (step too large for the
+    /// gains, or an unstable law); reported instead of a summary full of NaN.
+    #[error(
+        "agent {agent}: the state is no longer finite at t = {time} s (the run diverged; try a smaller step)"
+    )]
+    Diverged {
+        /// The agent.
+        agent: u32,
+        /// Simulation time of the non-finite state [s].
+        time: f64,
+    },
     /// An agent thread panicked.
     #[error("agent thread {0} panicked")]
     AgentThread(u32),

@@ -211,3 +211,18 @@ fn bundled_tree_records_and_plots_and_recordings_are_identical_across_runs() {
         "recordings or summaries differ between runs"
     );
 }
+
+#[test]
+fn a_diverging_run_is_an_error_not_a_summary_of_nan() {
+    // μ = 5000 with h = 0.1 s: RK4 is far outside its stability region.
+    let dir = tempfile::tempdir().unwrap();
+    let text = GOOD
+        .replace("mu = 5.0", "mu = 5000.0")
+        .replace("step = 0.01", "step = 0.1");
+    let path = write(dir.path(), "diverge.toml", &text);
+    let sum = dir.path().join("s.json");
+    let o = formation(&["run", &path, "--summary", sum.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("diverged"), "{}", stderr(&o));
+    assert!(!sum.exists());
+}
