@@ -238,14 +238,6 @@ pub struct AgentRunner<T: Transport> {
     missed: u64,
 }
 
-/// The time derivative of one agent's state: body rate (for `R`), `Ω̇`, estimate rates.
-struct Deriv {
-    omega: Vector3<f64>,
-    omega_dot: Vector3<f64>,
-    est: [f64; MAX_ESTIMATES],
-    torque: Vector3<f64>,
-}
-
 /// `dexp⁻¹` of the right trivialization, truncated after the Θ² term (order 4).
 #[inline]
 fn dexpinv(theta: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
@@ -366,39 +358,38 @@ impl<T: Transport> AgentRunner<T> {
         Ok(())
     }
 
-    fn deriv(&self, t: f64, s: &BodyState, delta: &Vector3<f64>) -> Deriv {
+    /// `(Ω̇, u)` at a stage, writing the estimate rates into `rate` (first `n_est` words).
+    fn deriv(
+        &self,
+        t: f64,
+        attitude: &SO3<f64>,
+        omega: &Vector3<f64>,
+        est: &[f64],
+        delta: &Vector3<f64>,
+        rate: &mut [f64],
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let own = RigidBodyState {
-            attitude: s.attitude,
-            omega: s.omega,
+            attitude: *attitude,
+            omega: *omega,
         };
-        let mut est = [0.0; MAX_ESTIMATES];
+        let n = self.n_est;
         let torque = self.config.law.torque(
             t,
             &own,
-            &s.estimates[..self.n_est],
+            est.get(..n).unwrap_or(&[]),
             &self.neighbors,
-            &mut est[..self.n_est],
+            rate.get_mut(..n).unwrap_or(&mut []),
         );
         let j = &self.config.inertia;
         // (3.4): J Ω̇ = (JΩ) × Ω + u + δ
-        let omega_dot = self.inertia_inv * ((j * s.omega).cross(&s.omega) + torque + delta);
-        Deriv {
-            omega: s.omega,
-            omega_dot,
-            est,
-            torque,
-        }
+        let omega_dot = self.inertia_inv * ((j * omega).cross(omega) + torque + delta);
+        (omega_dot, torque)
     }
 
-    fn stage(&self, base: &BodyState, theta: &Vector3<f64>, h: f64, d: &Deriv) -> BodyState {
-        let mut est = base.estimates;
-        for (e, r) in est.iter_mut().zip(d.est.iter()).take(self.n_est) {
-            *e += h * r;
-        }
-        BodyState {
-            attitude: base.attitude * SO3::exp(theta),
-            omega: base.omega + d.omega_dot * h,
-            estimates: est,
+    /// `e + h r` on the first `n_est` words into `out`.
+    fn axpy(&self, e: &[f64], h: f64, r: &[f64], out: &mut [f64]) {
+        for ((o, e), r) in out.iter_mut().zip(e).zip(r).take(self.n_est) {
+            *o = e + h * r;
         }
     }
 
@@ -415,31 +406,53 @@ impl<T: Transport> AgentRunner<T> {
         let held = self.config.disturbance.for_step(t0);
         let dist = |t: f64| self.config.disturbance.at(&held, t);
         let s0 = self.state;
-        let d1 = self.deriv(t0, &s0, &dist(t0));
-        let k1 = d1.omega;
-        let th2 = k1 * (0.5 * h);
-        let s2 = self.stage(&s0, &th2, 0.5 * h, &d1);
-        let d2 = self.deriv(t0 + 0.5 * h, &s2, &dist(t0 + 0.5 * h));
-        let k2 = dexpinv(&th2, &d2.omega);
-        let th3 = k2 * (0.5 * h);
-        let s3 = self.stage(&s0, &th3, 0.5 * h, &d2);
-        let d3 = self.deriv(t0 + 0.5 * h, &s3, &dist(t0 + 0.5 * h));
-        let k3 = dexpinv(&th3, &d3.omega);
+        let (r0, w0, e0) = (s0.attitude, s0.omega, &s0.estimates);
+        let (mut r1, mut r2, mut r3, mut r4) = (
+            [0.0; MAX_ESTIMATES],
+            [0.0; MAX_ESTIMATES],
+            [0.0; MAX_ESTIMATES],
+            [0.0; MAX_ESTIMATES],
+        );
+        let mut se = [0.0; MAX_ESTIMATES];
+        let (half, th) = (0.5 * h, t0 + 0.5 * h);
+        // stage 1 at (R, Ω, E)
+        let (a1, u1) = self.deriv(t0, &r0, &w0, e0, &dist(t0), &mut r1);
+        let k1 = w0;
+        // stage 2 at R exp(h/2 K1)
+        let th2 = k1 * half;
+        let w2 = w0 + a1 * half;
+        self.axpy(e0, half, &r1, &mut se);
+        let (a2, _) = self.deriv(th, &(r0 * SO3::exp(&th2)), &w2, &se, &dist(th), &mut r2);
+        let k2 = dexpinv(&th2, &w2);
+        // stage 3 at R exp(h/2 K2)
+        let th3 = k2 * half;
+        let w3 = w0 + a2 * half;
+        self.axpy(e0, half, &r2, &mut se);
+        let (a3, _) = self.deriv(th, &(r0 * SO3::exp(&th3)), &w3, &se, &dist(th), &mut r3);
+        let k3 = dexpinv(&th3, &w3);
+        // stage 4 at R exp(h K3)
         let th4 = k3 * h;
-        let s4 = self.stage(&s0, &th4, h, &d3);
-        let d4 = self.deriv(t0 + h, &s4, &dist(t0 + h));
-        let k4 = dexpinv(&th4, &d4.omega);
+        let w4 = w0 + a3 * h;
+        self.axpy(e0, h, &r3, &mut se);
+        let (a4, _) = self.deriv(
+            t0 + h,
+            &(r0 * SO3::exp(&th4)),
+            &w4,
+            &se,
+            &dist(t0 + h),
+            &mut r4,
+        );
+        let k4 = dexpinv(&th4, &w4);
 
         let sixth = h / 6.0;
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * sixth;
         let mut est = s0.estimates;
         for (i, e) in est.iter_mut().enumerate().take(self.n_est) {
-            *e += sixth * (d1.est[i] + 2.0 * (d2.est[i] + d3.est[i]) + d4.est[i]);
+            *e += sixth * (r1[i] + 2.0 * (r2[i] + r3[i]) + r4[i]);
         }
         self.state = BodyState {
-            attitude: s0.attitude * SO3::exp(&theta),
-            omega: s0.omega
-                + (d1.omega_dot + (d2.omega_dot + d3.omega_dot) * 2.0 + d4.omega_dot) * sixth,
+            attitude: r0 * SO3::exp(&theta),
+            omega: w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth,
             estimates: est,
         };
         let finite = self.state.omega.iter().all(|x| x.is_finite())
@@ -452,7 +465,7 @@ impl<T: Transport> AgentRunner<T> {
             });
         }
         self.sample_state = s0;
-        self.sample_torque = d1.torque;
+        self.sample_torque = u1;
         self.sample_step = self.step;
         self.step += 1;
         self.transport.publish(&self.message())?;
@@ -480,8 +493,16 @@ impl<T: Transport> AgentRunner<T> {
         self.gather()?;
         let t = self.time_of(self.step);
         let s = self.state;
-        let d = self.deriv(t, &s, &Vector3::zeros());
-        Ok(make_sample(self.config.index, t, &s, &d.torque, self.n_est))
+        let mut rate = [0.0; MAX_ESTIMATES];
+        let (_, torque) = self.deriv(
+            t,
+            &s.attitude,
+            &s.omega,
+            &s.estimates,
+            &Vector3::zeros(),
+            &mut rate,
+        );
+        Ok(make_sample(self.config.index, t, &s, &torque, self.n_est))
     }
 
     /// Runs the whole loop of this agent alone (one thread or one process per agent):
