@@ -8,4 +8,6 @@
 #![forbid(unsafe_code)]
 #![warn(clippy::std_instead_of_core, clippy::alloc_instead_of_core)]
 #[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("formation-consensus needs the `std` or the `libm` feature for floating-point functions");
+compile_error!(
+    "formation-consensus needs the `std` or the `libm` feature for floating-point functions"
+);

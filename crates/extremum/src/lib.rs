@@ -7,4 +7,6 @@
 #![forbid(unsafe_code)]
 #![warn(clippy::std_instead_of_core, clippy::alloc_instead_of_core)]
 #[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("formation-extremum needs the `std` or the `libm` feature for floating-point functions");
+compile_error!(
+    "formation-extremum needs the `std` or the `libm` feature for floating-point functions"
+);

@@ -44,7 +44,11 @@ pub enum AntipodalPolicy {
 
 /// Relative rate `Ωⱼ − QᵀΩᵢ` in the body frame of `j`, with which `Q̇ = Q hat(·)`.
 #[inline]
-fn relative_rate<T: Real>(q: &Matrix3<T>, omega_i: &Vector3<T>, omega_j: &Vector3<T>) -> Vector3<T> {
+fn relative_rate<T: Real>(
+    q: &Matrix3<T>,
+    omega_i: &Vector3<T>,
+    omega_j: &Vector3<T>,
+) -> Vector3<T> {
     omega_j - q.tr_mul(omega_i)
 }
 
@@ -78,7 +82,11 @@ pub fn trace_error<T: Real>(
     let tr = q.trace();
     let w = relative_rate(&q, omega_i, omega_j);
     let rate = (Matrix3::identity() * tr - q.transpose()) * w * half;
-    ErrorEval { value: (T::lit(3.0) - tr) * half, vector: vee(&q), rate }
+    ErrorEval {
+        value: (T::lit(3.0) - tr) * half,
+        vector: vee(&q),
+        rate,
+    }
 }
 
 /// The half-angle ("optimal norm") error between `Rᵢ` and `Rⱼ`, Eqs. (3.41)–(3.43).
@@ -123,8 +131,16 @@ pub fn half_angle_error<T: Real>(
     if w == T::zero() && policy == AntipodalPolicy::Printed {
         // "otherwise" branch of (3.47): ½(Q − Qᵀ)^∨ = vee(Q) and its derivative.
         let rate = (Matrix3::identity() * qm.trace() - qm.transpose()) * om * T::lit(0.5);
-        return ErrorEval { value, vector: vee(&qm), rate };
+        return ErrorEval {
+            value,
+            vector: vee(&qm),
+            rate,
+        };
     }
     let rate = (om * w + v.cross(&om)) * T::lit(0.5);
-    ErrorEval { value, vector: v, rate }
+    ErrorEval {
+        value,
+        vector: v,
+        rate,
+    }
 }

@@ -32,7 +32,9 @@ impl<T: Real> SO3<T> {
     /// The identity rotation.
     #[inline]
     pub fn identity() -> Self {
-        Self { matrix: Matrix3::identity() }
+        Self {
+            matrix: Matrix3::identity(),
+        }
     }
 
     /// Wraps `matrix` without any check.
@@ -57,11 +59,15 @@ impl<T: Real> SO3<T> {
         }
         let deviation = (matrix.transpose() * matrix - Matrix3::identity()).norm();
         if !(deviation <= tol) {
-            return Err(SO3Error::NotOrthogonal { deviation: to_f64(deviation) });
+            return Err(SO3Error::NotOrthogonal {
+                deviation: to_f64(deviation),
+            });
         }
         let determinant = matrix.determinant();
         if determinant <= T::zero() {
-            return Err(SO3Error::Reflection { determinant: to_f64(determinant) });
+            return Err(SO3Error::Reflection {
+                determinant: to_f64(determinant),
+            });
         }
         Ok(Self { matrix })
     }
@@ -168,7 +174,9 @@ impl<T: Real> SO3<T> {
             (theta.sin() / theta, T::lit(2.0) * s * s / theta2)
         };
         let k = crate::hat(omega);
-        Self { matrix: Matrix3::identity() + k * a + k * k * b }
+        Self {
+            matrix: Matrix3::identity() + k * a + k * k * b,
+        }
     }
 
     /// The rotation vector `ω` with `exp(ω) = self` and `‖ω‖ = θ ∈ [0, π]`.
@@ -228,14 +236,18 @@ impl<T: Real> SO3<T> {
     #[inline]
     #[must_use]
     pub fn inverse(&self) -> Self {
-        Self { matrix: self.matrix.transpose() }
+        Self {
+            matrix: self.matrix.transpose(),
+        }
     }
 
     /// `selfᵀ · other` without forming the transpose: the relative attitude `Q = RᵢᵀRⱼ`.
     #[inline]
     #[must_use]
     pub fn between(&self, other: &Self) -> Self {
-        Self { matrix: self.matrix.tr_mul(&other.matrix) }
+        Self {
+            matrix: self.matrix.tr_mul(&other.matrix),
+        }
     }
 
     /// `R hat(Ω)`, the attitude rate of the kinematics (3.5).
@@ -249,7 +261,9 @@ impl<T: Real> Mul for SO3<T> {
     type Output = Self;
     #[inline]
     fn mul(self, rhs: Self) -> Self {
-        Self { matrix: self.matrix * rhs.matrix }
+        Self {
+            matrix: self.matrix * rhs.matrix,
+        }
     }
 }
 

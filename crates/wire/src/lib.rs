@@ -1,45 +1,32 @@
 //! Wire messages of formation agents: fixed-size, `Copy`, `#[repr(C)]`, the same bytes
 //! whether they travel in-process or through shared memory.
+//!
+//! Three messages exist:
+//! - [`StateMessage`]: what one agent broadcasts after each step.
+//! - [`StepCommand`]: what a supervisor tells the agent processes (start, stop).
+//! - [`FaultNotice`]: what an agent reports about a fault it saw (a dead neighbour, a
+//!   rejected message).
+//!
+//! With the feature `iceoryx2` every message derives iceoryx2's `ZeroCopySend` with a
+//! versioned type name ([`StateMessage::TYPE_NAME`], ...): a sender and a receiver built
+//! from different layouts refuse to connect instead of reading garbage. Bump the
+//! version suffix whenever a layout changes; the layout tests pin size, alignment and
+//! field offsets.
+//!
+//! # Examples
+//! ```
+//! use formation_wire::StateMessage;
+//! let msg = StateMessage { agent: 3, step: 7, sequence: 8, ..StateMessage::default() };
+//! assert_eq!(core::mem::size_of::<StateMessage>(), 280);
+//! assert_eq!(msg.attitude, [1.0, 0.0, 0.0, 0.0]);
+//! ```
 #![no_std]
-#![forbid(unsafe_code)]
+#![cfg_attr(not(feature = "iceoryx2"), forbid(unsafe_code))]
 
-/// Capacity of [`StateMessage::payload`]: law-specific data (adaptive estimates,
-/// positions, consensus estimates) in `f64` words.
-pub const PAYLOAD_LEN: usize = 24;
+// The `ZeroCopySend` derive expands to an `unsafe impl` (the layout promise); the lint
+// is allowed for the module holding the derives only, which contains no hand-written
+// unsafe code.
+#[cfg_attr(feature = "iceoryx2", allow(unsafe_code))]
+mod messages;
 
-/// What one agent broadcasts after each step: its state, stamped.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StateMessage {
-    /// Index of the sending agent in the scenario.
-    pub agent: u32,
-    /// Number of meaningful words in [`StateMessage::payload`].
-    pub payload_len: u32,
-    /// Step index of the exchange this message belongs to.
-    pub step: u64,
-    /// Sequence number, strictly increasing per sender.
-    pub sequence: u64,
-    /// Simulation time of the state [s].
-    pub time: f64,
-    /// Attitude as a unit quaternion `(w, x, y, z)`.
-    pub attitude: [f64; 4],
-    /// Body rate `Ω` [rad/s].
-    pub omega: [f64; 3],
-    /// Law-specific data, the first `payload_len` words meaningful.
-    pub payload: [f64; PAYLOAD_LEN],
-}
-
-impl Default for StateMessage {
-    fn default() -> Self {
-        Self {
-            agent: 0,
-            payload_len: 0,
-            step: 0,
-            sequence: 0,
-            time: 0.0,
-            attitude: [1.0, 0.0, 0.0, 0.0],
-            omega: [0.0; 3],
-            payload: [0.0; PAYLOAD_LEN],
-        }
-    }
-}
+pub use messages::*;

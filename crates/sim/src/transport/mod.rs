@@ -8,6 +8,9 @@
 
 use formation_wire::StateMessage;
 
+#[cfg(feature = "iceoryx2")]
+pub mod iceoryx2;
+
 /// A transport failure.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -51,4 +54,11 @@ pub trait Transport: Send {
 
     /// Whether `neighbor` is believed alive.
     fn is_alive(&self, neighbor: u32) -> bool;
+
+    /// Events the endpoint saw since the last call (rejected messages, neighbours
+    /// declared dead), oldest first, for the recording. Endpoints that see none keep
+    /// the default, which returns nothing.
+    fn take_events(&mut self) -> Vec<crate::sample::Event> {
+        Vec::new()
+    }
 }

@@ -1,0 +1,784 @@
+//! The iceoryx2 shared-memory [`Transport`]: every agent is an iceoryx2 node.
+//!
+//! # Services of one run
+//! For a run `R` in a domain (an iceoryx2 file prefix, see [`Domain`]):
+//! - `formation/R/agent/k/state` — publish-subscribe of [`StateMessage`]: agent `k` is
+//!   the only publisher, each agent reading `k` (and an optional observer) subscribes.
+//! - `formation/R/agent/k/wake` — event: every agent that `k` reads notifies it after
+//!   publishing, so `k` blocks in [`Transport::barrier`] instead of spinning.
+//!
+//! Service limits are computed from the graph ([`Links`]), never the small defaults:
+//! subscribers per state service = the largest out-degree + observers, notifiers per wake
+//! service = the largest in-degree, history and subscriber buffer = the largest link
+//! delay + 2, nodes = subscribers + publishers.
+//!
+//! # Exchange timing
+//! In lockstep ([`SyncMode::Lockstep`]) [`Transport::latest`] returns the newest message
+//! of a step no later than the last completed barrier, even when a fast neighbour has
+//! already published the next exchange. That is what the in-process transport returns,
+//! so lockstep runs are bit-identical. In free-running mode ([`SyncMode::FreeRunning`])
+//! the barrier paces the agent on its own clock and `latest` returns the newest sample.
+//!
+//! # Faults
+//! Every received message passes [`validate::validate`]; a rejection is counted and
+//! reported as an event ([`Transport::take_events`]), the message never stored. A
+//! neighbour is declared dead when its iceoryx2 node is dead or gone (checked while a
+//! barrier waits, every [`IpcOptions::liveness_poll`]) or when it stays silent past
+//! [`IpcOptions::deadline`]; the dead node's stale resources are removed at once.
+//! Per-link drop and delay live in [`faults::LinkFaults`], a wrapper for any transport.
+
+pub mod faults;
+pub mod validate;
+
+use std::collections::VecDeque;
+use std::time::{Duration, Instant};
+
+use formation_wire::StateMessage;
+use iceoryx2::node::NodeView;
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+
+use self::validate::{Expectation, validate};
+use super::{Transport, TransportError};
+use crate::sample::Event;
+
+/// The iceoryx2 service flavour used: ports are `Send`, so an endpoint can move to the
+/// thread that runs its agent.
+pub type Ipc = ipc_threadsafe::Service;
+
+/// An isolated iceoryx2 domain: the file prefix of every shared-memory segment, node and
+/// service file. Runs in different domains never see each other.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Domain {
+    prefix: String,
+}
+
+impl Domain {
+    /// The domain of `formation run` when none is given.
+    pub const DEFAULT_PREFIX: &'static str = "formation_";
+
+    /// A domain with the given file prefix (ASCII letters, digits, `_`, `-`, `.`).
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if the prefix is empty, too long or holds other
+    /// characters.
+    pub fn new(prefix: &str) -> Result<Self, TransportError> {
+        let ok = !prefix.is_empty()
+            && prefix.len() <= 64
+            && prefix
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'-' | b'.'));
+        if ok {
+            Ok(Self {
+                prefix: prefix.to_owned(),
+            })
+        } else {
+            Err(TransportError::Backend(format!(
+                "domain prefix {prefix:?} must be 1..=64 characters of [A-Za-z0-9_.-]"
+            )))
+        }
+    }
+
+    /// A fresh domain unique to this process and instant, starting with `stem`
+    /// (for tests and parallel runs).
+    ///
+    /// # Errors
+    /// As [`Domain::new`].
+    pub fn unique(stem: &str) -> Result<Self, TransportError> {
+        Self::new(&format!("{stem}_{}_", unique_token()))
+    }
+
+    /// The file prefix.
+    pub fn prefix(&self) -> &str {
+        &self.prefix
+    }
+
+    /// The iceoryx2 configuration of this domain.
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if iceoryx2 refuses the prefix.
+    pub fn config(&self) -> Result<Config, TransportError> {
+        let mut config = Config::default();
+        config.global.prefix = FileName::new(self.prefix.as_bytes()).map_err(backend)?;
+        Ok(config)
+    }
+
+    /// Removes the stale resources (shared memory, node and service files) of every dead
+    /// node in this domain, for example those of a run whose processes were killed.
+    /// Returns how many dead nodes were cleaned up.
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if the nodes cannot be listed.
+    pub fn cleanup_stale(&self) -> Result<usize, TransportError> {
+        let config = self.config()?;
+        let mut dead = Vec::new();
+        Node::<Ipc>::list(&config, |state| {
+            if let NodeState::Dead(view) = state {
+                dead.push(view);
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(backend)?;
+        let mut cleaned = 0;
+        for view in dead {
+            if view.try_remove_stale_resources().is_ok() {
+                cleaned += 1;
+            }
+        }
+        Ok(cleaned)
+    }
+
+    /// Counts the nodes of this domain by state: `(alive, dead)`.
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if the nodes cannot be listed.
+    pub fn node_counts(&self) -> Result<(usize, usize), TransportError> {
+        let config = self.config()?;
+        let (mut alive, mut dead) = (0, 0);
+        Node::<Ipc>::list(&config, |state| {
+            match state {
+                NodeState::Alive(_) => alive += 1,
+                NodeState::Dead(_) => dead += 1,
+                _ => {}
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(backend)?;
+        Ok((alive, dead))
+    }
+}
+
+/// A token unique to this process and call: process id, a per-process counter and the
+/// clock's nanoseconds.
+pub fn unique_token() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    format!("{}x{n}x{nanos:x}", std::process::id())
+}
+
+/// Who reads whom: `neighbors[i]` are the agents whose messages agent `i` reads, the
+/// union over every topology the run switches through.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Links {
+    neighbors: Vec<Vec<u32>>,
+    readers: Vec<Vec<u32>>,
+}
+
+impl Links {
+    /// The links of a network from each agent's in-neighbour list.
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if a neighbour index is out of range or an agent
+    /// lists itself.
+    pub fn new(neighbors: Vec<Vec<u32>>) -> Result<Self, TransportError> {
+        let n = neighbors.len();
+        let mut readers = vec![Vec::new(); n];
+        let mut neighbors = neighbors;
+        for (i, list) in neighbors.iter_mut().enumerate() {
+            list.sort_unstable();
+            list.dedup();
+            for &j in list.iter() {
+                let reader = u32::try_from(i).map_err(backend)?;
+                let Some(r) = readers.get_mut(j as usize) else {
+                    return Err(TransportError::Backend(format!(
+                        "agent {i} lists neighbour {j}, but the network has {n} agents"
+                    )));
+                };
+                if j == reader {
+                    return Err(TransportError::Backend(format!(
+                        "agent {i} lists itself as its neighbour"
+                    )));
+                }
+                r.push(reader);
+            }
+        }
+        Ok(Self { neighbors, readers })
+    }
+
+    /// The links of an undirected graph given by its edges.
+    ///
+    /// # Errors
+    /// As [`Links::new`].
+    pub fn undirected(agents: usize, edges: &[(u32, u32)]) -> Result<Self, TransportError> {
+        let mut neighbors = vec![Vec::new(); agents];
+        for &(a, b) in edges {
+            for (x, y) in [(a, b), (b, a)] {
+                neighbors
+                    .get_mut(x as usize)
+                    .ok_or_else(|| {
+                        TransportError::Backend(format!(
+                            "edge ({a}, {b}) names an agent beyond {agents}"
+                        ))
+                    })?
+                    .push(y);
+            }
+        }
+        Self::new(neighbors)
+    }
+
+    /// Number of agents.
+    pub fn agents(&self) -> usize {
+        self.neighbors.len()
+    }
+
+    /// The agents that `agent` reads.
+    pub fn neighbors(&self, agent: u32) -> &[u32] {
+        self.neighbors
+            .get(agent as usize)
+            .map_or(&[], Vec::as_slice)
+    }
+
+    /// The agents that read `agent`.
+    pub fn readers(&self, agent: u32) -> &[u32] {
+        self.readers.get(agent as usize).map_or(&[], Vec::as_slice)
+    }
+
+    fn max_in_degree(&self) -> usize {
+        self.neighbors.iter().map(Vec::len).max().unwrap_or(0)
+    }
+
+    fn max_out_degree(&self) -> usize {
+        self.readers.iter().map(Vec::len).max().unwrap_or(0)
+    }
+}
+
+/// How agents keep time with each other.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SyncMode {
+    /// Every agent waits for its live neighbours' message of each exchange; trajectories
+    /// equal the in-process transport's bit for bit.
+    Lockstep,
+    /// Every agent runs on its own clock, one step per `period`, using the newest
+    /// sample it has; neighbours are never waited for.
+    FreeRunning {
+        /// Wall-clock duration of one step.
+        period: Duration,
+    },
+}
+
+/// Options of an iceoryx2 endpoint. All agents of a run must use equal values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IpcOptions {
+    /// The iceoryx2 domain (file prefix).
+    pub domain: Domain,
+    /// The run's name inside the domain (part of every service name).
+    pub run: String,
+    /// Lockstep or free-running.
+    pub mode: SyncMode,
+    /// A live neighbour silent for this long while a barrier waits is declared dead.
+    pub deadline: Duration,
+    /// While a barrier waits, node liveness is checked this often.
+    pub liveness_poll: Duration,
+    /// Busy-poll this long before blocking on the wake event (0: block at once).
+    pub spin: Duration,
+    /// How long [`IceoryxTransport::connect`] waits for the neighbours to appear.
+    pub connect_timeout: Duration,
+    /// Observers (recorders) that subscribe to every state service besides the agents.
+    pub observers: usize,
+    /// Largest link delay in steps the run uses (sizes history and buffers).
+    pub max_delay: usize,
+    /// In free-running mode: how many steps ahead of this agent a neighbour may be
+    /// before its messages are rejected as from the future.
+    pub max_lead: u64,
+}
+
+impl IpcOptions {
+    /// Lockstep options with a 500 ms deadline, 50 ms liveness poll, 20 µs spin and a
+    /// 10 s connect timeout.
+    pub fn lockstep(domain: Domain, run: &str) -> Self {
+        Self {
+            domain,
+            run: run.to_owned(),
+            mode: SyncMode::Lockstep,
+            deadline: Duration::from_millis(500),
+            liveness_poll: Duration::from_millis(50),
+            spin: Duration::from_micros(20),
+            connect_timeout: Duration::from_secs(10),
+            observers: 0,
+            max_delay: 0,
+            max_lead: 1_000_000,
+        }
+    }
+
+    fn state_service(&self, agent: u32) -> String {
+        format!("formation/{}/agent/{agent}/state", self.run)
+    }
+
+    fn wake_service(&self, agent: u32) -> String {
+        format!("formation/{}/agent/{agent}/wake", self.run)
+    }
+
+    /// The iceoryx2 node name of `agent` in this run.
+    pub fn node_name(&self, agent: u32) -> String {
+        format!("formation/{}/agent/{agent}", self.run)
+    }
+}
+
+/// Per-neighbour counters of an endpoint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LinkStats {
+    /// Messages accepted.
+    pub accepted: u64,
+    /// Messages rejected by validation.
+    pub rejected: u64,
+}
+
+struct Inbound {
+    agent: u32,
+    subscriber: Subscriber<Ipc, StateMessage, ()>,
+    history: VecDeque<StateMessage>,
+    last_sequence: Option<u64>,
+    /// Rejected messages not yet matched to a barrier (each stands in for one
+    /// exchange of a misbehaving neighbour); reset by every accepted message.
+    pending_rejected: u32,
+    /// When the last message arrived; `None` before the first (the deadline
+    /// watchdog arms only then, so a slow start is no death).
+    last_heard: Option<Instant>,
+    alive: bool,
+    seen_node: bool,
+    stats: LinkStats,
+}
+
+impl Inbound {
+    fn newest_step(&self) -> Option<u64> {
+        self.history.back().map(|m| m.step)
+    }
+}
+
+/// One agent's iceoryx2 endpoint. See the [module docs](self).
+pub struct IceoryxTransport {
+    agent: u32,
+    options: IpcOptions,
+    config: Config,
+    inbound: Vec<Inbound>,
+    publisher: Publisher<Ipc, StateMessage, ()>,
+    notifiers: Vec<Notifier<Ipc>>,
+    listener: Listener<Ipc>,
+    history_len: usize,
+    /// The step of the last own publication.
+    own_step: Option<u64>,
+    own_time: f64,
+    /// The step of the last completed barrier.
+    done_step: Option<u64>,
+    clock_start: Option<Instant>,
+    events: Vec<Event>,
+    // The node owns every port's resources; it is dropped last.
+    node: Node<Ipc>,
+}
+
+fn backend<E: core::fmt::Debug>(e: E) -> TransportError {
+    TransportError::Backend(format!("{e:?}"))
+}
+
+fn service_name(name: &str) -> Result<ServiceName, TransportError> {
+    ServiceName::new(name).map_err(backend)
+}
+
+impl IceoryxTransport {
+    /// Creates agent `agent`'s node, its publisher, its subscribers to every neighbour
+    /// in `links` and its wake event, then waits (up to
+    /// [`IpcOptions::connect_timeout`]) until every reader has subscribed and every
+    /// neighbour publishes, so that no message of the first exchange is lost.
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if iceoryx2 fails or the neighbours do not appear
+    /// in time.
+    pub fn connect(options: IpcOptions, links: &Links, agent: u32) -> Result<Self, TransportError> {
+        let config = options.domain.config()?;
+        let node = NodeBuilder::new()
+            .name(&NodeName::new(&options.node_name(agent)).map_err(backend)?)
+            .config(&config)
+            .signal_handling_mode(SignalHandlingMode::Disabled)
+            .create::<Ipc>()
+            .map_err(backend)?;
+
+        let history_len = options.max_delay + 2;
+        let subscribers = links.max_out_degree() + options.observers + 1;
+        let open_state = |owner: u32| {
+            node.service_builder(&service_name(&options.state_service(owner))?)
+                .publish_subscribe::<StateMessage>()
+                .max_publishers(1)
+                .max_subscribers(subscribers)
+                .max_nodes(subscribers + 1)
+                .history_size(history_len)
+                .subscriber_max_buffer_size(history_len + 2)
+                .enable_safe_overflow(true)
+                .open_or_create()
+                .map_err(backend)
+        };
+        let notifiers_max = links.max_in_degree().max(1);
+        let open_wake = |owner: u32| {
+            node.service_builder(&service_name(&options.wake_service(owner))?)
+                .event()
+                .max_listeners(1)
+                .max_notifiers(notifiers_max)
+                .max_nodes(notifiers_max + 1)
+                .open_or_create()
+                .map_err(backend)
+        };
+
+        let own_state = open_state(agent)?;
+        let publisher = own_state.publisher_builder().create().map_err(backend)?;
+        let own_wake = open_wake(agent)?;
+        let listener = own_wake.listener_builder().create().map_err(backend)?;
+
+        let now = Instant::now();
+        let mut inbound = Vec::new();
+        let mut neighbour_services = Vec::new();
+        for &j in links.neighbors(agent) {
+            let service = open_state(j)?;
+            let subscriber = service
+                .subscriber_builder()
+                .buffer_size(history_len + 2)
+                .create()
+                .map_err(backend)?;
+            neighbour_services.push(service);
+            inbound.push(Inbound {
+                agent: j,
+                subscriber,
+                history: VecDeque::with_capacity(history_len + 1),
+                last_sequence: None,
+                pending_rejected: 0,
+                last_heard: None,
+                alive: true,
+                seen_node: false,
+                stats: LinkStats::default(),
+            });
+        }
+        let mut notifiers = Vec::new();
+        let mut reader_wakes = Vec::new();
+        for &i in links.readers(agent) {
+            let wake = open_wake(i)?;
+            notifiers.push(wake.notifier_builder().create().map_err(backend)?);
+            reader_wakes.push(wake);
+        }
+
+        // Rendezvous: every reader subscribed to us, every neighbour's publisher exists.
+        let readers = links.readers(agent).len();
+        let deadline = now + options.connect_timeout;
+        loop {
+            let subscribed = own_state.dynamic_config().number_of_subscribers() >= readers;
+            let published = neighbour_services
+                .iter()
+                .all(|s| s.dynamic_config().number_of_publishers() >= 1);
+            if subscribed && published {
+                break;
+            }
+            if Instant::now() > deadline {
+                return Err(TransportError::Backend(format!(
+                    "agent {agent}: neighbours of run {:?} did not appear within {:?}",
+                    options.run, options.connect_timeout
+                )));
+            }
+            std::thread::sleep(Duration::from_micros(500));
+        }
+
+        Ok(Self {
+            agent,
+            options,
+            config,
+            inbound,
+            publisher,
+            notifiers,
+            listener,
+            history_len,
+            own_step: None,
+            own_time: 0.0,
+            done_step: None,
+            clock_start: None,
+            events: Vec::new(),
+            node,
+        })
+    }
+
+    /// The counters of the link from `neighbor`, `None` if it is not a neighbour.
+    pub fn link_stats(&self, neighbor: u32) -> Option<LinkStats> {
+        self.inbound
+            .iter()
+            .find(|l| l.agent == neighbor)
+            .map(|l| l.stats)
+    }
+
+    /// Total messages rejected by validation over all links.
+    pub fn rejected_total(&self) -> u64 {
+        self.inbound.iter().map(|l| l.stats.rejected).sum()
+    }
+
+    /// The iceoryx2 node of this endpoint.
+    pub fn node(&self) -> &Node<Ipc> {
+        &self.node
+    }
+
+    fn max_step(&self) -> u64 {
+        let own = self.own_step.unwrap_or(0);
+        match self.options.mode {
+            SyncMode::Lockstep => own.saturating_add(1),
+            SyncMode::FreeRunning { .. } => own.saturating_add(self.options.max_lead),
+        }
+    }
+
+    /// Drains every subscriber, validating each message.
+    fn pump(&mut self) -> Result<(), TransportError> {
+        let max_step = self.max_step();
+        let now = Instant::now();
+        for link in &mut self.inbound {
+            loop {
+                let sample = link.subscriber.receive().map_err(backend)?;
+                let Some(sample) = sample else { break };
+                let msg = *sample.payload();
+                drop(sample);
+                if !link.alive {
+                    continue;
+                }
+                let expect = Expectation {
+                    sender: link.agent,
+                    last_sequence: link.last_sequence,
+                    max_step,
+                };
+                link.last_heard = Some(now);
+                match validate(&msg, &expect) {
+                    Ok(()) => {
+                        link.last_sequence = Some(msg.sequence);
+                        link.pending_rejected = 0;
+                        link.stats.accepted += 1;
+                        if link.history.len() >= self.history_len {
+                            link.history.pop_front();
+                        }
+                        link.history.push_back(msg);
+                    }
+                    Err(rejection) => {
+                        link.stats.rejected += 1;
+                        link.pending_rejected = link.pending_rejected.saturating_add(1);
+                        self.events.push(Event {
+                            time: self.own_time,
+                            agent: link.agent,
+                            kind: "message_rejected".to_owned(),
+                            detail: format!(
+                                "agent {} rejected a message of agent {} ({}): {rejection}; {} rejected so far",
+                                self.agent,
+                                link.agent,
+                                rejection.kind(),
+                                link.stats.rejected
+                            ),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn declare_dead(&mut self, index: usize, why: &str) {
+        let Some(link) = self.inbound.get_mut(index) else {
+            return;
+        };
+        if !link.alive {
+            return;
+        }
+        link.alive = false;
+        link.history.clear();
+        self.events.push(Event {
+            time: self.own_time,
+            agent: link.agent,
+            kind: "agent_dead".to_owned(),
+            detail: format!(
+                "agent {} declared agent {} dead: {why}",
+                self.agent, link.agent
+            ),
+        });
+    }
+
+    /// Checks the nodes of the missing neighbours; removes dead nodes' resources.
+    fn check_liveness(&mut self, missing: &[usize]) -> Result<(), TransportError> {
+        let mut alive_names = Vec::new();
+        let mut dead = Vec::new();
+        Node::<Ipc>::list(&self.config, |state| {
+            match state {
+                NodeState::Alive(view) => {
+                    if let Some(d) = view.details() {
+                        alive_names.push(d.name().as_str().to_owned());
+                    }
+                }
+                NodeState::Dead(view) => {
+                    if let Some(d) = view.details() {
+                        dead.push((d.name().as_str().to_owned(), view));
+                    } else {
+                        dead.push((String::new(), view));
+                    }
+                }
+                _ => {}
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(backend)?;
+        for &index in missing {
+            let Some(link) = self.inbound.get_mut(index) else {
+                continue;
+            };
+            let name = self.options.node_name(link.agent);
+            if alive_names.contains(&name) {
+                link.seen_node = true;
+            } else if dead.iter().any(|(n, _)| *n == name) {
+                self.declare_dead(index, "its iceoryx2 node is dead");
+            } else {
+                self.declare_dead(index, "its iceoryx2 node is gone");
+            }
+        }
+        for (_, view) in dead {
+            // Another survivor may be cleaning up concurrently; either way is fine.
+            let _ = view.try_remove_stale_resources();
+        }
+        Ok(())
+    }
+
+    fn lockstep_barrier(&mut self, step: u64) -> Result<(), TransportError> {
+        let start = Instant::now();
+        let mut last_check = start;
+        let mut missing = Vec::new();
+        loop {
+            self.pump()?;
+            missing.clear();
+            for (index, link) in self.inbound.iter().enumerate() {
+                let arrived =
+                    link.pending_rejected > 0 || link.newest_step().is_some_and(|s| s >= step);
+                if link.alive && !arrived {
+                    missing.push(index);
+                }
+            }
+            if missing.is_empty() {
+                for link in &mut self.inbound {
+                    if link.newest_step().is_none_or(|s| s < step) {
+                        link.pending_rejected = link.pending_rejected.saturating_sub(1);
+                    }
+                }
+                self.done_step = Some(step);
+                return Ok(());
+            }
+            let now = Instant::now();
+            // Deadline watchdog.
+            let deadline = self.options.deadline;
+            let silent: Vec<usize> = missing
+                .iter()
+                .copied()
+                .filter(|&i| {
+                    self.inbound
+                        .get(i)
+                        .and_then(|l| l.last_heard)
+                        .is_some_and(|t| now.duration_since(t) > deadline)
+                })
+                .collect();
+            for index in silent {
+                self.declare_dead(index, "silent past the deadline");
+            }
+            if now.duration_since(last_check) >= self.options.liveness_poll {
+                last_check = now;
+                self.check_liveness(&missing)?;
+                continue;
+            }
+            if now.duration_since(start) < self.options.spin {
+                core::hint::spin_loop();
+                continue;
+            }
+            let wait = self
+                .options
+                .liveness_poll
+                .saturating_sub(now.duration_since(last_check))
+                .max(Duration::from_micros(100));
+            self.listener.timed_wait(|_| {}, wait).map_err(backend)?;
+        }
+    }
+
+    fn free_running_barrier(&mut self, step: u64, period: Duration) -> Result<(), TransportError> {
+        let start = *self.clock_start.get_or_insert_with(Instant::now);
+        let factor = u32::try_from(step.saturating_add(1)).unwrap_or(u32::MAX);
+        let due = start + period.saturating_mul(factor);
+        let mut last_check = Instant::now();
+        loop {
+            self.pump()?;
+            let now = Instant::now();
+            let deadline = self.options.deadline;
+            let silent: Vec<usize> = (0..self.inbound.len())
+                .filter(|&i| {
+                    self.inbound
+                        .get(i)
+                        .filter(|l| l.alive)
+                        .and_then(|l| l.last_heard)
+                        .is_some_and(|t| now.duration_since(t) > deadline)
+                })
+                .collect();
+            for index in silent {
+                self.declare_dead(index, "silent past the deadline");
+            }
+            if now.duration_since(last_check) >= self.options.liveness_poll {
+                last_check = now;
+                let all: Vec<usize> = (0..self.inbound.len()).collect();
+                self.check_liveness(&all)?;
+            }
+            if now >= due {
+                self.done_step = Some(step);
+                return Ok(());
+            }
+            let wait = (due - now).min(self.options.liveness_poll);
+            self.listener.timed_wait(|_| {}, wait).map_err(backend)?;
+        }
+    }
+}
+
+impl Transport for IceoryxTransport {
+    fn agent(&self) -> u32 {
+        self.agent
+    }
+
+    fn publish(&mut self, msg: &StateMessage) -> Result<(), TransportError> {
+        self.publisher.send_copy(*msg).map_err(backend)?;
+        for notifier in &self.notifiers {
+            notifier.notify().map_err(backend)?;
+        }
+        self.own_step = Some(msg.step);
+        self.own_time = msg.time;
+        Ok(())
+    }
+
+    fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError> {
+        self.pump()?;
+        let lockstep = self.options.mode == SyncMode::Lockstep;
+        let done = self.done_step;
+        let Some(link) = self.inbound.iter().find(|l| l.agent == neighbor) else {
+            return Ok(None);
+        };
+        if !link.alive {
+            return Ok(None);
+        }
+        if lockstep {
+            let Some(done) = done else { return Ok(None) };
+            Ok(link.history.iter().rev().find(|m| m.step <= done).copied())
+        } else {
+            Ok(link.history.back().copied())
+        }
+    }
+
+    fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
+        match self.options.mode {
+            SyncMode::Lockstep => self.lockstep_barrier(step),
+            SyncMode::FreeRunning { period } => self.free_running_barrier(step, period),
+        }
+    }
+
+    fn is_alive(&self, neighbor: u32) -> bool {
+        self.inbound
+            .iter()
+            .find(|l| l.agent == neighbor)
+            .is_some_and(|l| l.alive)
+    }
+
+    fn take_events(&mut self) -> Vec<Event> {
+        std::mem::take(&mut self.events)
+    }
+}

@@ -1,0 +1,333 @@
+//! Agents as threads of one process over iceoryx2 shared memory.
+//!
+//! Every test uses its own iceoryx2 domain (a unique file prefix), so tests running in
+//! parallel never see each other's services.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::cast_possible_truncation,
+    clippy::cast_precision_loss
+)]
+
+mod ipc_common;
+
+use std::time::Duration;
+
+use formation_sim::sample::{AgentSample, Event};
+use formation_sim::supervisor::run_agent_loop;
+use formation_sim::transport::Transport;
+use formation_sim::transport::iceoryx2::faults::{FaultPlan, LinkFault, LinkFaults};
+use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links};
+use formation_wire::StateMessage;
+use ipc_common::{ConsensusAgent, Shared, disagreement, neighbour_lists, ring, tree13};
+
+const SEED: u64 = 0x5eed;
+
+struct Outcome {
+    samples: Vec<Vec<AgentSample>>,
+    events: Vec<Event>,
+    rejected: u64,
+}
+
+/// Runs `n` consensus agents as threads, each building its endpoint with `make`.
+fn run_threads<T, F>(n: usize, edges: &[(u32, u32)], steps: u64, make: F) -> Outcome
+where
+    T: Transport,
+    F: Fn(u32) -> (T, Option<u64>) + Sync,
+{
+    let lists = neighbour_lists(n, edges);
+    let results: Vec<(Vec<AgentSample>, Vec<Event>, u64)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..n as u32)
+            .map(|k| {
+                let lists = &lists;
+                let make = &make;
+                scope.spawn(move || {
+                    let (mut transport, garbage_at) = make(k);
+                    let mut agent = ConsensusAgent::new(k, SEED);
+                    agent.garbage = garbage_at == Some(u64::from(k));
+                    let mut samples = Vec::new();
+                    let mut events = Vec::new();
+                    run_agent_loop(
+                        &mut transport,
+                        &mut agent,
+                        &lists[k as usize],
+                        steps,
+                        |s, e| {
+                            samples.push(s.clone());
+                            events.extend(e);
+                        },
+                    )
+                    .unwrap();
+                    (samples, events, 0)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let mut out = Outcome {
+        samples: Vec::new(),
+        events: Vec::new(),
+        rejected: 0,
+    };
+    for (s, e, r) in results {
+        out.samples.push(s);
+        out.events.extend(e);
+        out.rejected += r;
+    }
+    out
+}
+
+/// Asserts bit-identical trajectories, reporting only the first difference.
+fn assert_identical(a: &[Vec<AgentSample>], b: &[Vec<AgentSample>]) {
+    assert_eq!(a.len(), b.len());
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        assert_eq!(x.len(), y.len(), "agent {k}: sample counts differ");
+        if let Some(i) = (0..x.len()).find(|&i| x[i] != y[i]) {
+            panic!(
+                "agent {k}: trajectories differ first at sample {i}: {:?} vs {:?}",
+                x[i], y[i]
+            );
+        }
+    }
+}
+
+fn final_disagreement(samples: &[Vec<AgentSample>], skip: Option<usize>) -> f64 {
+    let atts: Vec<[f64; 4]> = samples
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| Some(*i) != skip)
+        .map(|(_, s)| s.last().unwrap().attitude)
+        .collect();
+    disagreement(&atts)
+}
+
+fn initial_disagreement(n: u32) -> f64 {
+    let atts: Vec<[f64; 4]> = (0..n)
+        .map(|k| {
+            use formation_sim::supervisor::StepAgent;
+            ConsensusAgent::new(k, SEED).initial().attitude
+        })
+        .collect();
+    disagreement(&atts)
+}
+
+/// Lockstep options; the deadline watchdog is relaxed (test machines are loaded, and
+/// no test here is about hung agents — deaths are detected by node liveness).
+fn options(domain: &Domain, run: &str) -> IpcOptions {
+    let mut o = IpcOptions::lockstep(domain.clone(), run);
+    o.deadline = Duration::from_secs(5);
+    o
+}
+
+#[test]
+fn two_nodes_exchange_state_messages() {
+    let domain = Domain::unique("fmt_two").unwrap();
+    let links = Links::undirected(2, &[(0, 1)]).unwrap();
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..2u32)
+            .map(|k| {
+                let links = &links;
+                let domain = &domain;
+                scope.spawn(move || {
+                    let mut t =
+                        IceoryxTransport::connect(options(domain, "two"), links, k).unwrap();
+                    let other = 1 - k;
+                    for step in 0..50u64 {
+                        let msg = StateMessage {
+                            agent: k,
+                            step,
+                            sequence: step + 1,
+                            time: 0.5 * step as f64,
+                            ..StateMessage::default()
+                        };
+                        t.publish(&msg).unwrap();
+                        t.barrier(step).unwrap();
+                        let got = t.latest(other).unwrap().unwrap();
+                        assert_eq!(got.agent, other);
+                        assert_eq!(got.step, step);
+                        assert!(t.is_alive(other));
+                    }
+                    assert_eq!(t.link_stats(other).unwrap().rejected, 0);
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join().unwrap();
+        }
+    });
+}
+
+#[test]
+fn tree13_over_iceoryx2_threads_is_bit_identical_to_in_process() {
+    let edges = tree13();
+    let steps = 300;
+    let shared = Shared::new(13);
+    let reference = run_threads(13, &edges, steps, |k| (shared.endpoint(k), None));
+
+    let domain = Domain::unique("fmt_tree").unwrap();
+    let links = Links::undirected(13, &edges).unwrap();
+    let ipc = run_threads(13, &edges, steps, |k| {
+        (
+            IceoryxTransport::connect(options(&domain, "tree"), &links, k).unwrap(),
+            None,
+        )
+    });
+    assert_eq!(reference.samples.len(), 13);
+    assert!(ipc.events.is_empty(), "{:?}", ipc.events);
+    assert_identical(&reference.samples, &ipc.samples);
+    // And the run is meaningful: the network synchronizes.
+    assert!(final_disagreement(&reference.samples, None) < initial_disagreement(13) * 0.5);
+}
+
+#[test]
+fn twenty_percent_drop_on_every_link_still_converges() {
+    let edges = ring(6);
+    let steps = 1500;
+    let plan = FaultPlan {
+        seed: 11,
+        default: LinkFault {
+            drop: 0.2,
+            delay: 0,
+        },
+        links: vec![],
+    };
+    let domain = Domain::unique("fmt_drop").unwrap();
+    let links = Links::undirected(6, &edges).unwrap();
+    let lists = neighbour_lists(6, &edges);
+    let run = |plan: FaultPlan| {
+        run_threads(6, &edges, steps, |k| {
+            let run = format!("drop{}", plan.default.drop);
+            let t = IceoryxTransport::connect(options(&domain, &run), &links, k).unwrap();
+            (LinkFaults::new(t, &lists[k as usize], plan.clone()), None)
+        })
+    };
+    let faulty = run(plan.clone());
+    let clean = run(FaultPlan::default());
+    let start = initial_disagreement(6);
+    let d_faulty = final_disagreement(&faulty.samples, None);
+    let d_clean = final_disagreement(&clean.samples, None);
+    assert!(d_faulty < 1e-3 * start, "{d_faulty} vs start {start}");
+    // Slower than without loss at a mid-run instant.
+    let mid = |o: &Outcome| {
+        let atts: Vec<[f64; 4]> = o.samples.iter().map(|s| s[200].attitude).collect();
+        disagreement(&atts)
+    };
+    assert!(mid(&faulty) > mid(&clean), "loss must slow convergence");
+    assert!(d_clean < d_faulty * 10.0 || d_clean < 1e-9);
+
+    // The same plan over the reference transport gives the same trajectories.
+    let shared = Shared::new(6);
+    let reference = run_threads(6, &edges, steps, |k| {
+        (
+            LinkFaults::new(shared.endpoint(k), &lists[k as usize], plan.clone()),
+            None,
+        )
+    });
+    assert!(faulty.events.is_empty(), "{:?}", faulty.events);
+    assert_identical(&reference.samples, &faulty.samples);
+}
+
+#[test]
+fn delayed_links_match_the_reference_transport() {
+    let edges = ring(4);
+    let steps = 200;
+    let plan = FaultPlan {
+        seed: 3,
+        default: LinkFault {
+            drop: 0.1,
+            delay: 3,
+        },
+        links: vec![],
+    };
+    let domain = Domain::unique("fmt_delay").unwrap();
+    let links = Links::undirected(4, &edges).unwrap();
+    let lists = neighbour_lists(4, &edges);
+    let ipc = run_threads(4, &edges, steps, |k| {
+        let mut o = options(&domain, "delay");
+        o.max_delay = 3;
+        let t = IceoryxTransport::connect(o, &links, k).unwrap();
+        (LinkFaults::new(t, &lists[k as usize], plan.clone()), None)
+    });
+    let shared = Shared::new(4);
+    let reference = run_threads(4, &edges, steps, |k| {
+        (
+            LinkFaults::new(shared.endpoint(k), &lists[k as usize], plan.clone()),
+            None,
+        )
+    });
+    assert!(ipc.events.is_empty(), "{:?}", ipc.events);
+    assert_identical(&reference.samples, &ipc.samples);
+}
+
+#[test]
+fn a_garbage_publishing_agent_is_rejected_and_the_rest_synchronizes() {
+    let edges = ring(6);
+    let steps = 2500;
+    let bad = 2u64;
+    let domain = Domain::unique("fmt_garbage").unwrap();
+    let links = Links::undirected(6, &edges).unwrap();
+    let run = run_threads(6, &edges, steps, |k| {
+        (
+            IceoryxTransport::connect(options(&domain, "garbage"), &links, k).unwrap(),
+            Some(bad),
+        )
+    });
+    let rejections: Vec<&Event> = run
+        .events
+        .iter()
+        .filter(|e| e.kind == "message_rejected")
+        .collect();
+    // Both neighbours of the bad agent reject every one of its messages.
+    // (A neighbour may finish before the bad agent's very last message arrives.)
+    let n = rejections.len();
+    assert!(
+        (2 * steps as usize..=2 * (steps as usize + 1)).contains(&n),
+        "{n}"
+    );
+    assert!(rejections.iter().all(|e| e.agent == bad as u32));
+    let deaths: Vec<&Event> = run
+        .events
+        .iter()
+        .filter(|e| e.kind == "agent_dead")
+        .collect();
+    assert!(deaths.is_empty(), "{deaths:?}");
+    // The others (a line 3-4-5-0-1 once agent 2 is ignored) synchronize.
+    let d = final_disagreement(&run.samples, Some(bad as usize));
+    assert!(d < 1e-3 * initial_disagreement(6), "{d}");
+}
+
+#[test]
+fn parallel_runs_in_separate_domains_do_not_interfere() {
+    let edges = ring(3);
+    let links = Links::undirected(3, &edges).unwrap();
+    // Same run name, different domains, running at the same time with different seeds
+    // of the initial state: each must equal its own reference.
+    let a = Domain::unique("fmt_par").unwrap();
+    let b = Domain::unique("fmt_par").unwrap();
+    let (ra, rb) = std::thread::scope(|scope| {
+        let ha = scope.spawn(|| {
+            run_threads(3, &edges, 200, |k| {
+                (
+                    IceoryxTransport::connect(options(&a, "same"), &links, k).unwrap(),
+                    None,
+                )
+            })
+        });
+        let hb = scope.spawn(|| {
+            run_threads(3, &edges, 200, |k| {
+                (
+                    IceoryxTransport::connect(options(&b, "same"), &links, k).unwrap(),
+                    Some(1),
+                )
+            })
+        });
+        (ha.join().unwrap(), hb.join().unwrap())
+    });
+    let shared = Shared::new(3);
+    let reference = run_threads(3, &edges, 200, |k| (shared.endpoint(k), None));
+    assert!(ra.events.is_empty(), "{:?}", ra.events);
+    assert_identical(&reference.samples, &ra.samples);
+    // The run with a garbage agent saw its rejections, the clean one none.
+    assert!(!rb.events.is_empty());
+}
