@@ -437,6 +437,27 @@ pub fn read_agent_log(path: &Path) -> Result<(Vec<AgentSample>, Vec<Event>), Sup
     Ok((samples, events))
 }
 
+/// Merges the agent logs of a run (`paths[k]` is agent `k`'s) into one [`RunLog`]:
+/// per-agent samples as written, events of all agents ordered by time (stable). A
+/// missing file (an agent that never started) gives an empty series.
+///
+/// # Errors
+/// [`SupervisorError::Log`] if an existing file cannot be read.
+pub fn merge_agent_logs(paths: &[PathBuf]) -> Result<crate::sample::RunLog, SupervisorError> {
+    let mut log = crate::sample::RunLog::default();
+    for path in paths {
+        if path.exists() {
+            let (samples, events) = read_agent_log(path)?;
+            log.agents.push(samples);
+            log.events.extend(events);
+        } else {
+            log.agents.push(Vec::new());
+        }
+    }
+    log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
+    Ok(log)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
