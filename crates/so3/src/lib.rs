@@ -24,11 +24,19 @@
 compile_error!("formation-so3 needs the `std` or the `libm` feature for floating-point functions");
 
 pub mod attitude_error;
+mod conversion;
+pub mod dynamics;
 mod error;
 mod hat;
+pub mod integrator;
 pub mod law;
 mod real;
 mod so3;
+#[cfg(feature = "test-util")]
+pub mod testing;
+pub mod tracking;
+pub mod weighted_error;
+pub mod sync;
 
 pub use error::SO3Error;
 pub use hat::{hat, vee};
