@@ -104,6 +104,17 @@ struct ProcessRun {
 }
 
 fn launch(domain: &Domain, run: &str, graph_name: &str, steps: u64, dir: &Path) -> ProcessRun {
+    launch_with_deadline(domain, run, graph_name, steps, dir, 5000)
+}
+
+fn launch_with_deadline(
+    domain: &Domain,
+    run: &str,
+    graph_name: &str,
+    steps: u64,
+    dir: &Path,
+    deadline_ms: u64,
+) -> ProcessRun {
     let (n, _) = graph(graph_name);
     let exe = std::env::current_exe().unwrap();
     let deaths = dir.join(format!("{run}-deaths.txt"));
@@ -115,7 +126,7 @@ fn launch(domain: &Domain, run: &str, graph_name: &str, steps: u64, dir: &Path) 
             "{};{run};{k};{graph_name};{steps};{};{};{}",
             domain.prefix(),
             log.display(),
-            5000,
+            deadline_ms,
             deaths.display()
         );
         let mut c = Command::new(&exe);
@@ -316,6 +327,66 @@ fn killing_one_agent_of_a_ring_leaves_the_survivors_synchronizing() {
     let log = merge_agent_logs(&again.logs).unwrap();
     assert!(log.events.is_empty(), "{:?}", log.events);
     assert_identical(&reference("ring6", 200), &log.agents);
+}
+
+#[test]
+fn a_hung_agent_is_declared_dead_by_the_deadline_watchdog() {
+    let steps = 6000;
+    let victim = 1u32;
+    let dir = tempfile::tempdir().unwrap();
+    let domain = Domain::unique("fmt_hang").unwrap();
+    let mut run = launch_with_deadline(&domain, "hang", "ring6", steps, dir.path(), 300);
+    let started = Instant::now();
+    while count_lines(&run.logs[victim as usize]) < 300 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "run did not start"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    // Stop (not kill) the victim: its node stays alive, only the watchdog can tell.
+    let pid = run.supervisor.pid(victim).unwrap();
+    let stopped_at = unix_nanos();
+    let status = Command::new("kill")
+        .args(["-STOP", &pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    // Wait for both neighbours to report, then kill the stopped process.
+    while std::fs::read_to_string(&run.deaths).map_or(0, |s| s.lines().count()) < 2 {
+        assert!(started.elapsed() < Duration::from_secs(60), "no detection");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    run.supervisor.kill(victim).unwrap();
+    let exits = run.supervisor.wait(Duration::from_secs(120)).unwrap();
+    for e in exits.iter().filter(|e| e.agent != victim) {
+        assert!(e.succeeded(), "{e:?}");
+    }
+    let deaths = std::fs::read_to_string(&run.deaths).unwrap();
+    for line in deaths.lines() {
+        let (agent, at) = line.split_once(' ').unwrap();
+        assert_eq!(agent.parse::<u32>().unwrap(), victim);
+        let latency = Duration::from_nanos((at.parse::<u128>().unwrap() - stopped_at) as u64);
+        assert!(
+            latency < Duration::from_secs(1),
+            "detected after {latency:?}"
+        );
+    }
+    let log = merge_agent_logs(&run.logs).unwrap();
+    let dead: Vec<_> = log
+        .events
+        .iter()
+        .filter(|e| e.kind == "agent_dead")
+        .collect();
+    assert!(
+        dead.iter().all(|e| e.detail.contains("deadline")),
+        "{dead:?}"
+    );
+    for (k, samples) in log.agents.iter().enumerate() {
+        if k != victim as usize {
+            assert_eq!(samples.len(), steps as usize, "agent {k}");
+        }
+    }
 }
 
 /// A process that only holds a node, for the stale-resource test.

@@ -18,7 +18,7 @@ use formation_sim::sample::{AgentSample, Event};
 use formation_sim::supervisor::run_agent_loop;
 use formation_sim::transport::Transport;
 use formation_sim::transport::iceoryx2::faults::{FaultPlan, LinkFault, LinkFaults};
-use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links};
+use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links, SyncMode};
 use formation_wire::StateMessage;
 use ipc_common::{ConsensusAgent, Shared, disagreement, neighbour_lists, ring, tree13};
 
@@ -330,4 +330,29 @@ fn parallel_runs_in_separate_domains_do_not_interfere() {
     assert_identical(&reference.samples, &ra.samples);
     // The run with a garbage agent saw its rejections, the clean one none.
     assert!(!rb.events.is_empty());
+}
+
+#[test]
+fn free_running_agents_use_the_latest_sample_and_synchronize() {
+    let edges = ring(3);
+    let steps = 600;
+    let domain = Domain::unique("fmt_free").unwrap();
+    let links = Links::undirected(3, &edges).unwrap();
+    let run = run_threads(3, &edges, steps, |k| {
+        let mut o = options(&domain, "free");
+        o.mode = SyncMode::FreeRunning {
+            period: Duration::from_micros(500),
+        };
+        (IceoryxTransport::connect(o, &links, k).unwrap(), None)
+    });
+    assert!(
+        run.events.iter().all(|e| e.kind != "agent_dead"),
+        "{:?}",
+        run.events
+    );
+    for s in &run.samples {
+        assert_eq!(s.len(), steps as usize);
+    }
+    let d = final_disagreement(&run.samples, None);
+    assert!(d < 1e-2 * initial_disagreement(3), "{d}");
 }

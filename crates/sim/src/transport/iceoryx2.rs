@@ -124,7 +124,12 @@ impl Domain {
         .map_err(backend)?;
         let mut cleaned = 0;
         for view in dead {
-            if view.try_remove_stale_resources().is_ok() {
+            // Blocking: another thread of this process may be cleaning up concurrently
+            // (iceoryx2 allows one cleanup at a time per process).
+            if view
+                .blocking_remove_stale_resources(Duration::from_secs(2))
+                .is_ok()
+            {
                 cleaned += 1;
             }
         }
@@ -321,6 +326,17 @@ impl IpcOptions {
     }
 }
 
+/// How often an endpoint blocked in a barrier.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WaitStats {
+    /// Blocking waits on the wake event.
+    pub waits: u64,
+    /// Blocking waits that ended by their timeout, not by a notification.
+    pub timeouts: u64,
+    /// Node-list lookups (liveness checks).
+    pub liveness_checks: u64,
+}
+
 /// Per-neighbour counters of an endpoint.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LinkStats {
@@ -369,6 +385,9 @@ pub struct IceoryxTransport {
     done_step: Option<u64>,
     clock_start: Option<Instant>,
     events: Vec<Event>,
+    waits: WaitStats,
+    last_heartbeat: Instant,
+    woken_by: Vec<usize>,
     // The node owns every port's resources; it is dropped last.
     node: Node<Ipc>,
 }
@@ -379,6 +398,36 @@ fn backend<E: core::fmt::Debug>(e: E) -> TransportError {
 
 fn service_name(name: &str) -> Result<ServiceName, TransportError> {
     ServiceName::new(name).map_err(backend)
+}
+
+type StateFactory =
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, StateMessage, ()>;
+
+/// Waits until `readers` agents subscribed to `own` and every neighbour publishes.
+fn rendezvous(
+    own: &StateFactory,
+    neighbours: &[StateFactory],
+    readers: usize,
+    options: &IpcOptions,
+    agent: u32,
+) -> Result<(), TransportError> {
+    let deadline = Instant::now() + options.connect_timeout;
+    loop {
+        let subscribed = own.dynamic_config().number_of_subscribers() >= readers;
+        let published = neighbours
+            .iter()
+            .all(|s| s.dynamic_config().number_of_publishers() >= 1);
+        if subscribed && published {
+            return Ok(());
+        }
+        if Instant::now() > deadline {
+            return Err(TransportError::Backend(format!(
+                "agent {agent}: neighbours of run {:?} did not appear within {:?}",
+                options.run, options.connect_timeout
+            )));
+        }
+        std::thread::sleep(Duration::from_micros(500));
+    }
 }
 
 impl IceoryxTransport {
@@ -417,6 +466,7 @@ impl IceoryxTransport {
         let open_wake = |owner: u32| {
             node.service_builder(&service_name(&options.wake_service(owner))?)
                 .event()
+                .event_id_max_value(links.agents() + 1)
                 .max_listeners(1)
                 .max_notifiers(notifiers_max)
                 .max_nodes(notifiers_max + 1)
@@ -429,7 +479,6 @@ impl IceoryxTransport {
         let own_wake = open_wake(agent)?;
         let listener = own_wake.listener_builder().create().map_err(backend)?;
 
-        let now = Instant::now();
         let mut inbound = Vec::new();
         let mut neighbour_services = Vec::new();
         for &j in links.neighbors(agent) {
@@ -460,25 +509,13 @@ impl IceoryxTransport {
             reader_wakes.push(wake);
         }
 
-        // Rendezvous: every reader subscribed to us, every neighbour's publisher exists.
-        let readers = links.readers(agent).len();
-        let deadline = now + options.connect_timeout;
-        loop {
-            let subscribed = own_state.dynamic_config().number_of_subscribers() >= readers;
-            let published = neighbour_services
-                .iter()
-                .all(|s| s.dynamic_config().number_of_publishers() >= 1);
-            if subscribed && published {
-                break;
-            }
-            if Instant::now() > deadline {
-                return Err(TransportError::Backend(format!(
-                    "agent {agent}: neighbours of run {:?} did not appear within {:?}",
-                    options.run, options.connect_timeout
-                )));
-            }
-            std::thread::sleep(Duration::from_micros(500));
-        }
+        rendezvous(
+            &own_state,
+            &neighbour_services,
+            links.readers(agent).len(),
+            &options,
+            agent,
+        )?;
 
         Ok(Self {
             agent,
@@ -494,6 +531,9 @@ impl IceoryxTransport {
             done_step: None,
             clock_start: None,
             events: Vec::new(),
+            waits: WaitStats::default(),
+            last_heartbeat: Instant::now(),
+            woken_by: Vec::new(),
             node,
         })
     }
@@ -509,6 +549,11 @@ impl IceoryxTransport {
     /// Total messages rejected by validation over all links.
     pub fn rejected_total(&self) -> u64 {
         self.inbound.iter().map(|l| l.stats.rejected).sum()
+    }
+
+    /// How often this endpoint blocked in barriers.
+    pub fn wait_stats(&self) -> WaitStats {
+        self.waits
     }
 
     /// The iceoryx2 node of this endpoint.
@@ -597,6 +642,7 @@ impl IceoryxTransport {
 
     /// Checks the nodes of the missing neighbours; removes dead nodes' resources.
     fn check_liveness(&mut self, missing: &[usize]) -> Result<(), TransportError> {
+        self.waits.liveness_checks += 1;
         let mut alive_names = Vec::new();
         let mut dead = Vec::new();
         Node::<Ipc>::list(&self.config, |state| {
@@ -638,6 +684,45 @@ impl IceoryxTransport {
         Ok(())
     }
 
+    /// While waiting, tells the readers "alive, waiting" (event id `1 + agent`), so the
+    /// deadline watchdog of a reader blames only an agent that is really stuck, not
+    /// one that waits for a stuck neighbour of its own.
+    fn heartbeat(&mut self, now: Instant) -> Result<(), TransportError> {
+        if now.duration_since(self.last_heartbeat) < self.options.deadline / 4 {
+            return Ok(());
+        }
+        self.last_heartbeat = now;
+        let id = EventId::new(self.agent as usize + 1);
+        for notifier in &self.notifiers {
+            notifier.notify_with_custom_event_id(id).map_err(backend)?;
+        }
+        Ok(())
+    }
+
+    /// Blocks on the wake event for at most `timeout`; heartbeats refresh their
+    /// sender's link.
+    fn wait_wake(&mut self, timeout: Duration) -> Result<(), TransportError> {
+        self.woken_by.clear();
+        let ids = &mut self.woken_by;
+        let woken = self
+            .listener
+            .timed_wait(|a| ids.push(a.id.as_value()), timeout)
+            .map_err(backend)?;
+        self.waits.waits += 1;
+        if woken == 0 {
+            self.waits.timeouts += 1;
+        }
+        let now = Instant::now();
+        for &id in &self.woken_by {
+            if let Some(sender) = id.checked_sub(1)
+                && let Some(link) = self.inbound.iter_mut().find(|l| l.agent as usize == sender)
+            {
+                link.last_heard = Some(now);
+            }
+        }
+        Ok(())
+    }
+
     fn lockstep_barrier(&mut self, step: u64) -> Result<(), TransportError> {
         let start = Instant::now();
         let mut last_check = start;
@@ -662,6 +747,7 @@ impl IceoryxTransport {
                 return Ok(());
             }
             let now = Instant::now();
+            self.heartbeat(now)?;
             // Deadline watchdog.
             let deadline = self.options.deadline;
             let silent: Vec<usize> = missing
@@ -677,10 +763,24 @@ impl IceoryxTransport {
             for index in silent {
                 self.declare_dead(index, "silent past the deadline");
             }
-            if now.duration_since(last_check) >= self.options.liveness_poll {
+            let poll = self.options.liveness_poll;
+            if now.duration_since(last_check) >= poll {
                 last_check = now;
-                self.check_liveness(&missing)?;
-                continue;
+                // Only neighbours quiet for a whole poll interval are looked up: listing
+                // the nodes costs file operations, a healthy fast run never pays them.
+                let quiet: Vec<usize> = missing
+                    .iter()
+                    .copied()
+                    .filter(|&i| {
+                        self.inbound.get(i).is_some_and(|l| {
+                            now.duration_since(l.last_heard.unwrap_or(start)) >= poll
+                        })
+                    })
+                    .collect();
+                if !quiet.is_empty() {
+                    self.check_liveness(&quiet)?;
+                    continue;
+                }
             }
             if now.duration_since(start) < self.options.spin {
                 core::hint::spin_loop();
@@ -691,7 +791,7 @@ impl IceoryxTransport {
                 .liveness_poll
                 .saturating_sub(now.duration_since(last_check))
                 .max(Duration::from_micros(100));
-            self.listener.timed_wait(|_| {}, wait).map_err(backend)?;
+            self.wait_wake(wait)?;
         }
     }
 
@@ -703,6 +803,7 @@ impl IceoryxTransport {
         loop {
             self.pump()?;
             let now = Instant::now();
+            self.heartbeat(now)?;
             let deadline = self.options.deadline;
             let silent: Vec<usize> = (0..self.inbound.len())
                 .filter(|&i| {
@@ -716,17 +817,28 @@ impl IceoryxTransport {
             for index in silent {
                 self.declare_dead(index, "silent past the deadline");
             }
-            if now.duration_since(last_check) >= self.options.liveness_poll {
+            let poll = self.options.liveness_poll;
+            if now.duration_since(last_check) >= poll {
                 last_check = now;
-                let all: Vec<usize> = (0..self.inbound.len()).collect();
-                self.check_liveness(&all)?;
+                // Only links quiet for a poll interval (a neighbour that just finished
+                // its run is not suspected).
+                let quiet: Vec<usize> = (0..self.inbound.len())
+                    .filter(|&i| {
+                        self.inbound.get(i).is_some_and(|l| {
+                            l.alive && l.last_heard.is_none_or(|t| now.duration_since(t) >= poll)
+                        })
+                    })
+                    .collect();
+                if !quiet.is_empty() {
+                    self.check_liveness(&quiet)?;
+                }
             }
             if now >= due {
                 self.done_step = Some(step);
                 return Ok(());
             }
             let wait = (due - now).min(self.options.liveness_poll);
-            self.listener.timed_wait(|_| {}, wait).map_err(backend)?;
+            self.wait_wake(wait)?;
         }
     }
 }
