@@ -158,15 +158,26 @@ impl<T: Real> SO3<T> {
     /// The rotation of the quaternion `q = w + xi + yj + zk` (normalized first; `q` and
     /// `−q` give the same rotation).
     ///
+    /// Any finite, nonzero `q` is accepted, also one whose squared norm would overflow
+    /// or underflow (it is rescaled by its largest component first).
+    ///
     /// # Errors
-    /// [`SO3Error::ZeroQuaternion`] if `‖q‖` is zero or not finite.
+    /// [`SO3Error::ZeroQuaternion`] if `q` is zero or has a NaN or infinite component.
     pub fn from_quaternion(q: &Quaternion<T>) -> Result<Self, SO3Error> {
-        let n = q.norm();
-        if !(n.is_finite() && n > T::zero()) {
+        if !q.coords.iter().all(T::is_finite) {
             return Err(SO3Error::ZeroQuaternion);
         }
-        let q = q / n;
-        Ok(Self::from_unit_quaternion_unchecked(&q))
+        let mut q = *q;
+        let mut n = q.norm();
+        if !(n.is_finite() && n > T::eps()) {
+            let m = q.coords.amax();
+            if m <= T::zero() {
+                return Err(SO3Error::ZeroQuaternion);
+            }
+            q /= m;
+            n = q.norm();
+        }
+        Ok(Self::from_unit_quaternion_unchecked(&(q / n)))
     }
 
     /// The rotation of a quaternion the caller guarantees to be of unit norm.
@@ -193,7 +204,7 @@ impl<T: Real> SO3<T> {
         }
     }
 
-    /// The rotation by `angle` [rad] about the unit `axis` (right-hand rule):
+    /// The rotation by `angle` \[rad\] about the unit `axis` (right-hand rule):
     /// `exp(angle · axis)`.
     #[inline]
     pub fn from_axis_angle(axis: &Unit<Vector3<T>>, angle: T) -> Self {
@@ -202,7 +213,7 @@ impl<T: Real> SO3<T> {
 
     /// The exponential map `exp(hat(ω))` (Rodrigues' formula), accurate for every angle.
     ///
-    /// `‖ω‖` is the rotation angle [rad] and `ω/‖ω‖` its axis. Below an angle of
+    /// `‖ω‖` is the rotation angle \[rad\] and `ω/‖ω‖` its axis. Below an angle of
     /// `ε^{1/4}` the coefficients use their Taylor series, so `exp` is exact to
     /// rounding at `θ = 0`, `1e-8` and every angle above. Every finite `ω` gives a
     /// finite rotation (also `‖ω‖` beyond `√max`); NaN or infinite entries give a NaN
@@ -296,7 +307,7 @@ impl<T: Real> SO3<T> {
         shepperd(&self.matrix)
     }
 
-    /// The rotation angle `θ = ‖log R‖ ∈ [0, π]` [rad], the geodesic distance to the identity.
+    /// The rotation angle `θ = ‖log R‖ ∈ [0, π]` \[rad\], the geodesic distance to the identity.
     ///
     /// Computed as `2 atan2(‖v‖, w)` from the unit quaternion: full relative precision
     /// at small angles, full absolute precision near `π` (where `acos((tr R − 1)/2)`
@@ -306,7 +317,7 @@ impl<T: Real> SO3<T> {
         T::lit(2.0) * q.vector().norm().atan2(q.w)
     }
 
-    /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` [rad] between two attitudes
+    /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` \[rad\] between two attitudes
     /// (`self = Rᵢ`, `other = Rⱼ`); symmetric in its arguments.
     pub fn angle_to(&self, other: &Self) -> T {
         self.between(other).angle()
@@ -460,11 +471,13 @@ fn polar_factor<T: Real>(m: &Matrix3<T>) -> Matrix3<T> {
     let mut x = *m;
     let tol = T::eps() * T::lit(8.0);
     for _ in 0..16 {
-        let c1 = x.column(0).into_owned();
-        let c2 = x.column(1).into_owned();
-        let c3 = x.column(2).into_owned();
-        let cof = Matrix3::from_columns(&[c2.cross(&c3), c3.cross(&c1), c1.cross(&c2)]);
-        let det = c1.dot(&cof.column(0));
+        let c1 = Vector3::new(x.m11, x.m21, x.m31);
+        let c2 = Vector3::new(x.m12, x.m22, x.m32);
+        let c3 = Vector3::new(x.m13, x.m23, x.m33);
+        let k1 = c2.cross(&c3);
+        let det = c1.dot(&k1);
+        let (k2, k3) = (c3.cross(&c1), c1.cross(&c2));
+        let cof = Matrix3::new(k1.x, k2.x, k3.x, k1.y, k2.y, k3.y, k1.z, k2.z, k3.z);
         if det.partial_cmp(&T::zero()) != Some(Ordering::Greater) {
             break;
         }

@@ -276,7 +276,7 @@ pub struct WeightedErrorEval<T: Real> {
     pub psi: T,
     /// `e_R = ½ (K_p R_rᵀR − RᵀR_r K_p)^∨` (3.104), body frame.
     pub e_r: Vector3<T>,
-    /// `e_ω = ω − RᵀR_r ω_r` (3.100) [rad/s], body frame.
+    /// `e_ω = ω − RᵀR_r ω_r` (3.100) \[rad/s\], body frame.
     pub e_omega: Vector3<T>,
     /// `E = ½ [tr(RᵀR_r K_p) I − RᵀR_r K_p]`, with `ė_R = E e_ω` (3.120).
     pub rate_matrix: Matrix3<T>,
@@ -307,7 +307,7 @@ pub struct WeightedErrorEval<T: Real> {
 /// ```
 /// use formation_so3::{SO3, weighted_error::{ErrorWeight, weighted_error}};
 /// use nalgebra::{Matrix3, Vector3};
-/// let k = ErrorWeight::try_new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0))).unwrap();
+/// let k = ErrorWeight::try_new(Matrix3::from_diagonal(&Vector3::new(1.0_f64, 2.0, 3.0))).unwrap();
 /// let r = SO3::exp(&Vector3::new(0.1, 0.2, -0.1));
 /// let e = weighted_error(&k, &r, &Vector3::zeros(), &r, &Vector3::zeros());
 /// assert!(e.psi.abs() < 1e-15 && e.e_r.norm() < 1e-15);
@@ -330,7 +330,8 @@ pub fn weighted_error<T: Real>(
     // vee takes the skew part: vee(K Q) = ½ (K Q − Qᵀ K)^∨
     let e_r = vee(&kq);
     let e_omega = omega - p * reference_omega;
-    let pk = p * k;
+    // RᵀR_r K_p = Qᵀ K_p = (K_p Q)ᵀ, K_p being stored exactly symmetric.
+    let pk = kq.transpose();
     let rate_matrix = (Matrix3::identity() * tr_kq - pk) * half;
     let e_r_dot = rate_matrix * e_omega;
     WeightedErrorEval {

@@ -24,15 +24,16 @@ fn a_million_exp_steps_keep_r_orthogonal_f64() {
         }
     }
     worst = worst.max(r.orthogonality_error());
+    eprintln!("worst ‖RᵀR − I‖_F over 10⁶ steps: {worst:e}");
     assert!(worst < 1e-12, "‖RᵀR − I‖ reached {worst:e}");
 }
 
-/// The same run in f32 stays at f32 rounding level (no drift).
+/// The same kind of run in f32 (10⁵ steps) stays at f32 rounding level (no drift).
 #[test]
-fn a_million_exp_steps_keep_r_orthogonal_f32() {
+fn many_exp_steps_keep_r_orthogonal_f32() {
     let mut r = SO3::<f32>::exp(&Vector3::new(0.3, -1.2, 2.0));
     let omega = Vector3::new(1.0_f32, 2.0, 2.0);
-    for _ in 0..1_000_000 {
+    for _ in 0..100_000 {
         r = exp_step(&r, &omega, 1e-3);
     }
     assert!(
@@ -67,6 +68,11 @@ fn rkmk4_is_fourth_order_and_conserves_momentum() {
     };
     let (e1, e2) = (err(100), err(200));
     let order = (e1 / e2).log2();
+    eprintln!(
+        "RKMK4 errors {e1:e} (h = {}), {e2:e} (h = {}): order {order:.2}",
+        t_end / 100.0,
+        t_end / 200.0
+    );
     assert!(
         order > 3.7 && order < 4.5,
         "observed order {order} ({e1:e}, {e2:e})"

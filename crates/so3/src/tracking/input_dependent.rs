@@ -27,7 +27,7 @@ pub enum MomentError {
     /// The Newton refinement of a higher-order model left a residual
     /// `|‖M(m)‖ − m|` above tolerance.
     NotConverged {
-        /// The remaining residual [N·m].
+        /// The remaining residual \[N·m\].
         residual: f64,
     },
     /// An input was NaN or infinite.
@@ -78,7 +78,7 @@ impl core::error::Error for MomentError {}
 /// ```
 /// use formation_so3::tracking::solve_linear;
 /// use nalgebra::Vector3;
-/// let a2 = Vector3::new(1.0, 2.0, -0.5);
+/// let a2 = Vector3::new(1.0_f64, 2.0, -0.5);
 /// let a3 = Vector3::new(0.2, -0.1, 0.3);
 /// let m = solve_linear(&a2, &a3).unwrap();
 /// assert!(((a2 + a3 * m).norm() - m).abs() < 1e-12);
@@ -207,9 +207,9 @@ fn refine<T: Real, const N: usize>(
 /// What [`torque_input_dependent`] returns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InputDependentOutput<T: Real, const N: usize> {
-    /// The moment `M` [N·m] and the estimate rates.
+    /// The moment `M` \[N·m\] and the estimate rates.
     pub output: Output<Vector3<T>, Estimates<T, N>>,
-    /// `‖M‖` [N·m].
+    /// `‖M‖` \[N·m\].
     pub moment_norm: T,
     /// `ψ̇ᵢ = ‖M‖ⁱ` as used by the law (the caller integrates `ψ` with them).
     pub psi_dot: [T; N],
@@ -219,6 +219,13 @@ pub struct InputDependentOutput<T: Real, const N: usize> {
 /// `ψ̇ᵢ = ‖M‖ⁱ` (3.99): solves for `‖M‖` ((3.162) for `N = 1`, (3.176) refined by
 /// Newton's method for `N ≥ 2`), then evaluates (3.108) and the adaptation with those
 /// `ψ̇`.
+///
+/// Misprint: the sufficient condition (3.164) for `‖α₃‖ < 1` reads
+/// `‖e_ω‖ ≤ 2/√ε − 2ω̄_r + b₂√(λ_max/c₁)`; from (3.163),
+/// `√ε(‖e_ω‖/2 + ω̄_r + (b₂/2)‖e_R‖) < 1` gives `‖e_ω‖ < 2/√ε − 2ω̄_r − b₂‖e_R‖`,
+/// a minus sign on the last term. The lower bound on `V(0)` before (3.165) also
+/// writes `b₂σ_min/2 ‖e_R‖²` for `b₂²σ_min/2 ‖e_R‖²` and drops the `1/(2kᵢ)` of the
+/// estimate terms.
 ///
 /// # Errors
 /// [`MomentError::Infeasible`] when `‖α₃‖ = ‖Î₁(ω − ½s)‖ ≥ 1`; the caller must then

@@ -1,0 +1,88 @@
+//! MCAP recordings of a run, readable by Foxglove and the `mcap` readers.
+//!
+//! A [`Recorder`] writes, as the run produces them:
+//!
+//! | topic | schema | one message per |
+//! |---|---|---|
+//! | `/agent_<k>/state` | `formation.AgentState` | agent and sample: attitude, rate, torque, estimates |
+//! | `/network` | `formation.NetworkMetrics` | sample: disagreement, Lyapunov value, rate error |
+//! | `/events` | `formation.Event` | event |
+//! | `/tf` | `foxglove.FrameTransform` | agent and sample: frame `agent_<k>` in `world` |
+//! | `/log` | `foxglove.Log` | event, as a warning line for Foxglove's log panel |
+//!
+//! Messages are JSON (`message_encoding = "json"`) with their JSON schema embedded
+//! (`schema encoding = "jsonschema"`). The log time and publish time of a message are the
+//! simulation time in nanoseconds; the exact simulation time \[s\] is also in its `time`
+//! field. Each state channel's metadata holds the agent's index (`agent`), its name
+//! (`name`) and its estimate names in order (`estimate_names`, a JSON array).
+//!
+//! The file is finished (summary, indexes, statistics) by [`Recorder::finish`] or, if
+//! that is never called, when the recorder is dropped — also while unwinding from a
+//! panic or after an early stop on Ctrl-C (see [`interrupt_flag`]).
+//!
+//! [`read`] turns a recording back into a [`RunLog`](crate::sample::RunLog).
+//!
+//! # Examples
+//! ```
+//! use formation_sim::record::{self, AgentChannel, RecordOptions, Recorder};
+//! use formation_sim::sample::{AgentSample, NetworkSample};
+//!
+//! let dir = tempfile::tempdir()?;
+//! let path = dir.path().join("run.mcap");
+//! let agents = [AgentChannel::new("leader"), AgentChannel::new("follower")];
+//! let mut recorder = Recorder::create(&path, &agents, &RecordOptions::default())?;
+//! for step in 0..10 {
+//!     let time = 0.1 * f64::from(step);
+//!     for agent in 0..2 {
+//!         recorder.record_agent(&AgentSample {
+//!             agent,
+//!             time,
+//!             attitude: [1.0, 0.0, 0.0, 0.0],
+//!             ..AgentSample::default()
+//!         })?;
+//!     }
+//!     recorder.record_network(&NetworkSample { time, ..NetworkSample::default() })?;
+//! }
+//! let stats = recorder.finish()?;
+//! assert_eq!(stats.messages, 50); // 20 states, 20 frame transforms, 10 network samples
+//!
+//! let log = record::read(&path)?;
+//! assert_eq!(log.agents.len(), 2);
+//! assert_eq!(log.network.len(), 10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod error;
+mod interrupt;
+mod message;
+mod read;
+mod recorder;
+
+pub use error::{RecordError, RecordErrorKind, Result};
+pub use interrupt::interrupt_flag;
+pub use message::{
+    AGENT_STATE_SCHEMA, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA, LOG_SCHEMA, NETWORK_SCHEMA,
+};
+pub use read::{Recording, read, read_recording};
+pub use recorder::{AgentChannel, Compression, RecordOptions, RecordStats, Recorder, write};
+
+/// Topic of the network metrics.
+pub const NETWORK_TOPIC: &str = "/network";
+/// Topic of the events.
+pub const EVENTS_TOPIC: &str = "/events";
+/// Topic of the events as Foxglove log lines.
+pub const LOG_TOPIC: &str = "/log";
+/// Topic of the frame transforms.
+pub const TF_TOPIC: &str = "/tf";
+/// Name of the fixed frame the agents' frames hang from.
+pub const WORLD_FRAME: &str = "world";
+
+/// Topic of agent `k`'s state: `/agent_<k>/state`.
+pub fn agent_topic(agent: u32) -> String {
+    format!("/agent_{agent}/state")
+}
+
+/// Name of agent `k`'s frame: `agent_<k>`.
+pub fn agent_frame(agent: u32) -> String {
+    format!("agent_{agent}")
+}
