@@ -29,5 +29,6 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     so3::register(m)?;
     attitude::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

@@ -5,11 +5,15 @@
 //! `omega` `(T, A, 3)`, `torque` `(T, A, 3)`, `estimates` `(T, A, K)`, and the network
 //! series `t_network`, `disagreement`, `lyapunov`, `rate_error` `(T',)`, plus `events`.
 
+use std::path::PathBuf;
+
+use formation_sim::record::{RecordError, RecordErrorKind, read_recording};
 use formation_sim::sample::RunLog;
 use formation_so3::SO3;
 use formation_so3::nalgebra::Quaternion;
 use numpy::IntoPyArray;
 use numpy::ndarray::{ArrayD, IxDyn};
+use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -210,6 +214,50 @@ pub fn log_to_dict<'py>(py: Python<'py>, log: &RunLog) -> PyResult<Bound<'py, Py
     }
     d.set_item("events", events)?;
     Ok(d)
+}
+
+/// A recording error as a Python exception: `FileNotFoundError` for a missing file,
+/// `RecordingError` (a `ValueError`) otherwise, with the Rust message.
+pub fn record_err(e: &RecordError) -> PyErr {
+    match &e.kind {
+        RecordErrorKind::Io(io) if io.kind() == std::io::ErrorKind::NotFound => {
+            PyFileNotFoundError::new_err(e.to_string())
+        }
+        _ => RecordingError::new_err(e.to_string()),
+    }
+}
+
+/// Reads an MCAP recording written by the simulator into the arrays of a run.
+///
+/// Returns the dict of :func:`formation.sim.read_recording` plus ``agent_names`` and
+/// ``estimate_names`` (per agent, in order).
+#[pyfunction(name = "read_recording")]
+#[pyo3(signature = (path, /))]
+#[allow(clippy::missing_errors_doc)]
+#[allow(clippy::needless_pass_by_value)]
+pub fn read_recording_py(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
+    let rec = py
+        .detach(|| read_recording(&path))
+        .map_err(|e| record_err(&e))?;
+    let d = log_to_dict(py, &rec.log)?;
+    let names: Vec<&str> = rec.agents.iter().map(|a| a.name.as_str()).collect();
+    let estimates: Vec<&[String]> = rec
+        .agents
+        .iter()
+        .map(|a| a.estimate_names.as_slice())
+        .collect();
+    d.set_item("agent_names", names)?;
+    d.set_item("estimate_names", estimates)?;
+    Ok(d)
+}
+
+/// Registers the functions of this module.
+///
+/// # Errors
+/// If registration fails.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(read_recording_py, m)?)?;
+    Ok(())
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy arrays:
 
 - :mod:`formation.attitude` — the synchronization laws of Chapter 3, per agent and per network;
+- :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
 
@@ -25,7 +26,7 @@ from ._formation import (
     ScenarioError,
     __version__,
 )
-from . import attitude, so3
+from . import attitude, sim, so3
 
 __all__ = [
     "GainError",
@@ -34,5 +35,6 @@ __all__ = [
     "ScenarioError",
     "__version__",
     "attitude",
+    "sim",
     "so3",
 ]

@@ -1,6 +1,6 @@
 """Type stubs of the extension module ``formation._formation`` (use the public modules)."""
 
-from typing import Optional, Tuple, final
+from typing import Any, Dict, Optional, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
@@ -22,6 +22,7 @@ __all__ = [
     "hat",
     "log",
     "nearest_rotation",
+    "read_recording",
     "trace_disagreement",
     "trace_error",
     "vee",
@@ -125,3 +126,6 @@ class SyncLaw:
 
 def trace_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
 def half_angle_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
+
+# --- formation.sim -------------------------------------------------------------------
+def read_recording(path: str, /) -> Dict[str, Any]: ...
