@@ -7,8 +7,13 @@
 
 use std::path::PathBuf;
 
-use formation_sim::record::{RecordError, RecordErrorKind, read_recording};
-use formation_sim::sample::RunLog;
+use formation_sim::record::{
+    AgentChannel, RecordError, RecordErrorKind, RecordOptions, Recorder, read_recording,
+};
+use formation_sim::runner::RunHooks;
+use formation_sim::sample::{AgentSample, NetworkSample, RunLog};
+use formation_sim::scenario::bundled;
+use formation_sim::{Runner, Scenario, SimError, Summary};
 use formation_so3::SO3;
 use formation_so3::nalgebra::Quaternion;
 use numpy::IntoPyArray;
@@ -18,7 +23,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::put_mat;
-use crate::error::RecordingError;
+use crate::error::{RecordingError, ScenarioError};
 
 /// Why a run log cannot be laid out as arrays.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -251,12 +256,159 @@ pub fn read_recording_py(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, Py
     Ok(d)
 }
 
+/// Records samples as the run produces them, like the `formation run --record` command.
+struct RecordHooks {
+    recorder: Option<Recorder>,
+    error: Option<RecordError>,
+}
+
+impl RunHooks for RecordHooks {
+    fn sample(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+        let (Some(rec), None) = (self.recorder.as_mut(), &self.error) else {
+            return;
+        };
+        let result = agents
+            .iter()
+            .try_for_each(|a| rec.record_agent(a))
+            .and_then(|()| rec.record_network(network));
+        if let Err(e) = result {
+            self.error = Some(e);
+        }
+    }
+}
+
+fn sim_err(e: &SimError) -> PyErr {
+    match e {
+        SimError::Scenario(_) | SimError::Config(_) => ScenarioError::new_err(e.to_string()),
+        _ => pyo3::exceptions::PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// What a scenario run returns to Python: the arrays, the summary JSON, the law name
+/// and the estimate names.
+struct Outcome {
+    log: RunLog,
+    summary: String,
+    law: &'static str,
+    estimate_names: Vec<String>,
+}
+
+fn run_inner(text: &str, record: Option<&std::path::Path>) -> PyResult<Outcome> {
+    let scenario = Scenario::from_toml(text).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+    let runner = Runner::new(scenario).map_err(|e| sim_err(&e))?;
+    let estimate_names = runner.estimate_names();
+    let recorder = match record {
+        Some(path) => {
+            let channels: Vec<_> = (0..runner.scenario().agent_count())
+                .map(|k| {
+                    AgentChannel::new(format!("agent_{k}")).with_estimates(estimate_names.clone())
+                })
+                .collect();
+            Some(
+                Recorder::create(path, &channels, &RecordOptions::default())
+                    .map_err(|e| record_err(&e))?,
+            )
+        }
+        None => None,
+    };
+    let mut hooks = RecordHooks {
+        recorder,
+        error: None,
+    };
+    let run = runner.run(&mut hooks).map_err(|e| sim_err(&e))?;
+    if let Some(rec) = hooks.recorder.take() {
+        rec.finish().map_err(|e| record_err(&e))?;
+    }
+    if let Some(e) = hooks.error.take() {
+        return Err(record_err(&e));
+    }
+    let s = runner.scenario();
+    let summary = Summary::new(s, runner.law_name(), runner.graph().edge_count(), &run).to_json();
+    Ok(Outcome {
+        log: run.log,
+        summary,
+        law: runner.law_name(),
+        estimate_names,
+    })
+}
+
+/// Runs a scenario given as TOML text; optionally records it to MCAP.
+///
+/// Returns ``(arrays, summary_json)``: the dict of arrays of
+/// :func:`formation.sim.read_recording` (plus ``law`` and ``estimate_names``) and the
+/// summary the ``formation run --summary`` command writes.
+#[pyfunction(name = "run_scenario")]
+#[pyo3(signature = (toml, /, record = None))]
+#[allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
+pub fn run_scenario_py<'py>(
+    py: Python<'py>,
+    toml: &str,
+    record: Option<PathBuf>,
+) -> PyResult<(Bound<'py, PyDict>, String)> {
+    let text = toml.to_owned();
+    let out = py.detach(|| run_inner(&text, record.as_deref()))?;
+    let d = log_to_dict(py, &out.log)?;
+    let n = out.log.agents.len();
+    d.set_item("law", out.law)?;
+    d.set_item(
+        "agent_names",
+        (0..n).map(|k| format!("agent_{k}")).collect::<Vec<_>>(),
+    )?;
+    d.set_item("estimate_names", vec![out.estimate_names; n])?;
+    Ok((d, out.summary))
+}
+
+/// Validates a scenario given as TOML text without running it.
+#[pyfunction(name = "validate_scenario")]
+#[pyo3(signature = (toml, /))]
+#[allow(clippy::missing_errors_doc)]
+pub fn validate_scenario_py(toml: &str) -> PyResult<()> {
+    let scenario = Scenario::from_toml(toml).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+    Runner::new(scenario).map(|_| ()).map_err(|e| sim_err(&e))
+}
+
+/// The TOML text of a bundled scenario (with or without ``.toml``), or None.
+#[pyfunction(name = "bundled_scenario")]
+#[pyo3(signature = (name, /))]
+pub fn bundled_scenario_py(name: &str) -> Option<&'static str> {
+    bundled(name)
+}
+
+/// The names of the bundled scenarios.
+#[pyfunction(name = "bundled_scenarios")]
+pub fn bundled_scenarios_py() -> Vec<&'static str> {
+    formation_sim::scenario::BUNDLED
+        .iter()
+        .map(|(n, _)| *n)
+        .collect()
+}
+
+/// TOML text of a scenario given as JSON text (a Python dict through `json.dumps`).
+#[pyfunction(name = "toml_from_json")]
+#[pyo3(signature = (json, /))]
+#[allow(clippy::missing_errors_doc)]
+pub fn toml_from_json_py(json: &str) -> PyResult<String> {
+    let value: serde_json::Value = serde_json::from_str(json)
+        .map_err(|e| ScenarioError::new_err(format!("scenario dict: {e}")))?;
+    let value = toml::Value::try_from(value).map_err(|e| {
+        ScenarioError::new_err(format!("scenario dict cannot be written as TOML: {e}"))
+    })?;
+    toml::to_string(&value).map_err(|e| {
+        ScenarioError::new_err(format!("scenario dict cannot be written as TOML: {e}"))
+    })
+}
+
 /// Registers the functions of this module.
 ///
 /// # Errors
 /// If registration fails.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_recording_py, m)?)?;
+    m.add_function(wrap_pyfunction!(run_scenario_py, m)?)?;
+    m.add_function(wrap_pyfunction!(toml_from_json_py, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_scenario_py, m)?)?;
+    m.add_function(wrap_pyfunction!(bundled_scenario_py, m)?)?;
+    m.add_function(wrap_pyfunction!(bundled_scenarios_py, m)?)?;
     Ok(())
 }
 

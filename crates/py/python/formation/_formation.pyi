@@ -1,6 +1,6 @@
 """Type stubs of the extension module ``formation._formation`` (use the public modules)."""
 
-from typing import Any, Dict, Optional, Tuple, final
+from typing import Any, Dict, List, Optional, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
@@ -15,6 +15,8 @@ __all__ = [
     "__version__",
     "angle",
     "as_quat",
+    "bundled_scenario",
+    "bundled_scenarios",
     "exp",
     "from_quat",
     "half_angle_disagreement",
@@ -23,8 +25,11 @@ __all__ = [
     "log",
     "nearest_rotation",
     "read_recording",
+    "run_scenario",
+    "toml_from_json",
     "trace_disagreement",
     "trace_error",
+    "validate_scenario",
     "vee",
     "weighted_error",
 ]
@@ -129,3 +134,8 @@ def half_angle_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float
 
 # --- formation.sim -------------------------------------------------------------------
 def read_recording(path: str, /) -> Dict[str, Any]: ...
+def run_scenario(toml: str, /, record: Optional[str] = None) -> Tuple[Dict[str, Any], str]: ...
+def validate_scenario(toml: str, /) -> None: ...
+def toml_from_json(json: str, /) -> str: ...
+def bundled_scenario(name: str, /) -> Optional[str]: ...
+def bundled_scenarios() -> List[str]: ...
