@@ -11,6 +11,7 @@ pub mod convert;
 pub mod error;
 pub mod sim;
 pub mod so3;
+pub mod tracking;
 
 use pyo3::prelude::*;
 
@@ -30,5 +31,6 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     so3::register(m)?;
     attitude::register(m)?;
     sim::register(m)?;
+    m.add_class::<tracking::TrackingLawPy>()?;
     Ok(())
 }

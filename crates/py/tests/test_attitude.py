@@ -218,3 +218,70 @@ def test_bad_call_inputs_raise_clear_errors(rng):
         known.network(r, w, COMPLETE3, inertia=np.stack([J, -J, J]))
     with pytest.raises(TypeError, match=r"lyapunov needs the true inertias"):
         adaptive.lyapunov(r, w, COMPLETE3, J_hat=J)
+
+
+# --- tracking (Section 3.4) ---------------------------------------------------------------
+
+KP = np.diag([1.0, 1.5, 2.0])
+
+
+def tracking(**kw):
+    args = dict(b1=2.0, d1=8.0, sigma_min=0.5, sigma_max=3.0, k=[1.0])
+    args.update(kw)
+    return attitude.GeometricTracking(KP, **args)
+
+
+def test_tracking_moment_is_equation_3_108(rng):
+    law = tracking()
+    r, rr = Rotation.random(2, random_state=rng).as_matrix()
+    w, wr, wrd = rng.normal(size=(3, 3))
+    i_hat = np.diag([1.1, 1.4, 2.2])
+    out = law.torque(r, w, rr, wr, wrd, i_hat[None])
+    e = so3.weighted_error(KP, r, rr, w, wr)
+    p = r.T @ rr
+    a = p @ wrd - np.cross(w, p @ wr)
+    expect = -2.0 * e.vector - 8.0 * e.e_omega + i_hat @ a + np.cross(w, i_hat @ w)
+    np.testing.assert_allclose(out.torque, expect, atol=1e-12)
+    assert out.J_hat_dot.shape == (1, 3, 3)
+    np.testing.assert_allclose(out.J_hat_dot[0], out.J_hat_dot[0].T, atol=1e-14)
+
+
+def test_tracking_closed_loop_converges_and_v_decreases(rng):
+    law = tracking()
+    j_true = np.diag([1.0, 1.4, 2.1])
+    r = so3.exp([0.6, -0.4, 0.3])
+    w = np.zeros(3)
+    i_hat = np.diag([0.8, 1.2, 2.5])[None].copy()
+    rr, wr = np.eye(3), np.zeros(3)
+    h = 0.002
+    v = []
+    for _ in range(4000):
+        v.append(law.lyapunov(r, w, rr, wr, j_true[None], i_hat, j_true[None]))
+        out = law.torque(r, w, rr, wr, np.zeros(3), i_hat)
+        wd = np.linalg.solve(j_true, np.cross(j_true @ w, w) + out.torque)
+        r = so3.nearest_rotation(r @ so3.exp(h * w))
+        w = w + h * wd
+        i_hat = i_hat + h * out.J_hat_dot
+    v = np.array(v)
+    assert np.all(np.diff(v) <= 1e-6 * v[0])
+    assert so3.angle(r) < 0.1 * np.linalg.norm([0.6, -0.4, 0.3]) and np.linalg.norm(w) < 0.05
+    assert v[-1] < 0.1 * v[0]
+
+
+def test_tracking_gains_are_validated():
+    with pytest.raises(formation.GainError, match=r"b1"):
+        tracking(b1=-1.0)
+    with pytest.raises(formation.GainError, match=r"K_p needs three distinct eigenvalues"):
+        attitude.GeometricTracking(np.eye(3), b1=2.0, d1=8.0, sigma_min=0.5, sigma_max=3.0, k=[1.0])
+    with pytest.raises(ValueError, match=r"k must hold N \+ 1 adaptation gains"):
+        tracking(k=[1.0] * 5)
+    with pytest.raises(ValueError, match=r'adaptation must be "gradient", "sigma" or "projection"'):
+        tracking(adaptation="magic")
+    with pytest.raises(TypeError, match=r'adaptation "projection" needs `epsilon`'):
+        tracking(adaptation="projection")
+    law = tracking(k=[1.0, 0.5], adaptation="projection", epsilon=[30.0, 5.0])
+    assert law.terms == 1 and law.b2 > 0
+    with pytest.raises(ValueError, match=r"psi must hold N = 1 values, got 0"):
+        law.torque(np.eye(3), np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3), np.stack([np.eye(3)] * 2))
+    with pytest.raises(ValueError, match=r"I_hat must be a stack of N \+ 1 = 2 matrices"):
+        law.torque(np.eye(3), np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3), np.eye(3)[None], [0.0], [0.0])

@@ -12,6 +12,7 @@ __all__ = [
     "RotationError",
     "ScenarioError",
     "SyncLaw",
+    "TrackingLaw",
     "__version__",
     "angle",
     "as_quat",
@@ -127,6 +128,49 @@ class SyncLaw:
         adjacency: npt.ArrayLike,
         inertia: Optional[npt.ArrayLike] = None,
         j_hat: Optional[npt.ArrayLike] = None,
+    ) -> float: ...
+
+@final
+class TrackingLaw:
+    def __new__(
+        cls,
+        k_p: npt.ArrayLike,
+        *,
+        b1: float,
+        d1: float,
+        sigma_min: float,
+        sigma_max: float,
+        k: List[float],
+        b2: Optional[float] = None,
+        adaptation: str = "gradient",
+        sigma0: Optional[List[float]] = None,
+        m0: Optional[List[float]] = None,
+        epsilon: Optional[List[float]] = None,
+    ) -> TrackingLaw: ...
+    @property
+    def terms(self) -> int: ...
+    @property
+    def b2(self) -> float: ...
+    def torque(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        r_ref: npt.ArrayLike,
+        omega_ref: npt.ArrayLike,
+        omega_ref_dot: npt.ArrayLike,
+        i_hat: npt.ArrayLike,
+        psi: List[float] = ...,
+        psi_dot: List[float] = ...,
+    ) -> Tuple[_F, _F]: ...
+    def lyapunov(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        r_ref: npt.ArrayLike,
+        omega_ref: npt.ArrayLike,
+        inertia: npt.ArrayLike,
+        i_hat: npt.ArrayLike,
+        i_true: npt.ArrayLike,
     ) -> float: ...
 
 def trace_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...

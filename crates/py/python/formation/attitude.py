@@ -42,9 +42,11 @@ import numpy as np
 import numpy.typing as npt
 
 from ._formation import SyncLaw as _SyncLaw
+from ._formation import TrackingLaw as _TrackingLaw
 from ._formation import half_angle_disagreement, trace_disagreement
 
 __all__ = [
+    "GeometricTracking",
     "HalfAngleAdaptive",
     "HalfAngleKnownInertia",
     "HalfAngleRobustSign",
@@ -433,3 +435,112 @@ class HalfAngleRobustSmooth(SyncLaw):
             epsilon=epsilon,
             antipodal=antipodal,
         )
+
+
+class GeometricTracking:
+    """Geometric attitude tracking with unknown time-varying inertia, Section 3.4.
+
+    The moment (3.108) with ``ν`` of (3.161) and the adaptation (3.116) (``"gradient"``),
+    the switching σ-modification (3.137) (``"sigma"``) or the Frobenius projection
+    (3.154) (``"projection"``), for the inertia model ``I = I₀ + Σᵢ ψᵢ Iᵢ`` (3.92) with
+    N = ``len(k) − 1`` time-varying terms (0 to 3). With ``s = e_ω + b₂ e_R`` and
+    ``a = RᵀR_r ω̇_r − ω × RᵀR_r ω_r``::
+
+        M = −b₁ e_R − d₁ e_ω + Î a + ω × Îω + Σ ψ̇ᵢ Îᵢ (ω − ½ s)
+        Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ),  Λ₀ = a sᵀ + ω (s×ω)ᵀ,  Λᵢ = ψᵢ Λ₀ + ψ̇ᵢ (ω − ½s) sᵀ
+
+    (the signs of (3.114) and (3.116) corrected, as documented in ``formation-so3``).
+
+    Parameters
+    ----------
+    K_p : (3, 3)
+        Error weight of (3.101): symmetric positive definite, distinct eigenvalues.
+    b1, d1 : float
+        Gains ``b₁, d₁ > 0``.
+    sigma_min, sigma_max : float
+        Bounds on the eigenvalues of the true inertia [kg·m²].
+    k : sequence of N + 1 floats
+        Adaptation gains ``k₀ … k_N > 0``.
+    b2 : float, optional
+        ``b₂ > 0``, checked against (3.124)–(3.125); default: the choice (3.126).
+    adaptation : {"gradient", "sigma", "projection"}
+    sigma0, m0 : sequences of N + 1 floats, for ``"sigma"``
+    epsilon : sequence of N + 1 floats, for ``"projection"`` [(kg·m²)²]
+    """
+
+    def __init__(
+        self,
+        K_p: ArrayLike,
+        *,
+        b1: float,
+        d1: float,
+        sigma_min: float,
+        sigma_max: float,
+        k: Sequence[float],
+        b2: Optional[float] = None,
+        adaptation: str = "gradient",
+        sigma0: Optional[Sequence[float]] = None,
+        m0: Optional[Sequence[float]] = None,
+        epsilon: Optional[Sequence[float]] = None,
+    ) -> None:
+        self._law = _TrackingLaw(
+            np.asarray(K_p, dtype=np.float64),
+            b1=b1,
+            d1=d1,
+            sigma_min=sigma_min,
+            sigma_max=sigma_max,
+            k=[float(x) for x in k],
+            b2=b2,
+            adaptation=adaptation,
+            sigma0=None if sigma0 is None else [float(x) for x in sigma0],
+            m0=None if m0 is None else [float(x) for x in m0],
+            epsilon=None if epsilon is None else [float(x) for x in epsilon],
+        )
+
+    @property
+    def terms(self) -> int:
+        """The number N of time-varying inertia terms."""
+        return self._law.terms
+
+    @property
+    def b2(self) -> float:
+        """The gain ``b₂`` in use."""
+        return self._law.b2
+
+    def __repr__(self) -> str:
+        return repr(self._law)
+
+    def torque(
+        self,
+        R: ArrayLike,
+        omega: ArrayLike,
+        R_ref: ArrayLike,
+        omega_ref: ArrayLike,
+        omega_ref_dot: ArrayLike,
+        I_hat: ArrayLike,
+        psi: Sequence[float] = (),
+        psi_dot: Sequence[float] = (),
+    ) -> LawOutput:
+        """The moment ``M`` [N·m] and the estimate rates ``Î̇ᵢ``, shape (N + 1, 3, 3).
+
+        ``R, omega``: the body's attitude and rate; ``R_ref, omega_ref, omega_ref_dot``:
+        the reference (rates in the reference frame); ``I_hat``: the estimates
+        ``Î₀ … Î_N``, shape (N + 1, 3, 3); ``psi, psi_dot``: the N signals ``ψᵢ, ψ̇ᵢ``.
+        """
+        u, jd = self._law.torque(
+            R, omega, R_ref, omega_ref, omega_ref_dot, I_hat, [float(x) for x in psi], [float(x) for x in psi_dot]
+        )
+        return LawOutput(u, jd)
+
+    def lyapunov(
+        self,
+        R: ArrayLike,
+        omega: ArrayLike,
+        R_ref: ArrayLike,
+        omega_ref: ArrayLike,
+        inertia: ArrayLike,
+        I_hat: ArrayLike,
+        I_true: ArrayLike,
+    ) -> float:
+        """The Lyapunov function (3.106) with the true inertia (1, 3, 3) and parameters (N + 1, 3, 3)."""
+        return self._law.lyapunov(R, omega, R_ref, omega_ref, inertia, I_hat, I_true)
