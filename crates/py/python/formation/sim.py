@@ -73,7 +73,7 @@ class Run:
 
     @classmethod
     def _from_dict(cls, d: Dict[str, Any], summary: Optional[Dict[str, Any]] = None) -> "Run":
-        names = [f.name for f in cls.__dataclass_fields__.values()]  # type: ignore[attr-defined]
+        names = [f.name for f in cls.__dataclass_fields__.values()]
         kwargs = {k: v for k, v in d.items() if k in names}
         if summary is not None:
             kwargs["summary"] = summary
