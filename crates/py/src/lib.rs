@@ -11,6 +11,7 @@ pub mod convert;
 pub mod error;
 pub mod sim;
 pub mod so3;
+pub mod tracking;
 
 use pyo3::prelude::*;
 
@@ -29,5 +30,7 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     so3::register(m)?;
     attitude::register(m)?;
+    sim::register(m)?;
+    m.add_class::<tracking::TrackingLawPy>()?;
     Ok(())
 }
