@@ -74,8 +74,16 @@ pub trait Transport: Send {
     ///
     /// # Errors
     /// [`TransportError`] when the middleware fails.
-    fn receive(&mut self, neighbor: u32, step: u64)
-    -> Result<Option<StateMessage>, TransportError>;
+    ///
+    /// The default reads [`Transport::latest`] and keeps it only if it belongs to
+    /// `step`; endpoints that buffer per exchange override it.
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        Ok(self.latest(neighbor)?.filter(|m| m.step == step))
+    }
 
     /// Lockstep: returns once every live neighbour has published exchange `step`.
     ///
