@@ -364,7 +364,8 @@ impl SyncLawPy {
         };
         let inertia_m = read33(inertia, "inertia")?;
         let inertia = || -> PyResult<Inertia<f64>> {
-            Inertia::try_new(inertia_m.ok_or_else(|| missing(kind, "inertia"))?).map_err(gain_err)
+            Inertia::try_new(inertia_m.ok_or_else(|| missing(kind, "inertia"))?)
+                .map_err(|e| gain_err(e.into()))
         };
         let delta_scalar = |name: &str| -> PyResult<f64> {
             let Some(a) = &delta else {
@@ -664,7 +665,13 @@ impl SyncLawPy {
                 .map(|(agent, j)| {
                     Inertia::try_new(j)
                         .map(|j| self.law.with_inertia(j))
-                        .map_err(|error| CallError::Inertia { agent, error }.into())
+                        .map_err(|e| {
+                            CallError::Inertia {
+                                agent,
+                                error: e.into(),
+                            }
+                            .into()
+                        })
                 })
                 .collect(),
         }

@@ -189,7 +189,7 @@ pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimErr
         Antipodal::Printed => AntipodalPolicy::Printed,
         Antipodal::Axis => AntipodalPolicy::Axis,
     };
-    let inertia = || Inertia::try_new(scenario.inertia(k)).map_err(rejected);
+    let inertia = || Inertia::try_new(scenario.inertia(k)).map_err(|e| rejected(e.into()));
     let smooth = || -> Result<SmoothRobust<f64>, SimError> {
         SmoothRobust::try_new(
             needs("law.delta", kind_name, g.delta)?,

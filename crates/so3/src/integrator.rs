@@ -108,7 +108,23 @@ where
 
 /// `J_r(σ)⁻¹ ω`, the inverse right Jacobian of SO(3):
 /// `ω + ½ σ×ω + c(θ) σ×(σ×ω)`, `c = 1/θ² − cot(θ/2)/(2θ)`, `θ = ‖σ‖ < 2π`.
-fn dexp_inv<T: Real>(sigma: &Vector3<T>, omega: &Vector3<T>) -> Vector3<T> {
+///
+/// With `R = R₀ exp(σ)` and `Ṙ = R hat(Ω)` (3.5), `σ̇ = dexp_inv(σ, Ω)`: the rate of the
+/// Lie-algebra coordinate that [`rkmk4_step`] integrates. Exposed for integrators of
+/// coupled systems (several bodies, extra states) that need the same stage rule.
+/// Near `θ = 0` the series `c = 1/12 + θ²/720 + θ⁴/30240` is used.
+///
+/// # Examples
+/// ```
+/// use formation_so3::integrator::dexp_inv;
+/// use nalgebra::Vector3;
+/// let w = Vector3::new(0.7, 0.1, -0.4_f64);
+/// assert_eq!(dexp_inv(&Vector3::zeros(), &w), w);
+/// // Along the rotation axis the Jacobian is the identity.
+/// let axis = Vector3::new(0.0, 0.0, 1.3);
+/// assert!((dexp_inv(&axis, &axis) - axis).norm() < 1e-15);
+/// ```
+pub fn dexp_inv<T: Real>(sigma: &Vector3<T>, omega: &Vector3<T>) -> Vector3<T> {
     let theta2 = sigma.norm_squared();
     let c = if theta2 < T::eps().sqrt() {
         // 1/12 + θ²/720 + θ⁴/30240

@@ -146,10 +146,24 @@ fn given_gains_below_theorem_3_1_when_validated_then_the_condition_is_named() {
             value: -1.0
         }
     );
-    let e =
-        Inertia::try_new(Matrix3::new(1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)).unwrap_err();
-    assert!(matches!(e, GainError::InertiaNotSymmetric { .. }));
-    let e = Inertia::try_new(Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0))).unwrap_err();
+    let e = GainError::from(
+        Inertia::try_new(Matrix3::new(1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)).unwrap_err(),
+    );
+    assert_eq!(e, GainError::InertiaNotSymmetric { asymmetry: 0.5 });
+    assert!(e.to_string().contains("`inertia`"));
+    let e = GainError::from(
+        Inertia::try_new(Matrix3::from_diagonal(&Vector3::new(f64::NAN, 1.0, 1.0))).unwrap_err(),
+    );
+    assert!(matches!(
+        e,
+        GainError::NotFinite {
+            gain: "inertia",
+            ..
+        }
+    ));
+    let e = GainError::from(
+        Inertia::try_new(Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0))).unwrap_err(),
+    );
     assert!(matches!(
         e,
         GainError::InertiaNotPositiveDefinite { order: 2, .. }

@@ -3,13 +3,16 @@
 //! `K_p` with distinct eigenvalues, `b₂` from (3.126).
 //!
 //! Harness: fixed-step RK4 — Runge–Kutta–Munthe-Kaas for the attitudes `R` and `R_r`
-//! (local coordinates `u`, `R = R₀ exp(u)`, `u̇ = dexp⁻¹_u(ω)` truncated after the
-//! `1/12` term, enough for order 4) and classical RK4 for `ω, ψ, Î₀, Î₁`. The
+//! (local coordinates `u`, `R = R₀ exp(u)`, `u̇ = dexp⁻¹_u(ω)` from the core's
+//! `integrator::dexp_inv`, the rigid-body rates from `dynamics`) and classical RK4 for
+//! `ω, ψ, Î₀, Î₁`. The
 //! moment is re-solved at every stage (the inertia is input-dependent: `ψ̇₁ = ‖M‖`).
 
 // Test helpers outside #[test] functions unwrap their fixtures.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use formation_so3::dynamics::{Inertia, angular_acceleration_time_varying};
+use formation_so3::integrator::dexp_inv;
 use formation_so3::law::RigidBodyState;
 use formation_so3::tracking::{
     Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, InertiaSignals, MovingMass,
@@ -170,8 +173,9 @@ fn deriv<T: Real>(s: &Setup<T>, t: T, r: &SO3<T>, rr: &SO3<T>, f: &Flat<T>) -> D
     let i = s.model.inertia(&[f.psi]);
     let i_dot = s.model.rate(&[psi_dot]);
     let w = f.omega;
-    let torque = m + disturbance(t, s.disturbance) - i_dot * w - w.cross(&(i * w));
-    let omega_dot = i.try_inverse().expect("invertible") * torque;
+    let moment = m + disturbance(t, s.disturbance);
+    let inertia = Inertia::try_new(i).expect("the model's inertia is positive definite");
+    let omega_dot = angular_acceleration_time_varying(&inertia, &i_dot, &w, &moment);
     Deriv {
         omega_body: w,
         omega_ref: wr,
@@ -181,11 +185,6 @@ fn deriv<T: Real>(s: &Setup<T>, t: T, r: &SO3<T>, rr: &SO3<T>, f: &Flat<T>) -> D
             est: est_rate,
         },
     }
-}
-
-/// `dexp⁻¹_u(w) ≈ w − ½ u×w + (1/12) u×(u×w)`.
-fn dexpinv<T: Real>(u: &Vector3<T>, w: &Vector3<T>) -> Vector3<T> {
-    w - u.cross(w) * lit::<T>(0.5) + u.cross(&u.cross(w)) / lit::<T>(12.0)
 }
 
 #[derive(Clone, Copy)]
@@ -220,8 +219,8 @@ fn step<T: Real>(s: &Setup<T>, x: &State<T>, h: T) -> State<T> {
             &(x.rr * SO3::exp(&ur)),
             &f,
         );
-        ku[i] = dexpinv(&u, &d.omega_body);
-        kur[i] = dexpinv(&ur, &d.omega_ref);
+        ku[i] = dexp_inv(&u, &d.omega_body);
+        kur[i] = dexp_inv(&ur, &d.omega_ref);
         kf[i] = Some(d.flat);
     }
     let sixth = h / lit::<T>(6.0);

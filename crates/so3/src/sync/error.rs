@@ -2,6 +2,8 @@
 
 use core::fmt;
 
+use crate::dynamics::InertiaError;
+
 /// Why [`SyncGains`](super::SyncGains), [`Inertia`](super::Inertia),
 /// [`Adaptation`](super::Adaptation), [`SmoothRobust`](super::SmoothRobust),
 /// [`SignRobust`](super::SignRobust) or [`UltimateBound`](super::UltimateBound)
@@ -37,16 +39,19 @@ pub enum GainError {
         /// The required lower bound `1/(2α)`.
         required: f64,
     },
-    /// The inertia matrix is not symmetric: `‖J − Jᵀ‖_F / ‖J‖_F` is given.
+    /// The inertia matrix is not symmetric (from
+    /// [`InertiaError::NotSymmetric`]): beyond `√ε · max|Jᵢⱼ|`.
     InertiaNotSymmetric {
-        /// The relative asymmetry.
+        /// The largest offending difference `J[row][col] − J[col][row]`.
         asymmetry: f64,
     },
-    /// The inertia matrix is not positive definite: a leading principal minor is `≤ 0`.
+    /// The inertia matrix is not positive definite (from
+    /// [`InertiaError::NotPositiveDefinite`]): a Cholesky pivot, the ratio of two
+    /// consecutive leading principal minors, is not positive.
     InertiaNotPositiveDefinite {
-        /// The order (1, 2 or 3) of the failing leading principal minor.
+        /// The order (1, 2 or 3) of the leading principal minor whose pivot failed.
         order: u8,
-        /// Its value.
+        /// The failed Cholesky pivot.
         minor: f64,
     },
     /// The decay rate `β` of the ultimate bound (3.87) is not positive: it needs
@@ -73,11 +78,11 @@ impl fmt::Display for GainError {
             ),
             Self::InertiaNotSymmetric { asymmetry } => write!(
                 f,
-                "gain `inertia` is not symmetric: ‖J − Jᵀ‖/‖J‖ = {asymmetry:e}"
+                "gain `inertia` is not symmetric: J[i][j] − J[j][i] = {asymmetry:e}"
             ),
             Self::InertiaNotPositiveDefinite { order, minor } => write!(
                 f,
-                "gain `inertia` is not positive definite: leading minor of order {order} is {minor}"
+                "gain `inertia` is not positive definite: Cholesky pivot {order} = {minor:e}"
             ),
             Self::NoDecay { beta } => write!(
                 f,
@@ -88,3 +93,23 @@ impl fmt::Display for GainError {
 }
 
 impl core::error::Error for GainError {}
+
+/// An inertia rejected by [`Inertia::try_new`](crate::dynamics::Inertia::try_new), as a
+/// gain error naming `"inertia"`.
+impl From<InertiaError> for GainError {
+    fn from(e: InertiaError) -> Self {
+        match e {
+            InertiaError::NonFinite { value, .. } => Self::NotFinite {
+                gain: "inertia",
+                value,
+            },
+            InertiaError::NotSymmetric { asymmetry, .. } => Self::InertiaNotSymmetric { asymmetry },
+            InertiaError::NotPositiveDefinite { pivot, value } => {
+                Self::InertiaNotPositiveDefinite {
+                    order: u8::try_from(pivot).unwrap_or(u8::MAX),
+                    minor: value,
+                }
+            }
+        }
+    }
+}

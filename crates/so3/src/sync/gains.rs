@@ -4,7 +4,7 @@
 //! blocks (a struct literal of public block fields) is valid by construction and its
 //! control loop is infallible.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use super::GainError;
 use crate::Real;
@@ -123,59 +123,6 @@ impl<T: Real> SyncGains<T> {
     /// `Ω_d` \[rad/s\].
     pub fn omega_d(&self) -> Vector3<T> {
         self.omega_d
-    }
-}
-
-/// A known inertia matrix `J` [kg·m²]: symmetric positive definite.
-///
-/// # Examples
-/// ```
-/// use formation_so3::sync::Inertia;
-/// use nalgebra::{Matrix3, Vector3};
-/// assert!(Inertia::try_new(Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0))).is_ok());
-/// assert!(Inertia::try_new(-Matrix3::<f64>::identity()).is_err());
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inertia<T: Real> {
-    matrix: Matrix3<T>,
-}
-
-impl<T: Real> Inertia<T> {
-    /// Checks finiteness, symmetry to `√ε` relative, and positive definiteness
-    /// (Sylvester's criterion); stores the symmetric part.
-    ///
-    /// # Errors
-    /// [`GainError::NotFinite`] (gain `"inertia"`), [`GainError::InertiaNotSymmetric`],
-    /// [`GainError::InertiaNotPositiveDefinite`].
-    pub fn try_new(matrix: Matrix3<T>) -> Result<Self, GainError> {
-        for c in matrix.iter() {
-            finite("inertia", *c)?;
-        }
-        let norm = matrix.norm();
-        let asym = (matrix - matrix.transpose()).norm();
-        if asym > T::eps().sqrt() * norm {
-            return Err(GainError::InertiaNotSymmetric {
-                asymmetry: to_f64(asym / norm),
-            });
-        }
-        let j = (matrix + matrix.transpose()) * T::lit(0.5);
-        let m1 = j.m11;
-        let m2 = j.m11 * j.m22 - j.m12 * j.m21;
-        let m3 = j.determinant();
-        for (order, minor) in [(1u8, m1), (2, m2), (3, m3)] {
-            if minor <= T::zero() {
-                return Err(GainError::InertiaNotPositiveDefinite {
-                    order,
-                    minor: to_f64(minor),
-                });
-            }
-        }
-        Ok(Self { matrix: j })
-    }
-
-    /// The matrix `J`.
-    pub fn matrix(&self) -> &Matrix3<T> {
-        &self.matrix
     }
 }
 

@@ -67,8 +67,13 @@ mod half_angle;
 mod lyapunov;
 mod trace;
 
+/// The known inertia `J` of (3.47) and (3.68): the crate's one validated inertia type,
+/// re-exported here so that the laws' blocks sit in one place. Its `try_new` reports an
+/// [`InertiaError`](crate::dynamics::InertiaError), which converts into [`GainError`] with `?`
+/// or `GainError::from`.
+pub use crate::dynamics::Inertia;
 pub use error::GainError;
-pub use gains::{Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains};
+pub use gains::{Adaptation, SignRobust, SmoothRobust, SyncGains};
 pub use half_angle::{
     HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign, HalfAngleRobustSmooth,
 };

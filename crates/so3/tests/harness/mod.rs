@@ -2,8 +2,9 @@
 //!
 //! All agents live in one loop. One step is a fixed-step Runge–Kutta–Munthe-Kaas RK4
 //! of the full network state `(Rₖ, Ωₖ, Ĵₖ)`: each `Rₖ` is advanced on the group as
-//! `Rₖ exp(uₖ)` with `u̇ = J_r⁻¹(u) Ω ≈ Ω + ½ u×Ω + (1/12) u×(u×Ω)` (enough for order
-//! 4), `Ωₖ` by `JΩ̇ = (JΩ)×Ω + u + δ` (3.4), `Ĵₖ` by the law's estimate rate. Every
+//! `Rₖ exp(uₖ)` with `u̇ = J_r⁻¹(u) Ω` (the core's `integrator::dexp_inv`), `Ωₖ` by
+//! `JΩ̇ = (JΩ)×Ω + u + δ` (3.4, the core's `dynamics::angular_acceleration`), `Ĵₖ` by
+//! the law's estimate rate. Every
 //! stage recomputes every agent's torque from the stage states of its neighbours (one
 //! exchange per stage).
 #![allow(
@@ -15,6 +16,8 @@
     clippy::type_complexity
 )]
 
+use formation_so3::dynamics::{Inertia, angular_acceleration};
+use formation_so3::integrator::dexp_inv;
 use formation_so3::law::{AgentLaw, Neighbor, RigidBodyState};
 use formation_so3::{Real, SO3};
 use nalgebra::{Matrix3, Vector3};
@@ -114,11 +117,8 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
             let j = self.agents[k].inertia;
             let w = stage[k].omega;
             let torque = out.command + dist(k, t);
-            let wdot = j.try_inverse().unwrap() * ((j * w).cross(&w) + torque);
-            let uk = u[k];
-            let half = T::lit(0.5);
-            let twelfth = T::one() / T::lit(12.0);
-            du.push(w + uk.cross(&w) * half + uk.cross(&uk.cross(&w)) * twelfth);
+            let wdot = angular_acceleration(&Inertia::try_new(j).unwrap(), &w, &torque);
+            du.push(dexp_inv(&u[k], &w));
             dw.push(wdot);
             de.push(out.estimate_rate);
             tq.push(out.command);
