@@ -34,13 +34,21 @@ pub struct ErrorEval<T: Real> {
 pub enum AntipodalPolicy {
     /// The thesis's "otherwise" branch of (3.47) as printed: the vector is
     /// `(Q − Qᵀ)^∨` (zero at a half-turn, up to the rounding of `Q`) and the rate its
-    /// time derivative `(tr(Q) I − Qᵀ) ω`. An exactly antipodal pair then exerts no
-    /// torque on each other.
+    /// full time derivative `(tr(Q) I − Qᵀ) ω` along `Q̇ = Q hat(ω)` — not half of it:
+    /// `½(tr(Q) I − Qᵀ) ω` is the derivative of the trace-error vector
+    /// `½ (Q − Qᵀ)^∨` of (3.38). The law scales both by `α aₖⱼ`. An exactly antipodal
+    /// pair then exerts no coupling torque on each other.
     #[default]
     Printed,
-    /// The unit axis of the half-turn, with the sign of [`SO3::quaternion`] (largest
-    /// component positive): an element of the generalized gradient that pushes an
-    /// antipodal pair apart from its unstable equilibrium deterministically.
+    /// The unit axis `v` of the half-turn, with the sign of [`SO3::quaternion`] (largest
+    /// component positive), and the rate `½ v × ω` (the main-branch formula at `w = 0`):
+    /// an element of the generalized gradient, so a term of unit size instead of zero.
+    ///
+    /// It does not separate an antipodal pair: at a half-turn `Qᵢⱼ = Qⱼᵢ` (`Q` is
+    /// symmetric), so both agents get the same axis, which is the same inertial
+    /// direction for both (`Rᵢv = Rⱼv`, `v` being the axis of `RᵢᵀRⱼ`). The pair then
+    /// turns together and its relative attitude is unchanged by this term; only the
+    /// other neighbours' terms, or the rates, move it off the half-turn.
     Axis,
 }
 

@@ -557,3 +557,63 @@ macro_rules! every_public_function {
 
 every_public_function!(every_public_function_f32, f32);
 every_public_function!(every_public_function_f64, f64);
+
+/// At an exact half-turn the `Printed` rate is the full derivative of the printed
+/// "otherwise" vector `(Q − Qᵀ)^∨` (not half of it), checked by central differences
+/// along the kinematics; `Axis` gives both agents of the pair the same inertial axis.
+fn half_turn_branches<T: Real>(tol: f64) {
+    let lit = |x: f64| T::lit(x);
+    let base = SO3::exp(&Vector3::new(lit(0.3), lit(-0.7), lit(0.2)));
+    // Rⱼ = Rᵢ · (half-turn about z), built from exact entries so that w = 0 exactly.
+    let half_turn = SO3::try_from_matrix(Matrix3::from_diagonal(&Vector3::new(
+        -T::one(),
+        -T::one(),
+        T::one(),
+    )))
+    .unwrap();
+    let (r_i, r_j) = (SO3::identity(), half_turn);
+    let omega_i = Vector3::new(lit(0.4), lit(-0.3), lit(0.9));
+    let omega_j = Vector3::new(lit(-0.2), lit(0.5), lit(0.1));
+    let printed = half_angle_error(&r_i, &r_j, &omega_i, &omega_j, AntipodalPolicy::Printed);
+    assert_eq!(printed.vector, Vector3::zeros());
+    let otherwise = |t: f64| {
+        let ri = r_i * SO3::exp(&(omega_i * lit(t)));
+        let rj = r_j * SO3::exp(&(omega_j * lit(t)));
+        let q = ri.matrix().tr_mul(rj.matrix());
+        vee(&(q - q.transpose()))
+    };
+    let h = if eps::<T>() > 1e-10 { 1e-2 } else { 1e-5 };
+    let numeric = (otherwise(h) - otherwise(-h)) / lit(2.0 * h);
+    let err = f((printed.rate - numeric).norm());
+    assert!(
+        err < tol,
+        "printed rate {:?} vs numeric {:?}",
+        printed.rate,
+        numeric
+    );
+    assert!(
+        f(numeric.norm()) > 0.1,
+        "the test needs a nonzero derivative"
+    );
+    // ½ of it would be far off.
+    assert!(f((printed.rate * lit(0.5) - numeric).norm()) > 0.05);
+
+    // Axis: both views give the same unit axis, the same inertial direction.
+    for (ri, rj) in [(r_i, r_j), (base, base * half_turn)] {
+        let ij = half_angle_error(&ri, &rj, &omega_i, &omega_j, AntipodalPolicy::Axis);
+        let ji = half_angle_error(&rj, &ri, &omega_j, &omega_i, AntipodalPolicy::Axis);
+        assert!((f(ij.vector.norm()) - 1.0).abs() < tol);
+        let (a, b) = (ri * ij.vector, rj * ji.vector);
+        assert!(f((a - b).norm()) < tol, "{a:?} vs {b:?}: not the same axis");
+    }
+}
+
+#[test]
+fn half_turn_branches_f32() {
+    half_turn_branches::<f32>(2e-3);
+}
+
+#[test]
+fn half_turn_branches_f64() {
+    half_turn_branches::<f64>(1e-8);
+}
