@@ -1,5 +1,6 @@
-//! Link-time proof that the per-agent torque functions of `formation_so3::sync`
-//! contain no panic path, for `f32` and `f64`.
+//! Link-time proof that the per-agent torque functions of `formation_so3::sync` and
+//! the tracking laws of `formation_so3::tracking` (`torque` under every `Adaptation`,
+//! and `torque_input_dependent`) contain no panic path, for `f32` and `f64`.
 //!
 //! Every wrapper below carries `#[no_panic]`: if the optimizer cannot remove every
 //! path to a panic from the wrapped function, linking this binary fails. Build with
@@ -11,8 +12,44 @@ use formation_so3::sync::{
     HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign, HalfAngleRobustSmooth,
     TraceAdaptive, TraceRobustSign, TraceRobustSmooth,
 };
+use formation_so3::tracking::{
+    self, Estimates, InertiaSignals, InputDependentOutput, MomentError, Reference, TrackingGains,
+};
 use nalgebra::{Matrix3, Vector3};
 use no_panic::no_panic;
+
+macro_rules! tracking {
+    ($name:ident, $input:ident, $t:ty, $n:literal) => {
+        #[no_panic]
+        #[inline(never)]
+        fn $name(
+            gains: &TrackingGains<$t, $n>,
+            state: &RigidBodyState<$t>,
+            reference: &Reference<$t>,
+            signals: &InertiaSignals<$t, $n>,
+            estimates: &Estimates<$t, $n>,
+        ) -> Output<Vector3<$t>, Estimates<$t, $n>> {
+            tracking::torque(gains, state, reference, signals, estimates)
+        }
+
+        #[no_panic]
+        #[inline(never)]
+        fn $input(
+            gains: &TrackingGains<$t, $n>,
+            state: &RigidBodyState<$t>,
+            reference: &Reference<$t>,
+            psi: &[$t; $n],
+            estimates: &Estimates<$t, $n>,
+        ) -> Result<InputDependentOutput<$t, $n>, MomentError> {
+            tracking::torque_input_dependent(gains, state, reference, psi, estimates)
+        }
+    };
+}
+
+tracking!(tracking_f64_1, tracking_input_f64_1, f64, 1);
+tracking!(tracking_f32_1, tracking_input_f32_1, f32, 1);
+tracking!(tracking_f64_2, tracking_input_f64_2, f64, 2);
+tracking!(tracking_f32_2, tracking_input_f32_2, f32, 2);
 
 macro_rules! adaptive {
     ($name:ident, $law:ident, $t:ty) => {
@@ -87,6 +124,47 @@ macro_rules! drive {
     }};
 }
 
+/// Runs the tracking wrappers of type `$t` and `N = $n` under every adaptation law.
+macro_rules! drive_tracking {
+    ($t:ty, $n:literal, $torque:ident, $input:ident) => {{
+        use formation_so3::tracking::{Adaptation, InertiaBounds, PerTerm};
+        use formation_so3::weighted_error::ErrorWeight;
+        let mut acc: $t = 0.0;
+        let Ok(weight) = ErrorWeight::<$t>::try_new(Matrix3::from_diagonal(&Vector3::new(
+            1.0, 1.5, 2.0,
+        ))) else {
+            return;
+        };
+        let bounds = InertiaBounds::<$t> { sigma_min: 5.0, sigma_max: 12.0 };
+        let adaptations: [Adaptation<$t, $n>; 3] = [
+            Adaptation::Gradient,
+            Adaptation::SigmaModification {
+                sigma0: PerTerm::splat(0.1),
+                m0: PerTerm::splat(10.0),
+            },
+            Adaptation::Projection { epsilon: PerTerm::splat(100.0) },
+        ];
+        for adaptation in adaptations {
+            let Ok(gains) = TrackingGains::<$t, $n>::with_thesis_b2(
+                weight, 2.0, 8.0, bounds, PerTerm::splat(1.0), adaptation,
+            ) else {
+                return;
+            };
+            let gains = opaque(gains);
+            let state: RigidBodyState<$t> = opaque(RigidBodyState::default());
+            let reference: Reference<$t> = opaque(Reference::default());
+            let psi: [$t; $n] = opaque([0.0; $n]);
+            let signals = opaque(InertiaSignals { psi, psi_dot: psi });
+            let est: Estimates<$t, $n> = opaque(PerTerm::splat(Matrix3::identity() * 8.0));
+            acc += $torque(&gains, &state, &reference, &signals, &est).command.norm();
+            if let Ok(out) = $input(&gains, &state, &reference, &psi, &est) {
+                acc += out.output.command.norm();
+            }
+        }
+        acc
+    }};
+}
+
 fn main() {
     use formation_so3::attitude_error::AntipodalPolicy::Printed;
     use formation_so3::sync::{Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains};
@@ -136,6 +214,10 @@ fn main() {
         half_angle_known_f32: HalfAngleKnownInertia { sync, inertia, policy: Printed },
         half_angle_robust_smooth_f32: HalfAngleRobustSmooth { sync, inertia, robust, policy: Printed }
     );
-    // Synchronized agents: every torque is zero.
-    std::process::exit(i32::from(a != 0.0 || b != 0.0));
+    let c = drive_tracking!(f64, 1, tracking_f64_1, tracking_input_f64_1)
+        + drive_tracking!(f64, 2, tracking_f64_2, tracking_input_f64_2);
+    let d = drive_tracking!(f32, 1, tracking_f32_1, tracking_input_f32_1)
+        + drive_tracking!(f32, 2, tracking_f32_2, tracking_input_f32_2);
+    // Synchronized agents: every torque is zero; on the reference, so is every moment.
+    std::process::exit(i32::from(a != 0.0 || b != 0.0 || c != 0.0 || d != 0.0));
 }
