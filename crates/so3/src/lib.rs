@@ -5,6 +5,35 @@
 //! Conventions: `R` maps body to inertial, `Ṙ = R hat(Ω)` (3.5), `Ω` in body axes,
 //! quaternions `(w, x, y, z)` with `w ≥ 0`.
 //!
+//! # Modules
+//!
+//! | module | contents |
+//! |---|---|
+//! | [`SO3`], [`hat`], [`vee`] | the group, `exp`/`log`, quaternions, kinematics `Ṙ = R hat(Ω)` (3.5) |
+//! | [`dynamics`] | validated [`Inertia`](dynamics::Inertia), `JΩ̇ = (JΩ)×Ω + u` (3.4), time-varying inertia (3.90) |
+//! | [`integrator`] | Lie–Euler and RKMK4 steps on SO(3) |
+//! | [`attitude_error`] | trace error (3.37)–(3.38), half-angle error (3.41)–(3.43) |
+//! | [`weighted_error`] | the weighted errors `Ψ, e_R, e_ω` of (3.100)–(3.105), (3.120) |
+//! | [`law`] | the per-agent trait [`AgentLaw`](law::AgentLaw), states and messages |
+//! | [`sync`] | the synchronization laws of Sections 3.2–3.3, below |
+//! | [`tracking`] | tracking with time-varying inertia, Section 3.4: (3.108) with (3.116), (3.137), (3.154); input-dependent (3.161) |
+//!
+//! The synchronization laws, with `Ωʳ = Ω − Ω_d`, `s = Ωʳ − F` (or `Ωʳ − G`):
+//!
+//! | law | virtual rate | torque `u` |
+//! |---|---|---|
+//! | [`TraceAdaptive`](sync::TraceAdaptive) (3.13), (3.20) | `F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨` | `−(ĴΩ)×Ω + ĴḞ − μ s` |
+//! | [`TraceRobustSmooth`](sync::TraceRobustSmooth) (3.24), (3.25) | `F` | + `−Δ² s/(Δ‖s‖ + ε)` |
+//! | [`TraceRobustSign`](sync::TraceRobustSign) (3.32)–(3.34) | `F` | + `−Δᵢ sign(sᵢ)` |
+//! | [`HalfAngleKnownInertia`](sync::HalfAngleKnownInertia) (3.47) | `G = α Σ a v`, `v = (Q − Qᵀ)^∨/(2√(1 + tr Q))` | `−(JΩ)×Ω + JN − μ s` |
+//! | [`HalfAngleAdaptive`](sync::HalfAngleAdaptive) (3.67), (3.73) | `G` | `−(ĴΩ)×Ω + ĴN − μ s` |
+//! | [`HalfAngleRobustSign`](sync::HalfAngleRobustSign) (3.77)–(3.79) | `G` | + `−Δᵢ sign(sᵢ)` |
+//! | [`HalfAngleRobustSmooth`](sync::HalfAngleRobustSmooth) (3.82) | `G` | + `−Δ² s/(Δ‖s‖ + ε)` |
+//!
+//! The tracking law [`tracking::torque`] is (3.108),
+//! `M = −b₁e_R − d₁e_ω + Î a + ω × Îω + Σ ψ̇ᵢ Îᵢ (ω − ½s)` with `s = e_ω + b₂e_R`, and
+//! the adaptation (3.116), (3.137) or (3.154) of [`tracking::Adaptation`].
+//!
 //! # Examples
 //! ```
 //! use formation_so3::{SO3, hat, vee};

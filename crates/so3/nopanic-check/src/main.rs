@@ -130,23 +130,33 @@ macro_rules! drive_tracking {
         use formation_so3::tracking::{Adaptation, InertiaBounds, PerTerm};
         use formation_so3::weighted_error::ErrorWeight;
         let mut acc: $t = 0.0;
-        let Ok(weight) = ErrorWeight::<$t>::try_new(Matrix3::from_diagonal(&Vector3::new(
-            1.0, 1.5, 2.0,
-        ))) else {
+        let Ok(weight) =
+            ErrorWeight::<$t>::try_new(Matrix3::from_diagonal(&Vector3::new(1.0, 1.5, 2.0)))
+        else {
             return;
         };
-        let bounds = InertiaBounds::<$t> { sigma_min: 5.0, sigma_max: 12.0 };
+        let bounds = InertiaBounds::<$t> {
+            sigma_min: 5.0,
+            sigma_max: 12.0,
+        };
         let adaptations: [Adaptation<$t, $n>; 3] = [
             Adaptation::Gradient,
             Adaptation::SigmaModification {
                 sigma0: PerTerm::splat(0.1),
                 m0: PerTerm::splat(10.0),
             },
-            Adaptation::Projection { epsilon: PerTerm::splat(100.0) },
+            Adaptation::Projection {
+                epsilon: PerTerm::splat(100.0),
+            },
         ];
         for adaptation in adaptations {
             let Ok(gains) = TrackingGains::<$t, $n>::with_thesis_b2(
-                weight, 2.0, 8.0, bounds, PerTerm::splat(1.0), adaptation,
+                weight,
+                2.0,
+                8.0,
+                bounds,
+                PerTerm::splat(1.0),
+                adaptation,
             ) else {
                 return;
             };
@@ -156,7 +166,9 @@ macro_rules! drive_tracking {
             let psi: [$t; $n] = opaque([0.0; $n]);
             let signals = opaque(InertiaSignals { psi, psi_dot: psi });
             let est: Estimates<$t, $n> = opaque(PerTerm::splat(Matrix3::identity() * 8.0));
-            acc += $torque(&gains, &state, &reference, &signals, &est).command.norm();
+            acc += $torque(&gains, &state, &reference, &signals, &est)
+                .command
+                .norm();
             if let Ok(out) = $input(&gains, &state, &reference, &psi, &est) {
                 acc += out.output.command.norm();
             }
