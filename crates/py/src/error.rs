@@ -9,7 +9,7 @@ use std::fmt;
 use formation_so3::SO3Error;
 use pyo3::PyErr;
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 
 create_exception!(
     formation,
@@ -43,6 +43,8 @@ pub enum ElementErrorKind {
     NonFinite,
     /// The element is not a rotation.
     NotRotation(SO3Error),
+    /// A worker thread failed (a bug, never bad input).
+    Internal,
 }
 
 /// A rejected element of a stacked argument: which argument, which element, and why.
@@ -79,6 +81,7 @@ impl fmt::Display for ElementError {
                 f.write_str(" is not a rotation: quaternion has zero or non-finite norm")
             }
             ElementErrorKind::NotRotation(e) => write!(f, " is not a rotation: {e}"),
+            ElementErrorKind::Internal => f.write_str(": a worker thread failed (internal error)"),
         }
     }
 }
@@ -90,6 +93,7 @@ impl From<ElementError> for PyErr {
         match e.kind {
             ElementErrorKind::NonFinite => PyValueError::new_err(e.to_string()),
             ElementErrorKind::NotRotation(_) => RotationError::new_err(e.to_string()),
+            ElementErrorKind::Internal => PyRuntimeError::new_err(e.to_string()),
         }
     }
 }

@@ -31,17 +31,76 @@ type Kind = ElementErrorKind;
 ///
 /// # Errors
 /// The first item `f` rejects, with its index.
+///
+/// Stacks of at least [`PARALLEL_MIN`] items are split into contiguous blocks, one per
+/// available core (at most [`MAX_THREADS`]); the result does not depend on the split,
+/// and the error reported is still the one with the lowest index.
 pub fn map_items<const I: usize, const O: usize>(
     input: &Stack<'_>,
-    f: impl Fn(&[f64; I], &mut [f64; O]) -> Result<(), Kind>,
+    f: impl Fn(&[f64; I], &mut [f64; O]) -> Result<(), Kind> + Sync,
 ) -> Result<Vec<f64>, ElementError> {
     let (items, _) = input.data.as_chunks::<I>();
     let mut out = vec![0.0; items.len() * O];
     let (outs, _) = out.as_chunks_mut::<O>();
-    for (i, (x, y)) in items.iter().zip(outs.iter_mut()).enumerate() {
-        f(x, y).map_err(|kind| ElementError::new(input.name, i, input.single, kind))?;
+    let run = |first: usize, xs: &[[f64; I]], ys: &mut [[f64; O]]| -> Result<(), ElementError> {
+        for (i, (x, y)) in xs.iter().zip(ys.iter_mut()).enumerate() {
+            f(x, y).map_err(|kind| ElementError::new(input.name, first + i, input.single, kind))?;
+        }
+        Ok(())
+    };
+    let threads = threads_for(items.len());
+    if threads <= 1 {
+        run(0, items, outs)?;
+        return Ok(out);
     }
+    let block = items.len().div_ceil(threads);
+    let errors: Vec<Result<(), ElementError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = items
+            .chunks(block)
+            .zip(outs.chunks_mut(block))
+            .enumerate()
+            .map(|(b, (xs, ys))| scope.spawn(move || run(b * block, xs, ys)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ElementError::new(
+                        input.name,
+                        0,
+                        input.single,
+                        Kind::NonFinite,
+                    ))
+                })
+            })
+            .collect()
+    });
+    // Blocks are in index order: the first error is the lowest index.
+    errors.into_iter().collect::<Result<Vec<()>, _>>()?;
     Ok(out)
+}
+
+/// Stacks shorter than this run on the calling thread.
+pub const PARALLEL_MIN: usize = 1 << 16;
+
+/// The most threads one call uses.
+pub const MAX_THREADS: usize = 8;
+
+/// The thread count for a stack of `len` items: the available cores, or the
+/// environment variable `FORMATION_THREADS` if set (`1` turns threading off).
+fn threads_for(len: usize) -> usize {
+    if len < PARALLEL_MIN {
+        return 1;
+    }
+    if let Some(n) = std::env::var("FORMATION_THREADS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        return n.clamp(1, MAX_THREADS);
+    }
+    std::thread::available_parallelism().map_or(1, |n| {
+        n.get().min(MAX_THREADS).min(len / (PARALLEL_MIN / 4))
+    })
 }
 
 /// A checked rotation from a row-major matrix: finite always, a rotation if `check`.
@@ -747,6 +806,43 @@ mod tests {
         };
         let e = map_items(&s, |a: &[f64; 9], o: &mut [f64; 3]| log_item(a, o, true)).unwrap_err();
         assert_eq!(e.to_string(), "R[2] has a NaN or infinite entry");
+    }
+
+    #[test]
+    fn parallel_blocks_give_the_serial_result_and_the_first_error() {
+        let n = PARALLEL_MIN * 2 + 7;
+        let data: Vec<f64> = (0..n)
+            .flat_map(|i| rz(f64::from(u32::try_from(i % 1000).unwrap()) * 1e-3))
+            .collect();
+        let s = Stack {
+            name: "R",
+            data: data.clone().into(),
+            len: n,
+            single: false,
+        };
+        let par = map_items(&s, |a: &[f64; 9], o: &mut [f64; 3]| log_item(a, o, true)).unwrap();
+        let mut serial = vec![0.0; 3 * n];
+        for (a, o) in data
+            .as_chunks::<9>()
+            .0
+            .iter()
+            .zip(serial.as_chunks_mut::<3>().0)
+        {
+            log_item(a, o, true).unwrap();
+        }
+        assert_eq!(par, serial);
+        let mut bad = data;
+        for i in [n - 3, PARALLEL_MIN + 5] {
+            bad[9 * i] = f64::NAN;
+        }
+        let s = Stack {
+            name: "R",
+            data: bad.into(),
+            len: n,
+            single: false,
+        };
+        let e = map_items(&s, |a: &[f64; 9], o: &mut [f64; 3]| log_item(a, o, true)).unwrap_err();
+        assert_eq!(e.index, Some(PARALLEL_MIN + 5));
     }
 
     #[test]

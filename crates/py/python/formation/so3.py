@@ -2,8 +2,9 @@
 
 Every function takes one item — a vector of shape ``(3,)``, a matrix ``(3, 3)``, a
 quaternion ``(4,)`` — or a stack of N of them, ``(N, 3)``, ``(N, 3, 3)``, ``(N, 4)``,
-and returns the same stacking. The loop runs in Rust with the GIL released. Inputs are
-anything numpy can cast to ``float64``.
+and returns the same stacking. The loop runs in Rust with the GIL released; stacks of
+65 536 items or more are split over the available cores (set the environment variable
+``FORMATION_THREADS=1`` to stay on one). Inputs are anything numpy can cast to ``float64``.
 
 Relation to ``scipy.spatial.transform.Rotation``::
 
