@@ -17,6 +17,7 @@ pub mod runner;
 pub mod sample;
 pub mod scenario;
 pub mod summary;
+pub mod supervisor;
 pub mod transport;
 
 pub use error::{ScenarioError, SimError};

@@ -28,6 +28,9 @@ pub mod inproc;
 
 use formation_wire::StateMessage;
 
+#[cfg(feature = "iceoryx2")]
+pub mod iceoryx2;
+
 /// A transport failure.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -71,8 +74,16 @@ pub trait Transport: Send {
     ///
     /// # Errors
     /// [`TransportError`] when the middleware fails.
-    fn receive(&mut self, neighbor: u32, step: u64)
-    -> Result<Option<StateMessage>, TransportError>;
+    ///
+    /// The default reads [`Transport::latest`] and keeps it only if it belongs to
+    /// `step`; endpoints that buffer per exchange override it.
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        Ok(self.latest(neighbor)?.filter(|m| m.step == step))
+    }
 
     /// Lockstep: returns once every live neighbour has published exchange `step`.
     ///
@@ -82,4 +93,11 @@ pub trait Transport: Send {
 
     /// Whether `neighbor` is believed alive.
     fn is_alive(&self, neighbor: u32) -> bool;
+
+    /// Events the endpoint saw since the last call (rejected messages, neighbours
+    /// declared dead), oldest first, for the recording. Endpoints that see none keep
+    /// the default, which returns nothing.
+    fn take_events(&mut self) -> Vec<crate::sample::Event> {
+        Vec::new()
+    }
 }
