@@ -98,6 +98,13 @@ impl Transport for InProc {
     fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError> {
         Ok(self.shared.table.lock().unwrap()[neighbor as usize])
     }
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        _step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        self.latest(neighbor)
+    }
     fn barrier(&mut self, _step: u64) -> Result<(), TransportError> {
         self.shared.barrier.wait();
         Ok(())

@@ -13,9 +13,11 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand, ValueEnum};
 use formation_sim::plot::{self, PlotOptions};
 use formation_sim::record::{AgentChannel, RecordOptions, Recorder};
-use formation_sim::runner::RunHooks;
+use formation_sim::runner::{Run, RunHooks};
 use formation_sim::sample::{AgentSample, NetworkSample};
 use formation_sim::scenario::{BUNDLED, bundled};
+use formation_sim::transport::iceoryx2::Domain;
+use formation_sim::transport::iceoryx2::run::{self as ipc_runs, IpcRun};
 use formation_sim::{Runner, Scenario, SimError, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -34,6 +36,9 @@ struct Cli {
 enum TransportKind {
     /// In-process, all agents on this thread.
     Inproc,
+    /// iceoryx2 shared memory: one node per agent, agents as threads (or processes with
+    /// `--processes`).
+    Iceoryx2,
 }
 
 #[derive(Subcommand)]
@@ -54,6 +59,30 @@ enum Command {
         /// How agents exchange messages.
         #[arg(long, value_enum, default_value = "inproc")]
         transport: TransportKind,
+        /// With `--transport iceoryx2`: one supervised process per agent.
+        #[arg(long)]
+        processes: bool,
+        /// With `--transport iceoryx2`: the iceoryx2 domain (file prefix).
+        #[arg(long, default_value = "formation_")]
+        domain: String,
+    },
+    /// One agent process of `run --transport iceoryx2 --processes` (internal).
+    #[command(hide = true)]
+    Agent {
+        /// Scenario file or bundled name.
+        scenario: String,
+        /// The agent to run.
+        #[arg(long)]
+        agent: u32,
+        /// The iceoryx2 domain.
+        #[arg(long)]
+        domain: String,
+        /// The run's name.
+        #[arg(long)]
+        run: String,
+        /// Where to write the agent's samples and events.
+        #[arg(long)]
+        log: PathBuf,
     },
     /// List the bundled scenarios.
     List,
@@ -117,13 +146,26 @@ fn main() -> ExitCode {
             plot,
             summary,
             transport,
+            processes,
+            domain,
         } => run(
             &scenario,
             record.as_deref(),
             plot.as_deref(),
             summary.as_deref(),
-            transport,
+            &Exchange {
+                transport,
+                processes,
+                domain,
+            },
         ),
+        Command::Agent {
+            scenario,
+            agent,
+            domain,
+            run,
+            log,
+        } => agent_process(&scenario, agent, &domain, &run, &log),
         Command::List => {
             list();
             Ok(())
@@ -243,16 +285,84 @@ impl RunHooks for CliHooks {
     }
 }
 
+/// How the agents of a run exchange messages.
+struct Exchange {
+    transport: TransportKind,
+    processes: bool,
+    domain: String,
+}
+
+fn ipc_run(domain: &str) -> Result<IpcRun, Failure> {
+    let domain = Domain::new(domain).map_err(|e| fail(2, e.to_string()))?;
+    Ok(IpcRun::new(domain))
+}
+
+/// The hidden `agent` subcommand: one agent of a process run.
+fn agent_process(
+    source: &str,
+    agent: u32,
+    domain: &str,
+    run: &str,
+    log: &Path,
+) -> Result<(), Failure> {
+    let runner = prepare(source, load(source)?)?;
+    let mut ipc = ipc_run(domain)?;
+    run.clone_into(&mut ipc.run);
+    ipc_runs::run_agent_process(&runner, &ipc, agent, log)?;
+    Ok(())
+}
+
+/// A run over iceoryx2, as threads or as one supervised process per agent.
+fn run_ipc(source: &str, runner: &Runner, exchange: &Exchange) -> Result<Run, Failure> {
+    let ipc = ipc_run(&exchange.domain)?;
+    let cleaned = ipc.domain.cleanup_stale().map_err(SimError::from)?;
+    if cleaned > 0 {
+        eprintln!("removed the stale resources of {cleaned} dead iceoryx2 node(s)");
+    }
+    if !exchange.processes {
+        return Ok(ipc_runs::run_threads(runner, &ipc)?);
+    }
+    let exe = std::env::current_exe().map_err(|e| fail(1, e.to_string()))?;
+    let dir = tempfile_dir()?;
+    let (run, exits) = ipc_runs::run_processes(
+        runner,
+        &ipc,
+        &dir,
+        Duration::from_secs(24 * 3600),
+        |k, log| {
+            let mut c = std::process::Command::new(&exe);
+            c.arg("agent")
+                .arg(source)
+                .args(["--agent", &k.to_string()])
+                .args(["--domain", ipc.domain.prefix()])
+                .args(["--run", &ipc.run])
+                .arg("--log")
+                .arg(log);
+            c
+        },
+    )?;
+    let _ = std::fs::remove_dir(&dir);
+    for e in exits.iter().filter(|e| !e.succeeded()) {
+        eprintln!("agent {} process ended abnormally: {:?}", e.agent, e.status);
+    }
+    Ok(run)
+}
+
+fn tempfile_dir() -> Result<PathBuf, Failure> {
+    let dir = std::env::temp_dir().join(format!("formation-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| fail(1, format!("{}: {e}", dir.display())))?;
+    Ok(dir)
+}
+
 fn run(
     source: &str,
     record: Option<&Path>,
     plot: Option<&Path>,
     summary: Option<&Path>,
-    transport: TransportKind,
+    exchange: &Exchange,
 ) -> Result<(), Failure> {
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
-    let TransportKind::Inproc = transport;
     // Ctrl-C stops the run between steps; the recording is then finished and indexed.
     let stop = formation_sim::record::interrupt_flag()
         .unwrap_or_else(|_| Arc::new(AtomicBool::new(false)));
@@ -285,7 +395,17 @@ fn run(
         stop,
     };
     let started = Instant::now();
-    let result = runner.run(&mut hooks)?;
+    let result = match exchange.transport {
+        TransportKind::Inproc => runner.run(&mut hooks)?,
+        TransportKind::Iceoryx2 => {
+            let result = run_ipc(source, &runner, exchange)?;
+            if let Some(rec) = hooks.recorder.as_mut() {
+                rec.record_log(&result.log)
+                    .map_err(|e| fail(1, e.to_string()))?;
+            }
+            result
+        }
+    };
     hooks.bar.finish_and_clear();
     let elapsed = started.elapsed();
     let s = runner.scenario();

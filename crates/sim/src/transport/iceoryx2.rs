@@ -28,6 +28,7 @@
 //! Per-link drop and delay live in [`faults::LinkFaults`], a wrapper for any transport.
 
 pub mod faults;
+pub mod run;
 pub mod validate;
 
 use std::collections::VecDeque;
@@ -388,6 +389,7 @@ pub struct IceoryxTransport {
     waits: WaitStats,
     last_heartbeat: Instant,
     woken_by: Vec<usize>,
+    sequence: u64,
     // The node owns every port's resources; it is dropped last.
     node: Node<Ipc>,
 }
@@ -534,6 +536,7 @@ impl IceoryxTransport {
             waits: WaitStats::default(),
             last_heartbeat: Instant::now(),
             woken_by: Vec::new(),
+            sequence: 0,
             node,
         })
     }
@@ -848,8 +851,15 @@ impl Transport for IceoryxTransport {
         self.agent
     }
 
+    /// Sends `msg` stamped with this endpoint's next sequence number (the transport,
+    /// like a link layer, owns the numbering; the caller's value is ignored).
     fn publish(&mut self, msg: &StateMessage) -> Result<(), TransportError> {
-        self.publisher.send_copy(*msg).map_err(backend)?;
+        self.sequence += 1;
+        let stamped = StateMessage {
+            sequence: self.sequence,
+            ..*msg
+        };
+        self.publisher.send_copy(stamped).map_err(backend)?;
         for notifier in &self.notifiers {
             notifier.notify().map_err(backend)?;
         }
@@ -874,6 +884,21 @@ impl Transport for IceoryxTransport {
         } else {
             Ok(link.history.back().copied())
         }
+    }
+
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        self.pump()?;
+        let Some(link) = self.inbound.iter().find(|l| l.agent == neighbor) else {
+            return Ok(None);
+        };
+        if !link.alive {
+            return Ok(None);
+        }
+        Ok(link.history.iter().rev().find(|m| m.step == step).copied())
     }
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {

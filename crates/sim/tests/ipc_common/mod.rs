@@ -87,7 +87,7 @@ impl ConsensusAgent {
                 0 => msg.attitude = [f64::NAN; 4],
                 1 => msg.attitude = [3.0, 0.0, 0.0, 0.0],
                 2 => msg.omega[1] = f64::INFINITY,
-                _ => msg.sequence = 0,
+                _ => msg.payload_len = 1000,
             }
         }
         msg
@@ -193,6 +193,17 @@ impl Transport for InProc {
             .iter()
             .rev()
             .find(|m| m.step <= done)
+            .copied())
+    }
+
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        Ok(self.shared.table.lock().unwrap()[neighbor as usize]
+            .iter()
+            .find(|m| m.step == step)
             .copied())
     }
 

@@ -140,12 +140,22 @@ impl<T: Transport> Transport for LinkFaults<T> {
             .and_then(|l| l.delivered))
     }
 
+    /// The message delivered on the link after the last barrier — under delay or loss
+    /// an older exchange than `step`, by design.
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        _step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        self.latest(neighbor)
+    }
+
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
         self.inner.barrier(step)?;
         let me = self.inner.agent();
         for link in &mut self.links {
             let fault = self.plan.link(link.agent, me);
-            if let Some(msg) = self.inner.latest(link.agent)? {
+            if let Some(msg) = self.inner.receive(link.agent, step)? {
                 let newer = link.history.back().is_none_or(|m| m.step < msg.step);
                 if newer {
                     if self.plan.dropped(link.agent, me, msg.step) {

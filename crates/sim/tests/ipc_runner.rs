@@ -1,0 +1,78 @@
+//! The thesis's 13-agent tree scenario through the simulator's runner: in-process,
+//! as iceoryx2 threads and as iceoryx2 processes (the `formation` binary's hidden
+//! `agent` subcommand), bit-identical; the process run's recording is complete.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::process::Command;
+use std::time::Duration;
+
+use formation_sim::record::{self, AgentChannel, RecordOptions, Recorder};
+use formation_sim::runner::NoHooks;
+use formation_sim::scenario::bundled;
+use formation_sim::transport::iceoryx2::Domain;
+use formation_sim::transport::iceoryx2::run::{IpcRun, run_processes, run_threads};
+use formation_sim::{Runner, Scenario};
+
+const TREE: &str = "fig3_11_tree13_optimal_adaptive";
+
+#[test]
+fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
+    let scenario = Scenario::from_toml(bundled(TREE).unwrap()).unwrap();
+    let runner = Runner::new(scenario).unwrap();
+    let inproc = runner.run(&mut NoHooks).unwrap();
+
+    let threads = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_rthr").unwrap())).unwrap();
+    assert!(threads.log.events.is_empty(), "{:?}", threads.log.events);
+    assert_eq!(threads.log.agents, inproc.log.agents);
+    assert_eq!(threads.log.network, inproc.log.network);
+
+    let ipc = IpcRun::new(Domain::unique("fmt_rproc").unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    let (processes, exits) = run_processes(
+        &runner,
+        &ipc,
+        dir.path(),
+        Duration::from_secs(600),
+        |k, log| {
+            let mut c = Command::new(env!("CARGO_BIN_EXE_formation"));
+            c.arg("agent")
+                .arg(TREE)
+                .args(["--agent", &k.to_string()])
+                .args(["--domain", ipc.domain.prefix()])
+                .args(["--run", &ipc.run])
+                .arg("--log")
+                .arg(log);
+            c
+        },
+    )
+    .unwrap();
+    assert!(
+        exits
+            .iter()
+            .all(formation_sim::supervisor::AgentExit::succeeded),
+        "{exits:?}"
+    );
+    assert!(
+        processes.log.events.is_empty(),
+        "{:?}",
+        processes.log.events
+    );
+    assert_eq!(processes.log.agents, inproc.log.agents);
+    assert_eq!(processes.log.network, inproc.log.network);
+    assert_eq!(ipc.domain.node_counts().unwrap(), (0, 0));
+
+    // The recording of the process run reads back whole.
+    let path = dir.path().join("run.mcap");
+    let channels: Vec<_> = (0..13)
+        .map(|k| AgentChannel::new(format!("agent_{k}")).with_estimates(runner.estimate_names()))
+        .collect();
+    let mut rec = Recorder::create(&path, &channels, &RecordOptions::default()).unwrap();
+    rec.record_log(&processes.log).unwrap();
+    rec.finish().unwrap();
+    let back = record::read(&path).unwrap();
+    assert_eq!(back.agents.len(), 13);
+    for (a, b) in back.agents.iter().zip(&inproc.log.agents) {
+        assert_eq!(a.len(), b.len());
+    }
+    assert_eq!(back.network.len(), inproc.log.network.len());
+}
