@@ -24,7 +24,7 @@ pub struct StateMessage {
     pub step: u64,
     /// Sequence number, strictly increasing per sender.
     pub sequence: u64,
-    /// Simulation time of the state [s].
+    /// Simulation time of the state \[s\].
     pub time: f64,
     /// Attitude as a unit quaternion `(w, x, y, z)`.
     pub attitude: [f64; 4],
@@ -158,7 +158,7 @@ pub struct FaultNotice {
     pub detail: u32,
     /// Step of the reporter when it saw the fault.
     pub step: u64,
-    /// Simulation time of the reporter when it saw the fault [s].
+    /// Simulation time of the reporter when it saw the fault \[s\].
     pub time: f64,
     /// Running count of such faults of `subject` seen by `reporter`.
     pub count: u64,

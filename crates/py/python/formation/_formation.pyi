@@ -1,6 +1,6 @@
 """Type stubs of the extension module ``formation._formation`` (use the public modules)."""
 
-from typing import Optional, Tuple, final
+from typing import Any, Dict, List, Optional, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,9 +12,12 @@ __all__ = [
     "RotationError",
     "ScenarioError",
     "SyncLaw",
+    "TrackingLaw",
     "__version__",
     "angle",
     "as_quat",
+    "bundled_scenario",
+    "bundled_scenarios",
     "exp",
     "from_quat",
     "half_angle_disagreement",
@@ -22,8 +25,12 @@ __all__ = [
     "hat",
     "log",
     "nearest_rotation",
+    "read_recording",
+    "run_scenario",
+    "toml_from_json",
     "trace_disagreement",
     "trace_error",
+    "validate_scenario",
     "vee",
     "weighted_error",
 ]
@@ -123,5 +130,56 @@ class SyncLaw:
         j_hat: Optional[npt.ArrayLike] = None,
     ) -> float: ...
 
+@final
+class TrackingLaw:
+    def __new__(
+        cls,
+        k_p: npt.ArrayLike,
+        *,
+        b1: float,
+        d1: float,
+        sigma_min: float,
+        sigma_max: float,
+        k: List[float],
+        b2: Optional[float] = None,
+        adaptation: str = "gradient",
+        sigma0: Optional[List[float]] = None,
+        m0: Optional[List[float]] = None,
+        epsilon: Optional[List[float]] = None,
+    ) -> TrackingLaw: ...
+    @property
+    def terms(self) -> int: ...
+    @property
+    def b2(self) -> float: ...
+    def torque(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        r_ref: npt.ArrayLike,
+        omega_ref: npt.ArrayLike,
+        omega_ref_dot: npt.ArrayLike,
+        i_hat: npt.ArrayLike,
+        psi: List[float] = ...,
+        psi_dot: List[float] = ...,
+    ) -> Tuple[_F, _F]: ...
+    def lyapunov(
+        self,
+        r: npt.ArrayLike,
+        omega: npt.ArrayLike,
+        r_ref: npt.ArrayLike,
+        omega_ref: npt.ArrayLike,
+        inertia: npt.ArrayLike,
+        i_hat: npt.ArrayLike,
+        i_true: npt.ArrayLike,
+    ) -> float: ...
+
 def trace_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
 def half_angle_disagreement(r: npt.ArrayLike, adjacency: npt.ArrayLike) -> float: ...
+
+# --- formation.sim -------------------------------------------------------------------
+def read_recording(path: str, /) -> Dict[str, Any]: ...
+def run_scenario(toml: str, /, record: Optional[str] = None) -> Tuple[Dict[str, Any], str]: ...
+def validate_scenario(toml: str, /) -> None: ...
+def toml_from_json(json: str, /) -> str: ...
+def bundled_scenario(name: str, /) -> Optional[str]: ...
+def bundled_scenarios() -> List[str]: ...
