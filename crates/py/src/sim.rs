@@ -89,9 +89,9 @@ pub struct RunArrays {
     pub quaternion: Vec<f64>,
     /// `T·A·9` attitude matrices, row-major.
     pub attitude: Vec<f64>,
-    /// `T·A·3` body rates [rad/s].
+    /// `T·A·3` body rates \[rad/s\].
     pub omega: Vec<f64>,
-    /// `T·A·3` torques [N·m].
+    /// `T·A·3` torques \[N·m\].
     pub torque: Vec<f64>,
     /// `T·A·K` estimates.
     pub estimates: Vec<f64>,
@@ -101,7 +101,7 @@ pub struct RunArrays {
     pub disagreement: Vec<f64>,
     /// Lyapunov value per network sample.
     pub lyapunov: Vec<f64>,
-    /// Largest rate error per network sample [rad/s].
+    /// Largest rate error per network sample \[rad/s\].
     pub rate_error: Vec<f64>,
 }
 

@@ -8,7 +8,7 @@
 //! The doc comments of the `#[pyfunction]`s are the Python docstrings (numpydoc, with
 //! their "Raises" sections), hence no rustdoc `# Errors` headings there; pyo3 hands
 //! arguments over by value.
-//! Units in brackets (`[rad]`) are text in Python, not rustdoc links.
+//! Units in brackets (`\[rad\]`) are text in Python, not rustdoc links.
 #![allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
 #![allow(rustdoc::broken_intra_doc_links)]
 
@@ -279,7 +279,7 @@ pub fn vee_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Array<'py>> {
 }
 
 /// The exponential map ``exp(hat(ω))`` (Rodrigues' formula): the rotation by the angle
-/// ``‖ω‖`` [rad] about the axis ``ω/‖ω‖``. Same as
+/// ``‖ω‖`` \[rad\] about the axis ``ω/‖ω‖``. Same as
 /// ``scipy.spatial.transform.Rotation.from_rotvec(ω).as_matrix()``; exact to rounding
 /// at every angle, including 0 and tiny angles (Taylor series below ε^¼).
 ///
@@ -415,7 +415,7 @@ pub fn nearest_rotation_py<'py>(py: Python<'py>, m: ArrayIn<'py>) -> PyResult<Ar
     run_map(py, &s, &[3, 3], nearest_rotation_item)
 }
 
-/// The rotation angle ``θ = ‖log R‖ ∈ [0, π]`` [rad], the geodesic distance to the
+/// The rotation angle ``θ = ‖log R‖ ∈ [0, π]`` \[rad\], the geodesic distance to the
 /// identity; ``Rotation.magnitude()`` in scipy.
 ///
 /// Returns

@@ -248,7 +248,7 @@ impl TrackingLawPy {
         each!(&self.gains, g => g.b2())
     }
 
-    /// The moment ``M`` (3.108) [N·m] and the estimate rates ``Î̇ᵢ`` (N + 1, 3, 3).
+    /// The moment ``M`` (3.108) \[N·m\] and the estimate rates ``Î̇ᵢ`` (N + 1, 3, 3).
     #[pyo3(signature = (r, omega, r_ref, omega_ref, omega_ref_dot, i_hat, psi = Vec::new(), psi_dot = Vec::new()))]
     #[allow(clippy::too_many_arguments)]
     fn torque<'py>(

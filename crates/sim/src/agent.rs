@@ -82,7 +82,7 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
     /// Number of estimate words this law integrates (≤ [`MAX_ESTIMATES`]).
     fn estimate_len(&self) -> usize;
 
-    /// The torque `u` [N·m] of the law for one agent, writing the time derivative of its
+    /// The torque `u` \[N·m\] of the law for one agent, writing the time derivative of its
     /// estimates into `estimate_rate` (length [`AttitudeLaw::estimate_len`]).
     fn torque(
         &self,
@@ -111,7 +111,7 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
     }
 }
 
-/// An external torque `δ(t)` [N·m] on one agent, added to the control torque.
+/// An external torque `δ(t)` \[N·m\] on one agent, added to the control torque.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Disturbance {
     /// None.
@@ -120,17 +120,17 @@ pub enum Disturbance {
     Constant(Vector3<f64>),
     /// `δ = a sin(ω t + φ)` per component.
     Sinusoidal {
-        /// Amplitude `a` [N·m] per body axis.
+        /// Amplitude `a` \[N·m\] per body axis.
         amplitude: Vector3<f64>,
-        /// Angular frequency `ω` [rad/s].
+        /// Angular frequency `ω` \[rad/s\].
         frequency: f64,
-        /// Phase `φ` [rad].
+        /// Phase `φ` \[rad\].
         phase: f64,
     },
     /// Uniform in the ball `‖δ‖ ≤ bound`, redrawn at the start of every step and held
     /// over the step, from this agent's own seeded stream.
     BoundedRandom {
-        /// Radius of the ball [N·m].
+        /// Radius of the ball \[N·m\].
         bound: f64,
         /// The agent's disturbance stream.
         rng: Box<ChaCha8Rng>,
@@ -190,11 +190,11 @@ impl Disturbance {
 pub struct AgentConfig {
     /// Index of the agent.
     pub index: u32,
-    /// True inertia `J` [kg·m²], symmetric positive definite (the model, not the law).
+    /// True inertia `J` \[kg·m²\], symmetric positive definite (the model, not the law).
     pub inertia: Matrix3<f64>,
     /// Initial attitude.
     pub attitude: SO3<f64>,
-    /// Initial body rate [rad/s].
+    /// Initial body rate \[rad/s\].
     pub omega: Vector3<f64>,
     /// Initial estimates (length = the law's `estimate_len`).
     pub estimates: Vec<f64>,
@@ -204,7 +204,7 @@ pub struct AgentConfig {
     pub law: Arc<dyn AttitudeLaw>,
     /// The external torque on this agent.
     pub disturbance: Disturbance,
-    /// Step `h` [s].
+    /// Step `h` \[s\].
     pub step: f64,
     /// Number of steps of the run.
     pub steps: u64,
@@ -215,7 +215,7 @@ pub struct AgentConfig {
 pub struct BodyState {
     /// Attitude `R`.
     pub attitude: SO3<f64>,
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: Vector3<f64>,
     /// Estimates, the first `estimate_len` words meaningful.
     pub estimates: [f64; MAX_ESTIMATES],

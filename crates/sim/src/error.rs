@@ -327,7 +327,7 @@ pub enum SimError {
     Diverged {
         /// The agent.
         agent: u32,
-        /// Simulation time of the non-finite state [s].
+        /// Simulation time of the non-finite state \[s\].
         time: f64,
     },
     /// An agent thread panicked.

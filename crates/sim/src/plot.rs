@@ -87,7 +87,7 @@ pub enum PlotError {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Panel {
-    /// Body rates `Ω₁, Ω₂, Ω₃` [rad/s] against time, one panel each, one line per agent.
+    /// Body rates `Ω₁, Ω₂, Ω₃` \[rad/s\] against time, one panel each, one line per agent.
     Rates,
     /// Attitude disagreement of the network against time.
     Disagreement,

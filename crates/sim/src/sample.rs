@@ -8,13 +8,13 @@
 pub struct AgentSample {
     /// Index of the agent in the scenario.
     pub agent: u32,
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub time: f64,
     /// Attitude as a unit quaternion `(w, x, y, z)`, `w ≥ 0`.
     pub attitude: [f64; 4],
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: [f64; 3],
-    /// Applied control torque `u` [N·m], body axes.
+    /// Applied control torque `u` \[N·m\], body axes.
     pub torque: [f64; 3],
     /// The law's estimates, flattened (for example `Ĵ` row-major), empty if none.
     pub estimates: Vec<f64>,
@@ -23,20 +23,20 @@ pub struct AgentSample {
 /// Network-wide metrics at one instant, computed by the observer (never read by a law).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct NetworkSample {
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub time: f64,
     /// Attitude disagreement of the network (the law's potential, e.g. (3.46) or (3.177)).
     pub disagreement: f64,
     /// Value of the law's Lyapunov function.
     pub lyapunov: f64,
-    /// Largest `‖Ω_k − Ω_d‖` over the agents [rad/s].
+    /// Largest `‖Ω_k − Ω_d‖` over the agents \[rad/s\].
     pub rate_error: f64,
 }
 
 /// Something that happened during a run: a fault, a detected death, a rejected message.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Event {
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub time: f64,
     /// The agent concerned.
     pub agent: u32,

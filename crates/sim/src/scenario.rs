@@ -77,9 +77,9 @@ pub struct Scenario {
     /// Master seed of every random stream.
     #[serde(default)]
     pub seed: u64,
-    /// Duration of the run [s].
+    /// Duration of the run \[s\].
     pub duration: f64,
-    /// Fixed integration step `h` [s].
+    /// Fixed integration step `h` \[s\].
     pub step: f64,
     /// The integrator.
     #[serde(default)]
@@ -138,7 +138,7 @@ pub struct RigidBodyAgents {
     pub rate: RateSpec,
 }
 
-/// Inertia matrices `J` [kg·m²].
+/// Inertia matrices `J` \[kg·m²\].
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InertiaSpec {
@@ -178,7 +178,7 @@ pub enum AttitudeSpec {
         /// One quaternion per agent.
         values: Vec<[f64; 4]>,
     },
-    /// Rotation vectors `θ a` [rad], one per agent (`R = exp(hat(θa))`).
+    /// Rotation vectors `θ a` \[rad\], one per agent (`R = exp(hat(θa))`).
     RotationVectors {
         /// One rotation vector per agent.
         values: Vec<[f64; 3]>,
@@ -188,18 +188,18 @@ pub enum AttitudeSpec {
     /// Uniform on SO(3) conditioned on an angle of at least `min_angle` from agent 0
     /// (agent 0 itself uniform).
     MinAngleFromFirst {
-        /// Least geodesic distance to agent 0 [rad], in `[0, π)`.
+        /// Least geodesic distance to agent 0 \[rad\], in `[0, π)`.
         min_angle: f64,
     },
     /// `R = exp(hat(θ a))` with `a` uniform on the sphere and `θ` uniform in
     /// `[0, max_angle]`: a spread around the identity.
     RandomAngle {
-        /// Largest angle [rad], in `[0, π]`.
+        /// Largest angle \[rad\], in `[0, π]`.
         max_angle: f64,
     },
 }
 
-/// Initial body rates [rad/s].
+/// Initial body rates \[rad/s\].
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RateSpec {
@@ -218,7 +218,7 @@ pub enum RateSpec {
     },
     /// Uniform in the ball `‖Ω(0)‖ ≤ max` (seeded).
     UniformBall {
-        /// Radius [rad/s].
+        /// Radius \[rad/s\].
         max: f64,
     },
 }
@@ -300,7 +300,7 @@ pub struct SyncGains {
     pub mu: f64,
     /// `α > 0`.
     pub alpha: f64,
-    /// `Ω_d` [rad/s], default `[0, 0, 1]`.
+    /// `Ω_d` \[rad/s\], default `[0, 0, 1]`.
     #[serde(default = "default_omega_d")]
     pub omega_d: [f64; 3],
     /// Backstepping weight `l > 0` of the Lyapunov function (default 1).
@@ -309,7 +309,7 @@ pub struct SyncGains {
     /// Adaptation gain `d_k > 0` (adaptive laws; default 1).
     #[serde(default = "one")]
     pub adaptation: f64,
-    /// Disturbance bound `Δ` [N·m] (robust laws).
+    /// Disturbance bound `Δ` \[N·m\] (robust laws).
     #[serde(default)]
     pub delta: Option<f64>,
     /// Smoothing `ε > 0` (robust smooth laws).
@@ -389,7 +389,7 @@ impl LawSpec {
     }
 }
 
-/// External torques `δ(t)` [N·m] on the agents.
+/// External torques `δ(t)` \[N·m\] on the agents.
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DisturbanceSpec {
@@ -405,9 +405,9 @@ pub enum DisturbanceSpec {
     Sinusoidal {
         /// Amplitude per axis.
         amplitude: [f64; 3],
-        /// Angular frequency [rad/s].
+        /// Angular frequency \[rad/s\].
         frequency: f64,
-        /// Phase [rad].
+        /// Phase \[rad\].
         #[serde(default)]
         phase: f64,
     },
@@ -503,17 +503,17 @@ fn default_dis_tol() -> f64 {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SummarySpec {
-    /// Rate error `max_k ‖Ω_k − Ω_d‖` counted as converged [rad/s].
+    /// Rate error `max_k ‖Ω_k − Ω_d‖` counted as converged \[rad/s\].
     #[serde(default = "default_rate_tol")]
     pub rate_tolerance: f64,
     /// Disagreement counted as converged.
     #[serde(default = "default_dis_tol")]
     pub disagreement_tolerance: f64,
-    /// Start of the "tail" window whose worst values the summary reports [s]
+    /// Start of the "tail" window whose worst values the summary reports \[s\]
     /// (default: the last 20 % of the run).
     #[serde(default)]
     pub tail_from: Option<f64>,
-    /// Times at which the summary reports the metrics [s].
+    /// Times at which the summary reports the metrics \[s\].
     #[serde(default)]
     pub checkpoints: Vec<f64>,
 }
@@ -984,7 +984,7 @@ impl Scenario {
         }
     }
 
-    /// The initial body rate of agent `k` [rad/s].
+    /// The initial body rate of agent `k` \[rad/s\].
     pub fn initial_rate(&self, k: u32) -> Vector3<f64> {
         let AgentsSpec::RigidBody(a) = &self.agents;
         match &a.rate {

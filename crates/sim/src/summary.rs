@@ -10,13 +10,13 @@ use crate::scenario::Scenario;
 /// The network metrics at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Metrics {
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
     /// Disagreement (the observer's function).
     pub disagreement: f64,
     /// Lyapunov value of the law.
     pub lyapunov: f64,
-    /// `max_k ‖Ω_k − Ω_d‖` [rad/s].
+    /// `max_k ‖Ω_k − Ω_d‖` \[rad/s\].
     pub rate_error: f64,
 }
 
@@ -34,15 +34,15 @@ impl From<&NetworkSample> for Metrics {
 /// Worst values over the tail window `t ≥ from`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Tail {
-    /// Start of the window [s].
+    /// Start of the window \[s\].
     pub from: f64,
-    /// Largest rate error in the window [rad/s].
+    /// Largest rate error in the window \[rad/s\].
     pub max_rate_error: f64,
     /// Largest disagreement in the window.
     pub max_disagreement: f64,
-    /// Largest `|Ω_k,i − Ω_d,i|` over agents `k` and axes `i` in the window [rad/s].
+    /// Largest `|Ω_k,i − Ω_d,i|` over agents `k` and axes `i` in the window \[rad/s\].
     pub max_component_error: f64,
-    /// Per body axis `i`, the largest `|Ω_k,i − Ω_d,i|` over agents `k` in the window [rad/s].
+    /// Per body axis `i`, the largest `|Ω_k,i − Ω_d,i|` over agents `k` in the window \[rad/s\].
     pub max_axis_error: [f64; 3],
 }
 
@@ -50,13 +50,13 @@ pub struct Tail {
 /// stay below it), `None` if they had not by the end.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Convergence {
-    /// Tolerance on the rate error [rad/s].
+    /// Tolerance on the rate error \[rad/s\].
     pub rate_tolerance: f64,
-    /// Time the rate error settled below its tolerance [s].
+    /// Time the rate error settled below its tolerance \[s\].
     pub rate_time: Option<f64>,
     /// Tolerance on the disagreement.
     pub disagreement_tolerance: f64,
-    /// Time the disagreement settled below its tolerance [s].
+    /// Time the disagreement settled below its tolerance \[s\].
     pub disagreement_time: Option<f64>,
 }
 
@@ -82,7 +82,7 @@ pub struct Counts {
 pub struct AgentFinal {
     /// Index.
     pub agent: u32,
-    /// Final body rate `Ω` [rad/s].
+    /// Final body rate `Ω` \[rad/s\].
     pub omega: [f64; 3],
     /// Final attitude `(w, x, y, z)`.
     pub attitude: [f64; 4],
@@ -99,9 +99,9 @@ pub struct Summary {
     pub law: String,
     /// Master seed.
     pub seed: u64,
-    /// Step [s].
+    /// Step \[s\].
     pub step: f64,
-    /// Duration asked for [s].
+    /// Duration asked for \[s\].
     pub duration: f64,
     /// Whether the run stopped early.
     pub interrupted: bool,

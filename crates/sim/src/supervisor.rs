@@ -437,7 +437,7 @@ pub fn read_agent_log(path: &Path) -> Result<(Vec<AgentSample>, Vec<Event>), Sup
     Ok((samples, events))
 }
 
-/// Merges the agent logs of a run (`paths[k]` is agent `k`'s) into one [`RunLog`]:
+/// Merges the agent logs of a run (`paths[k]` is agent `k`'s) into one [`RunLog`](crate::sample::RunLog):
 /// per-agent samples as written, events of all agents ordered by time (stable). A
 /// missing file (an agent that never started) gives an empty series.
 ///

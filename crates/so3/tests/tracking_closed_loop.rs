@@ -309,7 +309,7 @@ fn setup<T: Real>(law: Law, adaptation: Adaptation<T, 1>, disturbance: f64) -> S
     }
 }
 
-/// `ψ = ρ²`, `ψ̇ = 2ρρ̇` for `ρ(t) = 1 + 0.5 sin(0.7t)` [m].
+/// `ψ = ρ²`, `ψ̇ = 2ρρ̇` for `ρ(t) = 1 + 0.5 sin(0.7t)` \[m\].
 fn moving_signal<T: Real>(t: T) -> (T, T) {
     let w = lit::<T>(0.7);
     let rho = T::one() + lit::<T>(0.5) * (w * t).sin();
@@ -391,7 +391,7 @@ fn max_increase<T: Real>(trace: &[Sample<T>]) -> T {
 }
 
 const H: f64 = 0.01;
-/// Disturbance amplitude [N·m] of the σ-modification test.
+/// Disturbance amplitude \[N·m\] of the σ-modification test.
 const DISTURBANCE: f64 = 5.0;
 const C1: f64 = 0.02;
 const B1: f64 = 100.0;

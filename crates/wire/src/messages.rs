@@ -28,7 +28,7 @@ pub struct StateMessage {
     pub time: f64,
     /// Attitude as a unit quaternion `(w, x, y, z)`.
     pub attitude: [f64; 4],
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: [f64; 3],
     /// Law-specific data, the first `payload_len` words meaningful.
     pub payload: [f64; PAYLOAD_LEN],

@@ -111,9 +111,9 @@ pub struct AgentState {
     pub agent: u32,
     /// Attitude `R` (body to world) as a unit quaternion.
     pub attitude: Quat,
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: Vec3,
-    /// Control torque `u` [N·m].
+    /// Control torque `u` \[N·m\].
     pub torque: Vec3,
     /// The law's estimates by name.
     pub estimates: BTreeMap<String, Option<f64>>,
@@ -130,9 +130,9 @@ pub struct AgentStateOut<'a> {
     pub agent: u32,
     /// Attitude `R` (body to world) as a unit quaternion.
     pub attitude: Quat,
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: Vec3,
-    /// Control torque `u` [N·m].
+    /// Control torque `u` \[N·m\].
     pub torque: Vec3,
     /// The law's estimates by name.
     pub estimates: NamedValues<'a>,
@@ -171,7 +171,7 @@ pub struct Network {
     /// Lyapunov function value.
     #[serde(deserialize_with = "number")]
     pub lyapunov: f64,
-    /// Largest rate error [rad/s].
+    /// Largest rate error \[rad/s\].
     #[serde(deserialize_with = "number")]
     pub rate_error: f64,
 }

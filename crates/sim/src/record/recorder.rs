@@ -141,7 +141,7 @@ impl std::fmt::Debug for Recorder {
     }
 }
 
-/// Log time [ns] of a simulation time \[s\].
+/// Log time \[ns\] of a simulation time \[s\].
 fn log_time(time: f64) -> Result<u64, RecordErrorKind> {
     // u32 seconds of the Foxglove time stamp.
     const MAX_SECONDS: f64 = 4_294_967_296.0;

@@ -11,7 +11,7 @@ use formation_so3::SO3;
 use formation_so3::nalgebra::{Quaternion, Vector3};
 use formation_wire::StateMessage;
 
-/// Step size [s] and gain of the test agent.
+/// Step size \[s\] and gain of the test agent.
 pub const DT: f64 = 0.01;
 pub const GAIN: f64 = 1.0;
 
@@ -129,7 +129,7 @@ impl StepAgent for ConsensusAgent {
     }
 }
 
-/// Largest pairwise angle [rad] among the given attitudes.
+/// Largest pairwise angle \[rad\] among the given attitudes.
 pub fn disagreement(attitudes: &[[f64; 4]]) -> f64 {
     let rs: Vec<SO3<f64>> = attitudes
         .iter()

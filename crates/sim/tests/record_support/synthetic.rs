@@ -8,7 +8,7 @@ use formation_sim::sample::{AgentSample, Event, NetworkSample, RunLog};
 pub const AGENTS: u32 = 3;
 /// Samples per series in [`synthetic_log`].
 pub const SAMPLES: u32 = 100;
-/// Sample interval of [`synthetic_log`] [s].
+/// Sample interval of [`synthetic_log`] \[s\].
 pub const DT: f64 = 0.05;
 
 /// Agent `k` has `k + 1` estimates, except agent 0, which has none.
