@@ -66,16 +66,28 @@ pub trait Transport: Send {
     /// [`TransportError`] when the middleware fails.
     fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError>;
 
-    /// The message `neighbor` published for exchange `step`, or `None` if it has not
-    /// arrived or is no longer held (implementations hold at least the last two
-    /// exchanges per sender, see the module docs). This, not [`Transport::latest`],
-    /// is what the lockstep runner reads, so a neighbour running ahead cannot leak
-    /// its newer state into this agent's step.
+    /// The message of `neighbor` that this agent uses for the step following
+    /// [`Transport::barrier`]`(step)`: in lockstep, the one `neighbor` published for
+    /// exchange `step` (an older one if a fault delays the link), never a newer one —
+    /// so a neighbour running ahead cannot leak its newer state into this agent's
+    /// step. `None` if nothing usable has arrived (or the neighbour is dead).
+    ///
+    /// The default returns [`Transport::latest`], which is right for implementations
+    /// whose `latest` already holds back messages newer than the last completed
+    /// barrier (the shared-memory transport does). An implementation whose `latest` is
+    /// simply the newest message must override this and keep, per sender, at least
+    /// its last two exchanges (see the module docs), as the in-process one does.
     ///
     /// # Errors
     /// [`TransportError`] when the middleware fails.
-    fn receive(&mut self, neighbor: u32, step: u64)
-    -> Result<Option<StateMessage>, TransportError>;
+    fn receive(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+    ) -> Result<Option<StateMessage>, TransportError> {
+        let _ = step;
+        self.latest(neighbor)
+    }
 
     /// Lockstep: returns once every live neighbour has published exchange `step`.
     ///
