@@ -11,7 +11,8 @@ use formation_so3::nalgebra::{Matrix3, Vector3};
 use formation_so3::sync::{
     Adaptation, GainError, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
     HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
-    TraceRobustSign, TraceRobustSmooth, lyapunov_3_14, lyapunov_3_48, lyapunov_3_68,
+    TraceKnownInertia, TraceRobustSign, TraceRobustSmooth, lyapunov_3_14, lyapunov_3_48,
+    lyapunov_3_68,
 };
 
 use crate::agent::AttitudeLaw;
@@ -21,6 +22,7 @@ use crate::scenario::{Antipodal, LawSpec, Scenario};
 /// One of the core's synchronization laws, with its validated gains.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
+    TraceKnown(TraceKnownInertia<f64>),
     TraceAdaptive(TraceAdaptive<f64>),
     TraceRobustSmooth(TraceRobustSmooth<f64>),
     TraceRobustSign(TraceRobustSign<f64>),
@@ -52,6 +54,7 @@ fn matrix(words: &[f64]) -> Matrix3<f64> {
 impl AttitudeLaw for SyncLaw {
     fn name(&self) -> &'static str {
         match self.kind {
+            Kind::TraceKnown(_) => "(3.13)",
             Kind::TraceAdaptive(_) => "(3.13)+(3.20)",
             Kind::TraceRobustSmooth(_) => "(3.24)+(3.25)",
             Kind::TraceRobustSign(_) => "(3.32)-(3.34)",
@@ -64,7 +67,7 @@ impl AttitudeLaw for SyncLaw {
 
     fn estimate_len(&self) -> usize {
         match self.kind {
-            Kind::HalfAngleKnown(_) | Kind::HalfAngleRobustSmooth(_) => 0,
+            Kind::TraceKnown(_) | Kind::HalfAngleKnown(_) | Kind::HalfAngleRobustSmooth(_) => 0,
             _ => 9,
         }
     }
@@ -98,6 +101,7 @@ impl AttitudeLaw for SyncLaw {
             Kind::HalfAngleRobustSign(l) => {
                 adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
             }
+            Kind::TraceKnown(l) => l.torque(own, neighbors).command,
             Kind::HalfAngleKnown(l) => l.torque(own, neighbors).command,
             Kind::HalfAngleRobustSmooth(l) => l.torque(own, neighbors).command,
         }
@@ -111,6 +115,15 @@ impl AttitudeLaw for SyncLaw {
         weight: &dyn Fn(usize, usize) -> f64,
     ) -> f64 {
         match self.kind {
+            // (3.14) with J̃ = 0: the estimates are the true inertias.
+            Kind::TraceKnown(_) => lyapunov_3_14(
+                states,
+                inertias,
+                inertias,
+                weight,
+                &self.sync,
+                &self.adaptation,
+            ),
             Kind::TraceAdaptive(_) | Kind::TraceRobustSmooth(_) | Kind::TraceRobustSign(_) => {
                 lyapunov_3_14(
                     states,
@@ -202,6 +215,10 @@ pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimErr
         SignRobust::try_new(Vector3::repeat(d), g.boundary_layer.unwrap_or(0.0)).map_err(rejected)
     };
     let kind = match &scenario.law {
+        LawSpec::Trace(_) => Kind::TraceKnown(TraceKnownInertia {
+            sync,
+            inertia: inertia()?,
+        }),
         LawSpec::TraceAdaptive(_) => Kind::TraceAdaptive(TraceAdaptive { sync, adaptation }),
         LawSpec::TraceRobustAdaptive(_) => Kind::TraceRobustSmooth(TraceRobustSmooth {
             sync,

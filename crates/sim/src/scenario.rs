@@ -345,6 +345,9 @@ pub enum Antipodal {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[non_exhaustive]
 pub enum LawSpec {
+    /// Synchronization with the trace error and the true inertia, (3.13) with `Ĵ = J`
+    /// (the comparison law of Fig. 3.3).
+    Trace(SyncGains),
     /// Adaptive synchronization with the trace error, (3.13) + (3.20).
     TraceAdaptive(SyncGains),
     /// Robust adaptive, smooth term and σ-modification, (3.24) + (3.25).
@@ -365,7 +368,8 @@ impl LawSpec {
     /// The gains, whatever the kind.
     pub fn gains(&self) -> &SyncGains {
         match self {
-            Self::TraceAdaptive(g)
+            Self::Trace(g)
+            | Self::TraceAdaptive(g)
             | Self::TraceRobustAdaptive(g)
             | Self::TraceRobustSign(g)
             | Self::OptimalNorm(g)
@@ -378,6 +382,7 @@ impl LawSpec {
     /// The `kind` string as written in a scenario.
     pub fn kind(&self) -> &'static str {
         match self {
+            Self::Trace(_) => "trace",
             Self::TraceAdaptive(_) => "trace_adaptive",
             Self::TraceRobustAdaptive(_) => "trace_robust_adaptive",
             Self::TraceRobustSign(_) => "trace_robust_sign",

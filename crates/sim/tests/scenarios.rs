@@ -214,6 +214,14 @@ fn fig3_3_optimal_norm_reduces_the_disagreement_faster_at_the_start() {
     // GIVEN 4 agents on a line, neighbours ≈ π apart, equal gains
     let (_, opt) = run("fig3_03a_line4_antipodal_optimal");
     let (_, tr) = run("fig3_03b_line4_antipodal_trace");
+    // the comparison law is the known-inertia trace law (3.13) with Ĵ = J, whose
+    // (3.14) never increases
+    assert_eq!(tr.law, "(3.13)");
+    assert!(
+        tr.max_lyapunov_increase <= 1e-9,
+        "{}",
+        tr.max_lyapunov_increase
+    );
     assert_eq!(
         opt.initial.disagreement.to_bits(),
         tr.initial.disagreement.to_bits()

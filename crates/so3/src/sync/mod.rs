@@ -66,6 +66,7 @@ mod gains;
 mod half_angle;
 mod lyapunov;
 mod trace;
+mod trace_known;
 
 pub use error::GainError;
 pub use gains::{Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains};
@@ -77,6 +78,7 @@ pub use lyapunov::{
     trace_disagreement, trace_robust_bound, trace_robust_measure,
 };
 pub use trace::{TraceAdaptive, TraceRobustSign, TraceRobustSmooth};
+pub use trace_known::TraceKnownInertia;
 
 use nalgebra::{Matrix3, Vector3};
 
