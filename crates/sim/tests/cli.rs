@@ -226,3 +226,132 @@ fn a_diverging_run_is_an_error_not_a_summary_of_nan() {
     assert!(stderr(&o).contains("diverged"), "{}", stderr(&o));
     assert!(!sum.exists());
 }
+
+/// A run of 4 agents long enough (10⁶ steps) to be interrupted well before it ends.
+const LONG: &str = r#"name = "long"
+seed = 9
+duration = 1000.0
+step = 0.001
+
+[agents]
+kind = "rigid_body"
+count = 4
+inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
+attitude = { kind = "uniform" }
+
+[graph]
+kind = "ring"
+
+[law]
+kind = "optimal_norm_adaptive"
+mu = 5.0
+alpha = 1.0
+"#;
+
+#[cfg(unix)]
+#[test]
+fn sigint_mid_run_exits_130_with_a_readable_recording_and_quiet_stderr() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "long.toml", LONG);
+    let rec = dir.path().join("long.mcap");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_formation"))
+        .args(["run", &path, "--record"])
+        .arg(&rec)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // GIVEN a run that has been recording for a while (the handler is installed
+    // before the recording is created, and chunks have reached the file)
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while std::fs::metadata(&rec).map_or(0, |m| m.len()) < 256 * 1024 {
+        assert!(child.try_wait().unwrap().is_none(), "run ended early");
+        assert!(Instant::now() < deadline, "the recording never grew");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // WHEN it receives SIGINT
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            child.kill().unwrap();
+            panic!("the run did not stop on SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    // THEN it exits 130, says so in one line, and draws no progress bar on a pipe
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err:?}");
+    assert!(
+        !err.contains('\u{1b}') && !err.contains('\r'),
+        "terminal codes on a pipe: {err:?}"
+    );
+    assert!(err.lines().count() <= 3, "{err:?}");
+    // AND the recording is finished: it opens and holds a prefix of the run
+    let log = formation_sim::record::read(&rec).unwrap();
+    assert_eq!(log.agents.len(), 4);
+    let n = log.network.len();
+    assert!(n > 1 && n < 1_000_001, "{n} samples");
+    assert!(log.agents.iter().all(|a| a.len() == n));
+}
+
+#[test]
+fn threads_give_the_same_summary_as_one_thread() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "small.toml", GOOD);
+    let mut sums = Vec::new();
+    for threads in ["1", "3"] {
+        let sum = dir.path().join(format!("s{threads}.json"));
+        let o = Command::new(env!("CARGO_BIN_EXE_formation"))
+            .args(["run", &path, "--threads", threads, "--summary"])
+            .arg(&sum)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        sums.push(std::fs::read(&sum).unwrap());
+    }
+    assert!(!sums[0].is_empty());
+    assert!(
+        sums[0] == sums[1],
+        "summaries differ between 1 and 3 threads"
+    );
+}
+
+#[test]
+fn threads_record_the_same_mcap_as_one_thread() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "small.toml", GOOD);
+    let mut bytes = Vec::new();
+    for threads in ["1", "2"] {
+        let rec = dir.path().join(format!("r{threads}.mcap"));
+        let o = Command::new(env!("CARGO_BIN_EXE_formation"))
+            .args(["run", &path, "--threads", threads, "--record"])
+            .arg(&rec)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(formation_sim::record::read(&rec).unwrap().agents.len(), 4);
+        bytes.push(std::fs::read(&rec).unwrap());
+    }
+    assert!(
+        bytes[0] == bytes[1],
+        "recordings differ between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn zero_threads_is_a_usage_error() {
+    let o = formation(&["run", "tree13", "--threads", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

@@ -54,6 +54,11 @@ enum Command {
         /// How agents exchange messages.
         #[arg(long, value_enum, default_value = "inproc")]
         transport: TransportKind,
+        /// Agent threads (agents dealt round-robin; the same result, bit for bit, as
+        /// one thread). With more than one, the recording is written after the run and
+        /// Ctrl-C stops the process at once (exit 130) rather than between steps.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+        threads: u32,
     },
     /// List the bundled scenarios.
     List,
@@ -117,12 +122,16 @@ fn main() -> ExitCode {
             plot,
             summary,
             transport,
+            threads,
         } => run(
             &scenario,
-            record.as_deref(),
-            plot.as_deref(),
-            summary.as_deref(),
+            &Outputs {
+                record: record.as_deref(),
+                plot: plot.as_deref(),
+                summary: summary.as_deref(),
+            },
             transport,
+            threads,
         ),
         Command::List => {
             list();
@@ -247,13 +256,43 @@ impl RunHooks for CliHooks {
     }
 }
 
+/// The files a run writes.
+struct Outputs<'a> {
+    record: Option<&'a Path>,
+    plot: Option<&'a Path>,
+    summary: Option<&'a Path>,
+}
+
+/// Runs on `threads` agent threads; with more than one, replays the log into the
+/// recorder afterwards (in the order the sequential run records: agents, then network).
+fn execute(
+    runner: &Runner,
+    hooks: &mut CliHooks,
+    threads: u32,
+) -> Result<formation_sim::runner::Run, Failure> {
+    if threads <= 1 {
+        return Ok(runner.run(hooks)?);
+    }
+    let result = runner.run_threaded(usize::try_from(threads).unwrap_or(usize::MAX))?;
+    let log = &result.log;
+    for (i, net) in log.network.iter().enumerate() {
+        let agents: Vec<AgentSample> = log
+            .agents
+            .iter()
+            .filter_map(|a| a.get(i).cloned())
+            .collect();
+        hooks.sample(&agents, net);
+    }
+    Ok(result)
+}
+
 fn run(
     source: &str,
-    record: Option<&Path>,
-    plot: Option<&Path>,
-    summary: Option<&Path>,
+    out: &Outputs<'_>,
     transport: TransportKind,
+    threads: u32,
 ) -> Result<(), Failure> {
+    let (record, plot, summary) = (out.record, out.plot, out.summary);
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
     let TransportKind::Inproc = transport;
@@ -289,7 +328,7 @@ fn run(
         stop,
     };
     let started = Instant::now();
-    let result = runner.run(&mut hooks)?;
+    let result = execute(&runner, &mut hooks, threads)?;
     hooks.bar.finish_and_clear();
     let elapsed = started.elapsed();
     let s = runner.scenario();
