@@ -109,6 +109,39 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
     fn needs_connected_graph(&self) -> bool {
         true
     }
+
+    /// The body angular acceleration `Ω̇` of the plant under the total torque
+    /// `torque` (control plus disturbance) [N·m], given the estimate words and their
+    /// rates. The default is the constant-inertia rigid body (3.4),
+    /// `J Ω̇ = (JΩ)×Ω + u + δ`; a law for an agent kind with a time-varying inertia
+    /// whose signals it integrates among its words (for example `ψ` of (3.92))
+    /// overrides it.
+    fn body_acceleration(
+        &self,
+        inertia: &Matrix3<f64>,
+        inertia_inv: &Matrix3<f64>,
+        omega: &Vector3<f64>,
+        torque: &Vector3<f64>,
+        estimates: &[f64],
+        estimate_rate: &[f64],
+    ) -> Vector3<f64> {
+        let _ = (estimates, estimate_rate);
+        inertia_inv * ((inertia * omega).cross(omega) + torque)
+    }
+
+    /// Called on the estimate words after each integration step (for example to put
+    /// a projected estimate back on its set after the step's truncation error).
+    fn after_step(&self, estimates: &mut [f64]) {
+        let _ = estimates;
+    }
+
+    /// The network metrics `(disagreement, Lyapunov, rate error)` of a law that
+    /// defines its own (a tracking law: its tracking errors), from every agent's
+    /// sample; `None` (the default) for the observer's synchronization metrics.
+    fn network_metrics(&self, samples: &[AgentSample]) -> Option<(f64, f64, f64)> {
+        let _ = samples;
+        None
+    }
 }
 
 /// An external torque `δ(t)` [N·m] on one agent, added to the control torque.
@@ -380,9 +413,15 @@ impl<T: Transport> AgentRunner<T> {
             &self.neighbors,
             rate.get_mut(..n).unwrap_or(&mut []),
         );
-        let j = &self.config.inertia;
-        // (3.4): J Ω̇ = (JΩ) × Ω + u + δ
-        let omega_dot = self.inertia_inv * ((j * omega).cross(omega) + torque + delta);
+        // (3.4) J Ω̇ = (JΩ)×Ω + u + δ, unless the law's plant says otherwise
+        let omega_dot = self.config.law.body_acceleration(
+            &self.config.inertia,
+            &self.inertia_inv,
+            omega,
+            &(torque + delta),
+            est.get(..n).unwrap_or(&[]),
+            rate.get(..n).unwrap_or(&[]),
+        );
         (omega_dot, torque)
     }
 
@@ -450,6 +489,7 @@ impl<T: Transport> AgentRunner<T> {
         for (i, e) in est.iter_mut().enumerate().take(self.n_est) {
             *e += sixth * (r1[i] + 2.0 * (r2[i] + r3[i]) + r4[i]);
         }
+        self.config.law.after_step(&mut est[..self.n_est]);
         self.state = BodyState {
             attitude: r0 * SO3::exp(&theta),
             omega: w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth,

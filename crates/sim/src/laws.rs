@@ -193,6 +193,9 @@ fn needs(path: &str, kind: &str, value: Option<f64>) -> Result<f64, SimError> {
 /// [`ScenarioError::Rejected`] for gains the core's `try_new` rejects (naming the
 /// scenario key), or for a gain the law needs and the scenario does not give.
 pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimError> {
+    if let Some(spec) = crate::tracking::spec_of(scenario) {
+        return crate::tracking::build(scenario, spec);
+    }
     let g = scenario.law.gains();
     let kind_name = scenario.law.kind();
     let sync =
@@ -219,6 +222,11 @@ pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimErr
             sync,
             inertia: inertia()?,
         }),
+        LawSpec::GeometricTracking(_) => {
+            return Err(SimError::Config(
+                "geometric_tracking is not a synchronization law".to_owned(),
+            ));
+        }
         LawSpec::TraceAdaptive(_) => Kind::TraceAdaptive(TraceAdaptive { sync, adaptation }),
         LawSpec::TraceRobustAdaptive(_) => Kind::TraceRobustSmooth(TraceRobustSmooth {
             sync,
@@ -264,6 +272,9 @@ pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimErr
 /// The initial estimate words of agent `k` for a law integrating `len` of them:
 /// `Ĵ(0)` row-major for the inertia-adaptive laws (9 words), nothing for the others.
 pub fn initial_estimates(scenario: &Scenario, k: u32, len: usize) -> Vec<f64> {
+    if let Some(spec) = crate::tracking::spec_of(scenario) {
+        return crate::tracking::initial_words(scenario, spec);
+    }
     if len == 9 {
         let mut v = vec![0.0; 9];
         flat(&scenario.initial_estimate(k), &mut v);

@@ -18,6 +18,7 @@ pub mod sample;
 pub mod scenario;
 pub mod summary;
 pub mod supervisor;
+pub mod tracking;
 pub mod transport;
 
 pub use error::{ScenarioError, SimError};

@@ -74,6 +74,18 @@ pub struct Observer {
 impl Observer {
     /// The network sample at one instant from every agent's sample (index order).
     pub fn observe(&self, samples: &[AgentSample]) -> NetworkSample {
+        if let Some((disagreement, lyapunov, rate_error)) = self
+            .laws
+            .first()
+            .and_then(|law| law.network_metrics(samples))
+        {
+            return NetworkSample {
+                time: samples.first().map_or(0.0, |s| s.time),
+                disagreement,
+                lyapunov,
+                rate_error,
+            };
+        }
         let attitudes: Vec<_> = samples.iter().map(attitude_of).collect();
         let omegas: Vec<_> = samples.iter().map(|s| Vector3::from(s.omega)).collect();
         let zero = Vector3::zeros();

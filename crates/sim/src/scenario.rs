@@ -90,6 +90,9 @@ pub struct Scenario {
     pub graph: GraphSpec,
     /// The law and its gains.
     pub law: LawSpec,
+    /// The reference trajectory `R_r(t)` of a tracking law (none for synchronization).
+    #[serde(default)]
+    pub reference: Option<ReferenceSpec>,
     /// External torques.
     #[serde(default)]
     pub disturbance: DisturbanceSpec,
@@ -120,7 +123,160 @@ pub enum Integrator {
 pub enum AgentsSpec {
     /// Rigid bodies `J Ω̇ = (JΩ)×Ω + u + δ`, `Ṙ = R hat(Ω)` (3.4)–(3.5).
     RigidBody(RigidBodyAgents),
+    /// Spacecraft whose inertia varies with fuel depletion, `I ω̇ = M − İω − ω×Iω`
+    /// (3.90) with `I = I₀ + ψ₁I₁` of the fuel-tank model (3.94)–(3.99).
+    TimeVaryingInertia(TimeVaryingInertiaAgents),
 }
+
+/// A group of spacecraft with a depleting fuel tank, (3.94)–(3.99).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TimeVaryingInertiaAgents {
+    /// Number of agents.
+    pub count: u32,
+    /// The fuel tank, the same on every agent.
+    pub fuel_tank: FuelTankSpec,
+    /// Their initial attitudes.
+    #[serde(default)]
+    pub attitude: AttitudeSpec,
+    /// Their initial body rates.
+    #[serde(default)]
+    pub rate: RateSpec,
+}
+
+/// The fuel-tank inertia model (3.94)–(3.99): `I(ψ) = I_dry + (m₀ − c₁ψ₁)α₁`,
+/// `ψ̇₁ = ‖M‖` while fuel remains.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FuelTankSpec {
+    /// Principal moments of the dry spacecraft [kg·m²].
+    pub dry_inertia: [f64; 3],
+    /// Initial fuel mass `m₀` [kg].
+    pub initial_mass: f64,
+    /// Tank centre from the centre of mass `r_T` [m].
+    pub tank_position: [f64; 3],
+    /// Radius of the spherical tank [m].
+    pub tank_radius: f64,
+    /// Depletion coefficient `c₁` [kg/(N·m·s)].
+    pub depletion: f64,
+    /// `ψ₁(0)`, the integrated moment norm already spent [N·m·s] (default 0).
+    #[serde(default)]
+    pub initial_psi: f64,
+}
+
+/// A reference trajectory: `R_r(0)` and a smooth `ω_r(t)`, `Ṙ_r = R_r hat(ω_r)` (3.91).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[non_exhaustive]
+pub enum ReferenceSpec {
+    /// `ω_r,i(t) = amplitudeᵢ sin(frequencyᵢ t + phaseᵢ) + offsetᵢ` [rad/s].
+    Sinusoidal {
+        /// `R_r(0)` as a rotation vector [rad] (default identity).
+        #[serde(default)]
+        attitude: [f64; 3],
+        /// Amplitudes [rad/s].
+        amplitude: [f64; 3],
+        /// Angular frequencies [rad/s].
+        frequency: [f64; 3],
+        /// Phases [rad] (default 0).
+        #[serde(default)]
+        phase: [f64; 3],
+        /// Offsets [rad/s] (default 0).
+        #[serde(default)]
+        offset: [f64; 3],
+    },
+}
+
+impl ReferenceSpec {
+    /// `(ω_r(t), ω̇_r(t))` [rad/s, rad/s²].
+    pub fn rate(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        match self {
+            Self::Sinusoidal {
+                amplitude,
+                frequency,
+                phase,
+                offset,
+                ..
+            } => {
+                let w = Vector3::from_fn(|i, _| {
+                    amplitude[i] * (frequency[i] * t + phase[i]).sin() + offset[i]
+                });
+                let wd = Vector3::from_fn(|i, _| {
+                    amplitude[i] * frequency[i] * (frequency[i] * t + phase[i]).cos()
+                });
+                (w, wd)
+            }
+        }
+    }
+
+    /// `R_r(0)`.
+    pub fn initial_attitude(&self) -> SO3<f64> {
+        match self {
+            Self::Sinusoidal { attitude, .. } => SO3::exp(&Vector3::from(*attitude)),
+        }
+    }
+}
+
+/// The adaptation of the tracking law, per term `[Î₀, Î₁]`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TrackingAdaptationSpec {
+    /// The gradient law (3.116).
+    Gradient,
+    /// The switching σ-modification (3.137).
+    Sigma {
+        /// `σ₀` per term.
+        sigma0: [f64; 2],
+        /// `M₀` per term [kg·m²].
+        m0: [f64; 2],
+    },
+    /// The Frobenius-norm projection (3.154) onto `‖Îᵢ‖²_F ≤ εᵢ`.
+    Projection {
+        /// `ε` per term [(kg·m²)²].
+        epsilon: [f64; 2],
+    },
+}
+
+/// Gains of the geometric adaptive tracking law (3.108), `b₂` from (3.126).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrackingSpec {
+    /// Eigenvalues of the error weight `K_p` (distinct, positive).
+    pub weight: [f64; 3],
+    /// Rotation vector `u` of its eigenvectors, `K_p = exp(u) diag(weight) exp(u)ᵀ`
+    /// [rad] (default 0).
+    #[serde(default)]
+    pub weight_rotation: [f64; 3],
+    /// `b₁ > 0`.
+    pub b1: f64,
+    /// `d₁ > 0`.
+    pub d1: f64,
+    /// Lower bound `σ_min` on the eigenvalues of the inertia [kg·m²].
+    pub sigma_min: f64,
+    /// Upper bound `σ_max` [kg·m²].
+    pub sigma_max: f64,
+    /// Adaptation gains `[k₀, k₁]`.
+    pub k: [f64; 2],
+    /// The adaptation law.
+    pub adaptation: TrackingAdaptationSpec,
+    /// `Î₀(0) = diag(initial_estimate)`, `Î₁(0) = 0` [kg·m²].
+    pub initial_estimate: [f64; 3],
+}
+
+/// Neutral synchronization gains reported by [`LawSpec::gains`] for a tracking law.
+static NO_SYNC: SyncGains = SyncGains {
+    mu: 0.0,
+    alpha: 0.0,
+    omega_d: [0.0; 3],
+    l: 1.0,
+    adaptation: 1.0,
+    delta: None,
+    epsilon: None,
+    sigma: None,
+    boundary_layer: None,
+    estimate: EstimateSpec::True,
+    antipodal: Antipodal::Printed,
+};
 
 /// A group of rigid-body agents.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -362,6 +518,9 @@ pub enum LawSpec {
     OptimalNormRobustAdaptive(SyncGains),
     /// Robust optimal-norm, smooth term, line graph, (3.82).
     OptimalNormRobust(SyncGains),
+    /// Geometric adaptive tracking with time-varying inertia, (3.108) with (3.161)
+    /// and adaptation (3.116), (3.137) or (3.154).
+    GeometricTracking(TrackingSpec),
 }
 
 impl LawSpec {
@@ -376,6 +535,15 @@ impl LawSpec {
             | Self::OptimalNormAdaptive(g)
             | Self::OptimalNormRobustAdaptive(g)
             | Self::OptimalNormRobust(g) => g,
+            Self::GeometricTracking(_) => &NO_SYNC,
+        }
+    }
+
+    /// The synchronization gains, `None` for a tracking law.
+    pub fn sync_gains(&self) -> Option<&SyncGains> {
+        match self {
+            Self::GeometricTracking(_) => None,
+            g => Some(g.gains()),
         }
     }
 
@@ -390,6 +558,7 @@ impl LawSpec {
             Self::OptimalNormAdaptive(_) => "optimal_norm_adaptive",
             Self::OptimalNormRobustAdaptive(_) => "optimal_norm_robust_adaptive",
             Self::OptimalNormRobust(_) => "optimal_norm_robust",
+            Self::GeometricTracking(_) => "geometric_tracking",
         }
     }
 }
@@ -576,6 +745,10 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "fig3_14b_line6_robust_smooth_tight",
         include_str!("../../../scenarios/fig3_14b_line6_robust_smooth_tight.toml"),
     ),
+    (
+        "tracking_fuel_depletion",
+        include_str!("../../../scenarios/tracking_fuel_depletion.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
@@ -620,6 +793,15 @@ impl Scenario {
     pub fn agent_count(&self) -> u32 {
         match &self.agents {
             AgentsSpec::RigidBody(a) => a.count,
+            AgentsSpec::TimeVaryingInertia(a) => a.count,
+        }
+    }
+
+    /// The initial attitude and rate specs of the agents, whatever their kind.
+    fn initial_specs(&self) -> (&AttitudeSpec, &RateSpec) {
+        match &self.agents {
+            AgentsSpec::RigidBody(a) => (&a.attitude, &a.rate),
+            AgentsSpec::TimeVaryingInertia(a) => (&a.attitude, &a.rate),
         }
     }
 
@@ -652,8 +834,8 @@ impl Scenario {
         if self.record.every == 0 {
             v.push("record.every", 0, "a sampling interval of at least 1 step");
         }
-        let AgentsSpec::RigidBody(a) = &self.agents;
-        let n = a.count;
+        let n = self.agent_count();
+        let (attitude_spec, rate_spec) = self.initial_specs();
         if n == 0 || n > MAX_AGENTS {
             v.push(
                 "agents.count",
@@ -661,7 +843,71 @@ impl Scenario {
                 format!("between 1 and {MAX_AGENTS} agents"),
             );
         }
-        match &a.inertia {
+        let no_inertia = InertiaSpec::Principal { values: [1.0; 3] };
+        let inertia_spec = match &self.agents {
+            AgentsSpec::RigidBody(a) => &a.inertia,
+            AgentsSpec::TimeVaryingInertia(a) => {
+                let t = &a.fuel_tank;
+                v.principal("agents.fuel_tank.dry_inertia", &t.dry_inertia);
+                v.positive(
+                    "agents.fuel_tank.initial_mass",
+                    t.initial_mass,
+                    "a positive mass in kg",
+                );
+                v.finite3("agents.fuel_tank.tank_position", &t.tank_position);
+                v.positive(
+                    "agents.fuel_tank.tank_radius",
+                    t.tank_radius,
+                    "a positive radius in m",
+                );
+                v.positive(
+                    "agents.fuel_tank.depletion",
+                    t.depletion,
+                    "a positive coefficient c₁",
+                );
+                if !(t.initial_psi.is_finite() && t.initial_psi >= 0.0) {
+                    v.push(
+                        "agents.fuel_tank.initial_psi",
+                        t.initial_psi,
+                        "a finite value ≥ 0",
+                    );
+                }
+                if !matches!(self.law, LawSpec::GeometricTracking(_)) {
+                    v.push(
+                        "law.kind",
+                        self.law.kind(),
+                        "\"geometric_tracking\" for time-varying inertia agents",
+                    );
+                }
+                &no_inertia
+            }
+        };
+        // The tracking law needs time-varying inertia agents and a reference; the
+        // synchronization laws take neither.
+        let tracking = matches!(self.law, LawSpec::GeometricTracking(_));
+        let varying = matches!(self.agents, AgentsSpec::TimeVaryingInertia(_));
+        if tracking && self.reference.is_none() {
+            v.push(
+                "reference",
+                "none",
+                "a [reference] trajectory for geometric_tracking",
+            );
+        }
+        if tracking && !varying {
+            v.push(
+                "agents.kind",
+                "rigid_body",
+                "\"time_varying_inertia\" for geometric_tracking",
+            );
+        }
+        if !tracking && self.reference.is_some() {
+            v.push(
+                "reference",
+                "given",
+                "no reference for a synchronization law",
+            );
+        }
+        match inertia_spec {
             InertiaSpec::Principal { values } => v.principal("agents.inertia.values", values),
             InertiaSpec::Matrix { values } => {
                 let m = Matrix3::from_fn(|i, j| values[i][j]);
@@ -697,7 +943,7 @@ impl Scenario {
                 }
             }
         }
-        match &a.attitude {
+        match attitude_spec {
             AttitudeSpec::Quaternions { values } => {
                 v.count("agents.attitude.values", values.len(), n);
                 for (k, q) in values.iter().enumerate() {
@@ -737,7 +983,7 @@ impl Scenario {
             }
             AttitudeSpec::Identity | AttitudeSpec::Uniform => {}
         }
-        match &a.rate {
+        match rate_spec {
             RateSpec::Zero => {}
             RateSpec::Same { value } => v.finite3("agents.rate.value", value),
             RateSpec::Given { values } => {
@@ -781,36 +1027,39 @@ impl Scenario {
             _ => {}
         }
         let g = self.law.gains();
-        v.positive("law.mu", g.mu, "a positive gain μ");
-        v.positive("law.alpha", g.alpha, "a positive gain α");
-        v.positive("law.l", g.l, "a positive weight l");
-        v.positive(
-            "law.adaptation",
-            g.adaptation,
-            "a positive adaptation gain d_k",
-        );
-        v.finite3("law.omega_d", &g.omega_d);
-        for (key, val) in [("law.delta", g.delta), ("law.epsilon", g.epsilon)] {
-            if let Some(x) = val {
-                v.positive(key, x, "a positive value");
+        if let Some(g) = self.law.sync_gains() {
+            v.positive("law.mu", g.mu, "a positive gain μ");
+            v.positive("law.alpha", g.alpha, "a positive gain α");
+            v.positive("law.l", g.l, "a positive weight l");
+            v.positive(
+                "law.adaptation",
+                g.adaptation,
+                "a positive adaptation gain d_k",
+            );
+            v.finite3("law.omega_d", &g.omega_d);
+            for (key, val) in [("law.delta", g.delta), ("law.epsilon", g.epsilon)] {
+                if let Some(x) = val {
+                    v.positive(key, x, "a positive value");
+                }
+            }
+            for (key, val) in [
+                ("law.sigma", g.sigma),
+                ("law.boundary_layer", g.boundary_layer),
+            ] {
+                if let Some(x) = val
+                    && !(x.is_finite() && x >= 0.0)
+                {
+                    v.push(key, x, "a finite value ≥ 0");
+                }
+            }
+            if let EstimateSpec::Scaled { factor } = g.estimate {
+                v.positive("law.estimate.factor", factor, "a positive factor");
+            }
+            if let EstimateSpec::Principal { values } = &g.estimate {
+                v.principal("law.estimate.values", values);
             }
         }
-        for (key, val) in [
-            ("law.sigma", g.sigma),
-            ("law.boundary_layer", g.boundary_layer),
-        ] {
-            if let Some(x) = val
-                && !(x.is_finite() && x >= 0.0)
-            {
-                v.push(key, x, "a finite value ≥ 0");
-            }
-        }
-        if let EstimateSpec::Scaled { factor } = g.estimate {
-            v.positive("law.estimate.factor", factor, "a positive factor");
-        }
-        if let EstimateSpec::Principal { values } = &g.estimate {
-            v.principal("law.estimate.values", values);
-        }
+        let _ = g;
         match &self.disturbance {
             DisturbanceSpec::None => {}
             DisturbanceSpec::Constant { value } => v.finite3("disturbance.value", value),
@@ -930,8 +1179,23 @@ impl Scenario {
     }
 
     /// The true inertia of agent `k`.
+    ///
+    /// For time-varying inertia agents, the inertia at `t = 0`,
+    /// `I_dry + (m₀ − c₁ψ₁(0))α₁` (3.94)–(3.99).
     pub fn inertia(&self, k: u32) -> Matrix3<f64> {
-        let AgentsSpec::RigidBody(a) = &self.agents;
+        let a = match &self.agents {
+            AgentsSpec::RigidBody(a) => a,
+            AgentsSpec::TimeVaryingInertia(a) => {
+                let t = &a.fuel_tank;
+                let r = Vector3::from(t.tank_position);
+                let alpha1 =
+                    Matrix3::from_diagonal(&Vector3::repeat(0.4 * t.tank_radius * t.tank_radius))
+                        + Matrix3::identity() * r.norm_squared()
+                        - r * r.transpose();
+                return Matrix3::from_diagonal(&Vector3::from(t.dry_inertia))
+                    + alpha1 * (t.initial_mass - t.depletion * t.initial_psi);
+            }
+        };
         match &a.inertia {
             InertiaSpec::Principal { values } => Matrix3::from_diagonal(&Vector3::from(*values)),
             InertiaSpec::Matrix { values } => Matrix3::from_fn(|i, j| values[i][j]),
@@ -952,9 +1216,9 @@ impl Scenario {
     /// The initial attitude of agent `k`, computed from `k`'s own stream (and agent 0's
     /// for [`AttitudeSpec::MinAngleFromFirst`]) only.
     pub fn initial_attitude(&self, k: u32) -> SO3<f64> {
-        let AgentsSpec::RigidBody(a) = &self.agents;
+        let (attitude, _) = self.initial_specs();
         let mut rng = stream(self.seed, Purpose::InitialConditions, k);
-        match &a.attitude {
+        match attitude {
             AttitudeSpec::Identity => SO3::identity(),
             AttitudeSpec::Quaternions { values } => {
                 let [w, x, y, z] = values
@@ -991,8 +1255,8 @@ impl Scenario {
 
     /// The initial body rate of agent `k` [rad/s].
     pub fn initial_rate(&self, k: u32) -> Vector3<f64> {
-        let AgentsSpec::RigidBody(a) = &self.agents;
-        match &a.rate {
+        let (_, rate) = self.initial_specs();
+        match rate {
             RateSpec::Zero => Vector3::zeros(),
             RateSpec::Same { value } => Vector3::from(*value),
             RateSpec::Given { values } => {

@@ -355,3 +355,12 @@ fn zero_threads_is_a_usage_error() {
     let o = formation(&["run", "tree13", "--threads", "0"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+#[test]
+fn tracking_law_on_rigid_body_agents_is_one_line_naming_both_keys_and_exit_2() {
+    let text = GOOD.replace(
+        "[law]\nkind = \"optimal_norm_adaptive\"\nmu = 5.0\nalpha = 1.0\n",
+        "[law]\nkind = \"geometric_tracking\"\nweight = [1.0, 1.5, 2.0]\nb1 = 100.0\nd1 = 200.0\nsigma_min = 30.0\nsigma_max = 65.0\nk = [500.0, 1e-3]\nadaptation = { kind = \"gradient\" }\ninitial_estimate = [45.0, 45.0, 45.0]\n",
+    );
+    assert_bad(&text, &["agents.kind", "reference"]);
+}

@@ -239,3 +239,70 @@ fn fig3_3_optimal_norm_reduces_the_disagreement_faster_at_the_start() {
         );
     }
 }
+
+#[test]
+fn tracking_3_108_with_fuel_depletion_converges_with_bounded_projected_estimates() {
+    // GIVEN one fuel-depleting spacecraft, a smooth reference and the projection (3.154)
+    let text = bundled("tracking_fuel_depletion").unwrap();
+    let sc = Scenario::from_toml(text).unwrap();
+    let formation_sim::scenario::LawSpec::GeometricTracking(spec) = &sc.law else {
+        panic!("not a tracking law");
+    };
+    let formation_sim::scenario::TrackingAdaptationSpec::Projection { epsilon } = spec.adaptation
+    else {
+        panic!("not the projection");
+    };
+    let runner = Runner::new(sc.clone()).unwrap();
+    let run = runner.run(&mut NoHooks).unwrap();
+    let s = Summary::new(&sc, runner.law_name(), runner.graph().edge_count(), &run);
+    assert_eq!(s.law, "(3.108)+(3.161)");
+    // THEN e_R (through Ψ, (3.100)) and e_ω (3.104) fall by orders of magnitude and are
+    // small over the tail
+    assert!(s.initial.disagreement > 0.5, "{:?}", s.initial);
+    assert!(
+        s.tail.max_disagreement < 1e-3 * s.initial.disagreement,
+        "{:?} vs {:?}",
+        s.tail,
+        s.initial
+    );
+    assert!(
+        s.tail.max_rate_error < 2e-2 * s.initial.rate_error,
+        "{:?} vs {:?}",
+        s.tail,
+        s.initial
+    );
+    assert!(
+        s.last.rate_error < 1e-2 * s.initial.rate_error
+            && s.last.disagreement < 1e-4 * s.initial.disagreement,
+        "{:?} vs {:?}",
+        s.last,
+        s.initial
+    );
+    // AND V (3.106) never increases (RK4 at h = 0.01; tolerance 1e-8·V(0))
+    assert!(
+        s.max_lyapunov_increase <= 1e-8 * s.initial.lyapunov,
+        "{} (V(0) = {})",
+        s.max_lyapunov_increase,
+        s.initial.lyapunov
+    );
+    // AND every sampled estimate stays in its projection ball, ‖Îᵢ‖²_F ≤ εᵢ, and fuel
+    // was spent (ψ₁ grows)
+    let series = &run.log.agents[0];
+    for x in series {
+        let i0 = Matrix3::from_row_slice(&x.estimates[..9]);
+        let i1 = Matrix3::from_row_slice(&x.estimates[9..18]);
+        assert!(
+            i0.norm_squared() <= epsilon[0] * (1.0 + 1e-12),
+            "t = {}",
+            x.time
+        );
+        assert!(
+            i1.norm_squared() <= epsilon[1] * (1.0 + 1e-12),
+            "t = {}",
+            x.time
+        );
+        assert!(x.estimates.iter().all(|w| w.is_finite()));
+    }
+    let (first, last) = (&series[0], series.last().unwrap());
+    assert!(last.estimates[18] > first.estimates[18], "ψ₁ did not grow");
+}
