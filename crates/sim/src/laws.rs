@@ -11,7 +11,8 @@ use formation_so3::nalgebra::{Matrix3, Vector3};
 use formation_so3::sync::{
     Adaptation, GainError, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
     HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
-    TraceRobustSign, TraceRobustSmooth, lyapunov_3_14, lyapunov_3_48, lyapunov_3_68,
+    TraceKnownInertia, TraceRobustSign, TraceRobustSmooth, lyapunov_3_14, lyapunov_3_48,
+    lyapunov_3_68,
 };
 
 use crate::agent::AttitudeLaw;
@@ -21,6 +22,7 @@ use crate::scenario::{Antipodal, LawSpec, Scenario};
 /// One of the core's synchronization laws, with its validated gains.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
+    TraceKnown(TraceKnownInertia<f64>),
     TraceAdaptive(TraceAdaptive<f64>),
     TraceRobustSmooth(TraceRobustSmooth<f64>),
     TraceRobustSign(TraceRobustSign<f64>),
@@ -52,6 +54,7 @@ fn matrix(words: &[f64]) -> Matrix3<f64> {
 impl AttitudeLaw for SyncLaw {
     fn name(&self) -> &'static str {
         match self.kind {
+            Kind::TraceKnown(_) => "(3.13)",
             Kind::TraceAdaptive(_) => "(3.13)+(3.20)",
             Kind::TraceRobustSmooth(_) => "(3.24)+(3.25)",
             Kind::TraceRobustSign(_) => "(3.32)-(3.34)",
@@ -64,7 +67,7 @@ impl AttitudeLaw for SyncLaw {
 
     fn estimate_len(&self) -> usize {
         match self.kind {
-            Kind::HalfAngleKnown(_) | Kind::HalfAngleRobustSmooth(_) => 0,
+            Kind::TraceKnown(_) | Kind::HalfAngleKnown(_) | Kind::HalfAngleRobustSmooth(_) => 0,
             _ => 9,
         }
     }
@@ -98,6 +101,7 @@ impl AttitudeLaw for SyncLaw {
             Kind::HalfAngleRobustSign(l) => {
                 adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
             }
+            Kind::TraceKnown(l) => l.torque(own, neighbors).command,
             Kind::HalfAngleKnown(l) => l.torque(own, neighbors).command,
             Kind::HalfAngleRobustSmooth(l) => l.torque(own, neighbors).command,
         }
@@ -111,6 +115,15 @@ impl AttitudeLaw for SyncLaw {
         weight: &dyn Fn(usize, usize) -> f64,
     ) -> f64 {
         match self.kind {
+            // (3.14) with J̃ = 0: the estimates are the true inertias.
+            Kind::TraceKnown(_) => lyapunov_3_14(
+                states,
+                inertias,
+                inertias,
+                weight,
+                &self.sync,
+                &self.adaptation,
+            ),
             Kind::TraceAdaptive(_) | Kind::TraceRobustSmooth(_) | Kind::TraceRobustSign(_) => {
                 lyapunov_3_14(
                     states,
@@ -180,6 +193,9 @@ fn needs(path: &str, kind: &str, value: Option<f64>) -> Result<f64, SimError> {
 /// [`ScenarioError::Rejected`] for gains the core's `try_new` rejects (naming the
 /// scenario key), or for a gain the law needs and the scenario does not give.
 pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimError> {
+    if let Some(spec) = crate::tracking::spec_of(scenario) {
+        return crate::tracking::build(scenario, spec);
+    }
     let g = scenario.law.gains();
     let kind_name = scenario.law.kind();
     let sync =
@@ -202,6 +218,15 @@ pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimErr
         SignRobust::try_new(Vector3::repeat(d), g.boundary_layer.unwrap_or(0.0)).map_err(rejected)
     };
     let kind = match &scenario.law {
+        LawSpec::Trace(_) => Kind::TraceKnown(TraceKnownInertia {
+            sync,
+            inertia: inertia()?,
+        }),
+        LawSpec::GeometricTracking(_) => {
+            return Err(SimError::Config(
+                "geometric_tracking is not a synchronization law".to_owned(),
+            ));
+        }
         LawSpec::TraceAdaptive(_) => Kind::TraceAdaptive(TraceAdaptive { sync, adaptation }),
         LawSpec::TraceRobustAdaptive(_) => Kind::TraceRobustSmooth(TraceRobustSmooth {
             sync,
@@ -247,6 +272,9 @@ pub fn build(scenario: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimErr
 /// The initial estimate words of agent `k` for a law integrating `len` of them:
 /// `Ĵ(0)` row-major for the inertia-adaptive laws (9 words), nothing for the others.
 pub fn initial_estimates(scenario: &Scenario, k: u32, len: usize) -> Vec<f64> {
+    if let Some(spec) = crate::tracking::spec_of(scenario) {
+        return crate::tracking::initial_words(scenario, spec);
+    }
     if len == 9 {
         let mut v = vec![0.0; 9];
         flat(&scenario.initial_estimate(k), &mut v);
