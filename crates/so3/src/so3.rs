@@ -282,17 +282,25 @@ impl<T: Real> SO3<T> {
     /// stays a half-turn. A NaN matrix (only possible through the unchecked
     /// constructors or a NaN [`SO3::exp`]) gives a NaN vector.
     pub fn log(&self) -> Vector3<T> {
-        let q = self.quaternion();
-        let v = q.vector().into_owned();
-        let s = v.norm();
-        let w = q.w;
-        if s < T::eps().sqrt().sqrt() * w {
+        // `ω = 2 atan2(‖v‖, w) v/‖v‖` is invariant under positive scaling of `(w, v)`,
+        // so it is read straight off the Shepperd row `p ∝ q` without normalizing.
+        let p = shepperd_row(&self.matrix);
+        let (pw, pv) = (p.w, p.vector().into_owned());
+        let s = pv.norm();
+        if pw == T::zero() || !s.is_finite() {
+            // Half-turn (sign convention of the quaternion) or absurd unchecked input.
+            return log_of_unit(&shepperd(&self.matrix));
+        }
+        // Negative `w`: use `−q`, so that `‖ω‖ ≤ π`.
+        let w = pw.abs();
+        let k = if s < T::eps().sqrt().sqrt() * w {
             // 2 atan2(s, w)/s = (2/w)(1 − r²/3 + r⁴/5 − …), r = s/w; also covers s = 0.
             let r2 = (s / w) * (s / w);
-            v * (T::lit(2.0) / w * (T::one() - r2 / T::lit(3.0) + r2 * r2 / T::lit(5.0)))
+            T::lit(2.0) / w * (T::one() - r2 / T::lit(3.0) + r2 * r2 / T::lit(5.0))
         } else {
-            v * (T::lit(2.0) * s.atan2(w) / s)
-        }
+            T::lit(2.0) * s.atan2(w) / s
+        };
+        pv * k.copysign(pw)
     }
 
     /// The unit quaternion `(w, x, y, z)` of this rotation with `w ≥ 0`, extracted by
@@ -414,40 +422,16 @@ impl<T: Real> AsRef<Matrix3<T>> for SO3<T> {
 /// `1 + 2Mᵢᵢ − tr` satisfies `p ≥ 1`, so the divisor `2√p` is at least 2: no
 /// division by zero, no NaN from finite input.
 pub(crate) fn shepperd<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
-    let one = T::one();
-    let quarter = T::lit(0.25);
-    let tr = m.m11 + m.m22 + m.m33;
-    let (w, x, y, z);
-    if tr >= m.m11 && tr >= m.m22 && tr >= m.m33 {
-        let s = (one + tr).sqrt() * T::lit(2.0); // 4w
-        w = quarter * s;
-        x = (m.m32 - m.m23) / s;
-        y = (m.m13 - m.m31) / s;
-        z = (m.m21 - m.m12) / s;
-    } else if m.m11 >= m.m22 && m.m11 >= m.m33 {
-        let s = (one + m.m11 - m.m22 - m.m33).sqrt() * T::lit(2.0); // 4x
-        w = (m.m32 - m.m23) / s;
-        x = quarter * s;
-        y = (m.m12 + m.m21) / s;
-        z = (m.m13 + m.m31) / s;
-    } else if m.m22 >= m.m33 {
-        let s = (one - m.m11 + m.m22 - m.m33).sqrt() * T::lit(2.0); // 4y
-        w = (m.m13 - m.m31) / s;
-        x = (m.m12 + m.m21) / s;
-        y = quarter * s;
-        z = (m.m23 + m.m32) / s;
+    let p = shepperd_row(m);
+    let n = p.norm();
+    let mut q = if n.is_finite() {
+        p / n
     } else {
-        let s = (one - m.m11 - m.m22 + m.m33).sqrt() * T::lit(2.0); // 4z
-        w = (m.m21 - m.m12) / s;
-        x = (m.m13 + m.m31) / s;
-        y = (m.m23 + m.m32) / s;
-        z = quarter * s;
-    }
-    let mut q = Quaternion::new(w, x, y, z);
-    let n = q.norm();
-    if n > T::zero() {
-        q /= n;
-    }
+        // Entries beyond √max (unchecked input only): rescale by the pivot first.
+        let pivot = p.coords.amax();
+        let q = p / pivot;
+        q / q.norm()
+    };
     let flip = if q.w == T::zero() {
         // half-turn: make the largest vector component positive
         let (ax, ay, az) = (q.i.abs(), q.j.abs(), q.k.abs());
@@ -462,7 +446,63 @@ pub(crate) fn shepperd<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
     } else {
         q.w < T::zero()
     };
-    if flip { -q } else { q }
+    if flip {
+        q = -q;
+    }
+    q
+}
+
+/// The row of Shepperd's largest pivot: `4 q_k q` for the component `q_k` with the
+/// largest `4q_k²` (`1 + tr` for `w`, `1 + 2Mᵢᵢ − tr` for the vector part), so the
+/// returned quaternion is parallel to the rotation's unit quaternion with `q_k > 0`.
+///
+/// For every finite matrix the pivot entry is at least 1, so the row is never zero.
+/// The pivot is chosen by two pairwise comparisons and one between their winners,
+/// written as selects rather than a chain of branches (each choice is close to a coin
+/// flip on random rotations, which a branch predictor cannot learn); ties go to the
+/// first of `w, x, y, z`.
+#[inline]
+fn shepperd_row<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
+    let one = T::one();
+    let tr = m.m11 + m.m22 + m.m33;
+    let t0 = one + tr;
+    let t1 = one + m.m11 - m.m22 - m.m33;
+    let t2 = one - m.m11 + m.m22 - m.m33;
+    let t3 = one - m.m11 - m.m22 + m.m33;
+    let a = m.m32 - m.m23; // 4wx
+    let b = m.m13 - m.m31; // 4wy
+    let c = m.m21 - m.m12; // 4wz
+    let d = m.m12 + m.m21; // 4xy
+    let e = m.m13 + m.m31; // 4xz
+    let f = m.m23 + m.m32; // 4yz
+    // w against x (`tr ≥ m11`), y against z (`m22 ≥ m33`), then the winners.
+    let first = tr >= m.m11;
+    let (d01, r01) = if first {
+        (tr, [t0, a, b, c])
+    } else {
+        (m.m11, [a, t1, d, e])
+    };
+    let second = m.m22 >= m.m33;
+    let (d23, r23) = if second {
+        (m.m22, [b, d, t2, f])
+    } else {
+        (m.m33, [c, e, f, t3])
+    };
+    let [w, x, y, z] = if d01 >= d23 { r01 } else { r23 };
+    Quaternion::new(w, x, y, z)
+}
+
+/// `log` of a unit quaternion with `w ≥ 0`.
+fn log_of_unit<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
+    let v = q.vector().into_owned();
+    let s = v.norm();
+    let w = q.w;
+    if s < T::eps().sqrt().sqrt() * w {
+        let r2 = (s / w) * (s / w);
+        v * (T::lit(2.0) / w * (T::one() - r2 / T::lit(3.0) + r2 * r2 / T::lit(5.0)))
+    } else {
+        v * (T::lit(2.0) * s.atan2(w) / s)
+    }
 }
 
 /// The orthogonal polar factor of a nonsingular matrix with `det > 0`, by Newton's
