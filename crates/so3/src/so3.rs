@@ -234,9 +234,8 @@ impl<T: Real> SO3<T> {
             // (truncation θ⁶/5040 is below ε·θ² there).
             let a = one - theta2 / T::lit(6.0) + theta2 * theta2 / T::lit(120.0);
             let b = T::lit(0.5) - theta2 / T::lit(24.0) + theta2 * theta2 / T::lit(720.0);
-            let k = crate::hat(omega);
             return Self {
-                matrix: Matrix3::identity() + k * a + k * k * b,
+                matrix: rodrigues(omega, a, b),
             };
         }
         // Unit axis, with a scaled norm so that ‖ω‖² may overflow without harm.
@@ -247,11 +246,10 @@ impl<T: Real> SO3<T> {
             (omega / m).norm() * m
         };
         let n = omega / theta;
-        let k = crate::hat(&n);
         let s = (theta * T::lit(0.5)).sin();
         // 1 − cos θ = 2 sin²(θ/2), without cancellation at small θ.
         Self {
-            matrix: Matrix3::identity() + k * theta.sin() + k * k * (T::lit(2.0) * s * s),
+            matrix: rodrigues(&n, theta.sin(), T::lit(2.0) * s * s),
         }
     }
 
@@ -503,6 +501,28 @@ fn log_of_unit<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
     } else {
         v * (T::lit(2.0) * s.atan2(w) / s)
     }
+}
+
+/// `I + a hat(v) + b hat(v)²`, written out entry by entry (`hat(v)² = vvᵀ − ‖v‖² I`,
+/// with the diagonal `−(v_j² + v_k²)` formed without cancellation).
+#[inline]
+fn rodrigues<T: Real>(v: &Vector3<T>, a: T, b: T) -> Matrix3<T> {
+    let one = T::one();
+    let (x, y, z) = (v.x, v.y, v.z);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    let (bxy, bxz, byz) = (b * (x * y), b * (x * z), b * (y * z));
+    let (ax, ay, az) = (a * x, a * y, a * z);
+    Matrix3::new(
+        one - b * (yy + zz),
+        bxy - az,
+        bxz + ay,
+        bxy + az,
+        one - b * (xx + zz),
+        byz - ax,
+        bxz - ay,
+        byz + ax,
+        one - b * (xx + yy),
+    )
 }
 
 /// The orthogonal polar factor of a nonsingular matrix with `det > 0`, by Newton's
