@@ -319,8 +319,16 @@ impl<T: Real> SO3<T> {
     /// at small angles, full absolute precision near `π` (where `acos((tr R − 1)/2)`
     /// loses half the digits).
     pub fn angle(&self) -> T {
-        let q = self.quaternion();
-        T::lit(2.0) * q.vector().norm().atan2(q.w)
+        // Scale-invariant, so read off the unnormalized Shepperd row (`|w|` is the
+        // `w` of the sign-fixed quaternion).
+        let p = shepperd_row(&self.matrix);
+        let s = p.vector().norm();
+        if s.is_finite() {
+            T::lit(2.0) * s.atan2(p.w.abs())
+        } else {
+            let q = self.quaternion();
+            T::lit(2.0) * q.vector().norm().atan2(q.w)
+        }
     }
 
     /// The geodesic distance `θ(RᵢᵀRⱼ) ∈ [0, π]` \[rad\] between two attitudes
