@@ -43,24 +43,38 @@ lyapunov = false
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("sim_rk4_optimal_norm_adaptive_f64");
-    g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4));
 
     // The bundled tree scenario, shortened to 2000 steps.
-    let mut tree = Scenario::from_toml(bundled("fig3_11_tree13_optimal_adaptive").unwrap()).unwrap();
+    let mut tree =
+        Scenario::from_toml(bundled("fig3_11_tree13_optimal_adaptive").unwrap()).unwrap();
     tree.duration = 2.0;
     tree.record.every = 2000;
     tree.observer.lyapunov = false;
     let cases = [
         ("tree_13".to_owned(), tree),
-        ("ring_100".to_owned(), scenario("kind = \"ring\"", 100, 1000)),
-        ("ring_1000".to_owned(), scenario("kind = \"ring\"", 1000, 100)),
-        ("ring_10000".to_owned(), scenario("kind = \"ring\"", 10_000, 10)),
+        (
+            "ring_100".to_owned(),
+            scenario("kind = \"ring\"", 100, 1000),
+        ),
+        (
+            "ring_1000".to_owned(),
+            scenario("kind = \"ring\"", 1000, 100),
+        ),
+        (
+            "ring_10000".to_owned(),
+            scenario("kind = \"ring\"", 10_000, 10),
+        ),
     ];
     for (name, s) in cases {
         let work = s.steps() * u64::from(s.agent_count());
         let runner = Runner::new(s).unwrap();
         g.throughput(Throughput::Elements(work));
-        g.bench_function(name, |b| b.iter(|| black_box(runner.run(&mut NoHooks).unwrap())));
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(runner.run(&mut NoHooks).unwrap()))
+        });
     }
     g.finish();
 }

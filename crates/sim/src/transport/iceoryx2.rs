@@ -296,8 +296,10 @@ pub struct IpcOptions {
 }
 
 impl IpcOptions {
-    /// Lockstep options with a 500 ms deadline, 50 ms liveness poll, 20 µs spin and a
-    /// 10 s connect timeout.
+    /// Lockstep options with a 500 ms deadline, 50 ms liveness poll, no spin (block at
+    /// once: on a machine with fewer cores than agents spinning only delays the
+    /// neighbour it waits for; raise [`IpcOptions::spin`] when every agent has its own
+    /// core) and a 10 s connect timeout.
     pub fn lockstep(domain: Domain, run: &str) -> Self {
         Self {
             domain,
@@ -305,7 +307,7 @@ impl IpcOptions {
             mode: SyncMode::Lockstep,
             deadline: Duration::from_millis(500),
             liveness_poll: Duration::from_millis(50),
-            spin: Duration::from_micros(20),
+            spin: Duration::ZERO,
             connect_timeout: Duration::from_secs(10),
             observers: 0,
             max_delay: 0,
