@@ -82,7 +82,7 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
     /// Number of estimate words this law integrates (≤ [`MAX_ESTIMATES`]).
     fn estimate_len(&self) -> usize;
 
-    /// The torque `u` [N·m] of the law for one agent, writing the time derivative of its
+    /// The torque `u` \[N·m\] of the law for one agent, writing the time derivative of its
     /// estimates into `estimate_rate` (length [`AttitudeLaw::estimate_len`]).
     fn torque(
         &self,
@@ -109,9 +109,42 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
     fn needs_connected_graph(&self) -> bool {
         true
     }
+
+    /// The body angular acceleration `Ω̇` of the plant under the total torque
+    /// `torque` (control plus disturbance) \[N·m\], given the estimate words and their
+    /// rates. The default is the constant-inertia rigid body (3.4),
+    /// `J Ω̇ = (JΩ)×Ω + u + δ`; a law for an agent kind with a time-varying inertia
+    /// whose signals it integrates among its words (for example `ψ` of (3.92))
+    /// overrides it.
+    fn body_acceleration(
+        &self,
+        inertia: &Matrix3<f64>,
+        inertia_inv: &Matrix3<f64>,
+        omega: &Vector3<f64>,
+        torque: &Vector3<f64>,
+        estimates: &[f64],
+        estimate_rate: &[f64],
+    ) -> Vector3<f64> {
+        let _ = (estimates, estimate_rate);
+        inertia_inv * ((inertia * omega).cross(omega) + torque)
+    }
+
+    /// Called on the estimate words after each integration step (for example to put
+    /// a projected estimate back on its set after the step's truncation error).
+    fn after_step(&self, estimates: &mut [f64]) {
+        let _ = estimates;
+    }
+
+    /// The network metrics `(disagreement, Lyapunov, rate error)` of a law that
+    /// defines its own (a tracking law: its tracking errors), from every agent's
+    /// sample; `None` (the default) for the observer's synchronization metrics.
+    fn network_metrics(&self, samples: &[AgentSample]) -> Option<(f64, f64, f64)> {
+        let _ = samples;
+        None
+    }
 }
 
-/// An external torque `δ(t)` [N·m] on one agent, added to the control torque.
+/// An external torque `δ(t)` \[N·m\] on one agent, added to the control torque.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Disturbance {
     /// None.
@@ -120,17 +153,17 @@ pub enum Disturbance {
     Constant(Vector3<f64>),
     /// `δ = a sin(ω t + φ)` per component.
     Sinusoidal {
-        /// Amplitude `a` [N·m] per body axis.
+        /// Amplitude `a` \[N·m\] per body axis.
         amplitude: Vector3<f64>,
-        /// Angular frequency `ω` [rad/s].
+        /// Angular frequency `ω` \[rad/s\].
         frequency: f64,
-        /// Phase `φ` [rad].
+        /// Phase `φ` \[rad\].
         phase: f64,
     },
     /// Uniform in the ball `‖δ‖ ≤ bound`, redrawn at the start of every step and held
     /// over the step, from this agent's own seeded stream.
     BoundedRandom {
-        /// Radius of the ball [N·m].
+        /// Radius of the ball \[N·m\].
         bound: f64,
         /// The agent's disturbance stream.
         rng: Box<ChaCha8Rng>,
@@ -190,11 +223,11 @@ impl Disturbance {
 pub struct AgentConfig {
     /// Index of the agent.
     pub index: u32,
-    /// True inertia `J` [kg·m²], symmetric positive definite (the model, not the law).
+    /// True inertia `J` \[kg·m²\], symmetric positive definite (the model, not the law).
     pub inertia: Matrix3<f64>,
     /// Initial attitude.
     pub attitude: SO3<f64>,
-    /// Initial body rate [rad/s].
+    /// Initial body rate \[rad/s\].
     pub omega: Vector3<f64>,
     /// Initial estimates (length = the law's `estimate_len`).
     pub estimates: Vec<f64>,
@@ -204,7 +237,7 @@ pub struct AgentConfig {
     pub law: Arc<dyn AttitudeLaw>,
     /// The external torque on this agent.
     pub disturbance: Disturbance,
-    /// Step `h` [s].
+    /// Step `h` \[s\].
     pub step: f64,
     /// Number of steps of the run.
     pub steps: u64,
@@ -215,7 +248,7 @@ pub struct AgentConfig {
 pub struct BodyState {
     /// Attitude `R`.
     pub attitude: SO3<f64>,
-    /// Body rate `Ω` [rad/s].
+    /// Body rate `Ω` \[rad/s\].
     pub omega: Vector3<f64>,
     /// Estimates, the first `estimate_len` words meaningful.
     pub estimates: [f64; MAX_ESTIMATES],
@@ -380,9 +413,15 @@ impl<T: Transport> AgentRunner<T> {
             &self.neighbors,
             rate.get_mut(..n).unwrap_or(&mut []),
         );
-        let j = &self.config.inertia;
-        // (3.4): J Ω̇ = (JΩ) × Ω + u + δ
-        let omega_dot = self.inertia_inv * ((j * omega).cross(omega) + torque + delta);
+        // (3.4) J Ω̇ = (JΩ)×Ω + u + δ, unless the law's plant says otherwise
+        let omega_dot = self.config.law.body_acceleration(
+            &self.config.inertia,
+            &self.inertia_inv,
+            omega,
+            &(torque + delta),
+            est.get(..n).unwrap_or(&[]),
+            rate.get(..n).unwrap_or(&[]),
+        );
         (omega_dot, torque)
     }
 
@@ -450,6 +489,7 @@ impl<T: Transport> AgentRunner<T> {
         for (i, e) in est.iter_mut().enumerate().take(self.n_est) {
             *e += sixth * (r1[i] + 2.0 * (r2[i] + r3[i]) + r4[i]);
         }
+        self.config.law.after_step(&mut est[..self.n_est]);
         self.state = BodyState {
             attitude: r0 * SO3::exp(&theta),
             omega: w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth,

@@ -65,6 +65,11 @@ enum Command {
         /// With `--transport iceoryx2`: the iceoryx2 domain (file prefix).
         #[arg(long, default_value = "formation_")]
         domain: String,
+        /// Agent threads (agents dealt round-robin; the same result, bit for bit, as
+        /// one thread). With more than one, the recording is written after the run and
+        /// Ctrl-C stops the process at once (exit 130) rather than between steps.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+        threads: u32,
     },
     /// One agent process of `run --transport iceoryx2 --processes` (internal).
     #[command(hide = true)]
@@ -148,15 +153,19 @@ fn main() -> ExitCode {
             transport,
             processes,
             domain,
+            threads,
         } => run(
             &scenario,
-            record.as_deref(),
-            plot.as_deref(),
-            summary.as_deref(),
+            &Outputs {
+                record: record.as_deref(),
+                plot: plot.as_deref(),
+                summary: summary.as_deref(),
+            },
             &Exchange {
                 transport,
                 processes,
                 domain,
+                threads,
             },
         ),
         Command::Agent {
@@ -294,6 +303,8 @@ struct Exchange {
     transport: TransportKind,
     processes: bool,
     domain: String,
+    /// Agent threads of an in-process run.
+    threads: u32,
 }
 
 fn ipc_run(domain: &str) -> Result<IpcRun, Failure> {
@@ -358,13 +369,38 @@ fn tempfile_dir() -> Result<PathBuf, Failure> {
     Ok(dir)
 }
 
-fn run(
-    source: &str,
-    record: Option<&Path>,
-    plot: Option<&Path>,
-    summary: Option<&Path>,
-    exchange: &Exchange,
-) -> Result<(), Failure> {
+/// The files a run writes.
+struct Outputs<'a> {
+    record: Option<&'a Path>,
+    plot: Option<&'a Path>,
+    summary: Option<&'a Path>,
+}
+
+/// Runs on `threads` agent threads; with more than one, replays the log into the
+/// recorder afterwards (in the order the sequential run records: agents, then network).
+fn execute(
+    runner: &Runner,
+    hooks: &mut CliHooks,
+    threads: u32,
+) -> Result<formation_sim::runner::Run, Failure> {
+    if threads <= 1 {
+        return Ok(runner.run(hooks)?);
+    }
+    let result = runner.run_threaded(usize::try_from(threads).unwrap_or(usize::MAX))?;
+    let log = &result.log;
+    for (i, net) in log.network.iter().enumerate() {
+        let agents: Vec<AgentSample> = log
+            .agents
+            .iter()
+            .filter_map(|a| a.get(i).cloned())
+            .collect();
+        hooks.sample(&agents, net);
+    }
+    Ok(result)
+}
+
+fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failure> {
+    let (record, plot, summary) = (out.record, out.plot, out.summary);
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
     // Ctrl-C stops the run between steps; the recording is then finished and indexed.
@@ -400,7 +436,7 @@ fn run(
     };
     let started = Instant::now();
     let result = match exchange.transport {
-        TransportKind::Inproc => runner.run(&mut hooks)?,
+        TransportKind::Inproc => execute(&runner, &mut hooks, exchange.threads)?,
         TransportKind::Iceoryx2 => {
             let result = run_ipc(source, &runner, exchange)?;
             if let Some(rec) = hooks.recorder.as_mut() {

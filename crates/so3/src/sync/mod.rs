@@ -66,6 +66,7 @@ mod gains;
 mod half_angle;
 mod lyapunov;
 mod trace;
+mod trace_known;
 
 /// The known inertia `J` of (3.47) and (3.68): the crate's one validated inertia type,
 /// re-exported here so that the laws' blocks sit in one place. Its `try_new` reports an
@@ -82,6 +83,7 @@ pub use lyapunov::{
     trace_disagreement, trace_robust_bound, trace_robust_measure,
 };
 pub use trace::{TraceAdaptive, TraceRobustSign, TraceRobustSmooth};
+pub use trace_known::TraceKnownInertia;
 
 use nalgebra::{Matrix3, Vector3};
 
