@@ -19,7 +19,8 @@ use crate::error::SimError;
 use crate::graph::Graph;
 use crate::sample::{AgentSample, NetworkSample, RunLog};
 use crate::scenario::{DisagreementKind, DisturbanceSpec, PairSet, Scenario};
-use crate::transport::inproc::InprocBus;
+use crate::transport::faults::LinkFaults;
+use crate::transport::inproc::{InprocBus, InprocEndpoint};
 
 /// Hooks a caller may give a run: streaming samples (a recorder), progress (a bar),
 /// cancellation (Ctrl-C). Every method has a do-nothing default.
@@ -298,11 +299,14 @@ impl Runner {
     fn agents(
         &self,
         bus: &Arc<InprocBus>,
-    ) -> Result<Vec<AgentRunner<crate::transport::inproc::InprocEndpoint>>, SimError> {
+    ) -> Result<Vec<AgentRunner<LinkFaults<InprocEndpoint>>>, SimError> {
+        let plan = self.scenario.fault_plan();
         (0..self.scenario.agent_count())
             .map(|k| {
                 let cfg = self.agent_config(k)?;
-                let ep = bus.endpoint(k, cfg.neighbors.iter().map(|l| l.agent).collect());
+                let neighbors: Vec<u32> = cfg.neighbors.iter().map(|l| l.agent).collect();
+                let ep =
+                    LinkFaults::new(bus.endpoint(k, neighbors.clone()), &neighbors, plan.clone());
                 AgentRunner::new(cfg, ep)
             })
             .collect()

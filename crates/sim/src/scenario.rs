@@ -105,6 +105,44 @@ pub struct Scenario {
     /// Thresholds of the summary.
     #[serde(default)]
     pub summary: SummarySpec,
+    /// Link faults: message loss and delay.
+    #[serde(default)]
+    pub faults: FaultsSpec,
+}
+
+/// The faults of one directed link `from → to` (a `[[faults.link]]` entry).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinkFaultSpec {
+    /// The sending agent.
+    pub from: u32,
+    /// The receiving agent.
+    pub to: u32,
+    /// Probability in `[0, 1]` that a message on this link is lost (default: `faults.drop`).
+    #[serde(default)]
+    pub drop: Option<f64>,
+    /// Delay in steps (default: `faults.delay`).
+    #[serde(default)]
+    pub delay: Option<u64>,
+}
+
+/// Link faults (`[faults]`): by default every link is clean.
+///
+/// Whether a message is lost is a pure function of the scenario seed, the link and the
+/// step ([`crate::transport::faults::FaultPlan::dropped`]), so a faulty scenario gives
+/// the same trajectory over every transport.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FaultsSpec {
+    /// Probability in `[0, 1]` that a message on any link is lost.
+    #[serde(default)]
+    pub drop: f64,
+    /// Delay of every link in steps: the law of step `k` sees exchange `k − 1 − delay`.
+    #[serde(default)]
+    pub delay: u64,
+    /// Per-link overrides.
+    #[serde(default)]
+    pub link: Vec<LinkFaultSpec>,
 }
 
 /// The integrator (fixed step).
@@ -1114,6 +1152,7 @@ impl Scenario {
                 );
             }
         }
+        self.validate_faults(&mut v, n);
         if v.0.is_empty() {
             // Graph-level checks need the graph itself.
             if let Ok(graph) = self.graph()
@@ -1129,6 +1168,69 @@ impl Scenario {
             }
         }
         v.finish()
+    }
+
+    fn validate_faults(&self, v: &mut Problems, n: u32) {
+        let f = &self.faults;
+        let probability = |v: &mut Problems, path: &str, p: f64| {
+            if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
+                v.push(path, p, "a probability in [0, 1]");
+            }
+        };
+        probability(v, "faults.drop", f.drop);
+        for (k, l) in f.link.iter().enumerate() {
+            if l.from >= n {
+                v.push(
+                    &format!("faults.link[{k}].from"),
+                    l.from,
+                    format!("an agent index below {n}"),
+                );
+            }
+            if l.to >= n {
+                v.push(
+                    &format!("faults.link[{k}].to"),
+                    l.to,
+                    format!("an agent index below {n}"),
+                );
+            }
+            if l.from == l.to {
+                v.push(
+                    &format!("faults.link[{k}].to"),
+                    l.to,
+                    "an agent other than `from`",
+                );
+            }
+            if let Some(p) = l.drop {
+                probability(v, &format!("faults.link[{k}].drop"), p);
+            }
+        }
+    }
+
+    /// The link faults of this scenario, for [`crate::transport::faults::LinkFaults`].
+    pub fn fault_plan(&self) -> crate::transport::faults::FaultPlan {
+        use crate::transport::faults::{FaultPlan, LinkFault};
+        let f = &self.faults;
+        let default = LinkFault {
+            drop: f.drop,
+            delay: f.delay,
+        };
+        FaultPlan {
+            seed: self.seed,
+            default,
+            links: f
+                .link
+                .iter()
+                .map(|l| {
+                    (
+                        (l.from, l.to),
+                        LinkFault {
+                            drop: l.drop.unwrap_or(default.drop),
+                            delay: l.delay.unwrap_or(default.delay),
+                        },
+                    )
+                })
+                .collect(),
+        }
     }
 
     /// Whether the law's theorem asks for a connected graph.

@@ -27,7 +27,7 @@
 //! [`IpcOptions::deadline`]; the dead node's stale resources are removed at once.
 //! Per-link drop and delay live in [`faults::LinkFaults`], a wrapper for any transport.
 
-pub mod faults;
+pub use crate::transport::faults;
 pub mod run;
 pub mod validate;
 

@@ -24,6 +24,7 @@
 //! Endpoints are `Send`: one thread per agent, or one process per agent with a
 //! shared-memory implementation, each owning only its own endpoint.
 
+pub mod faults;
 pub mod inproc;
 
 use formation_wire::StateMessage;

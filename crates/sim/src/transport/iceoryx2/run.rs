@@ -21,6 +21,7 @@ use crate::error::SimError;
 use crate::runner::{Run, Runner};
 use crate::sample::{AgentSample, Event, RunLog};
 use crate::supervisor::{AgentExit, AgentLog, Supervisor, merge_agent_logs};
+use crate::transport::faults::LinkFaults;
 use crate::transport::{Transport, TransportError};
 
 /// Where and how a run over iceoryx2 takes place.
@@ -147,6 +148,21 @@ fn assemble(runner: &Runner, per_agent: Vec<Vec<AgentSample>>, mut events: Vec<E
     }
 }
 
+/// Agent `k`'s transport under the scenario's link faults.
+fn faulty<T: Transport>(runner: &Runner, transport: T, k: u32) -> Result<LinkFaults<T>, SimError> {
+    let neighbors: Vec<u32> = runner
+        .agent_config(k)?
+        .neighbors
+        .iter()
+        .map(|l| l.agent)
+        .collect();
+    Ok(LinkFaults::new(
+        transport,
+        &neighbors,
+        runner.scenario().fault_plan(),
+    ))
+}
+
 /// Runs every agent as a thread of this process, each over its own iceoryx2 node.
 ///
 /// # Errors
@@ -163,7 +179,8 @@ pub fn run_threads(runner: &Runner, ipc: &IpcRun) -> Result<Run, SimError> {
                 let (links, sink) = (&links, Arc::clone(&sink));
                 let options = ipc.options();
                 let handle = scope.spawn(move || -> Result<Vec<AgentSample>, SimError> {
-                    let transport = IceoryxTransport::connect(options, links, k)?;
+                    let transport =
+                        faulty(runner, IceoryxTransport::connect(options, links, k)?, k)?;
                     let mut agent =
                         AgentRunner::new(runner.agent_config(k)?, EventTap::new(transport, sink))?;
                     let mut out = Vec::new();
@@ -202,7 +219,11 @@ pub fn run_agent_process(
     let every = runner.scenario().record.every.max(1);
     let mut file = AgentLog::create(log).map_err(log_error)?;
     let sink = Arc::new(Mutex::new(Vec::new()));
-    let transport = IceoryxTransport::connect(ipc.options(), &links, k)?;
+    let transport = faulty(
+        runner,
+        IceoryxTransport::connect(ipc.options(), &links, k)?,
+        k,
+    )?;
     let mut agent = AgentRunner::new(
         runner.agent_config(k)?,
         EventTap::new(transport, Arc::clone(&sink)),

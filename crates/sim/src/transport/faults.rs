@@ -65,6 +65,15 @@ impl FaultPlan {
         u < p
     }
 
+    /// Whether no link drops or delays anything.
+    pub fn is_clean(&self) -> bool {
+        self.links
+            .iter()
+            .map(|(_, f)| f)
+            .chain(core::iter::once(&self.default))
+            .all(|f| f.drop <= 0.0 && f.delay == 0)
+    }
+
     /// The largest delay of any link.
     pub fn max_delay(&self) -> u64 {
         self.links
@@ -89,6 +98,7 @@ pub struct LinkFaults<T> {
     inner: T,
     plan: FaultPlan,
     links: Vec<Held>,
+    clean: bool,
 }
 
 impl<T: Transport> LinkFaults<T> {
@@ -103,7 +113,13 @@ impl<T: Transport> LinkFaults<T> {
                 dropped: 0,
             })
             .collect();
-        Self { inner, plan, links }
+        let clean = plan.is_clean();
+        Self {
+            inner,
+            plan,
+            links,
+            clean,
+        }
     }
 
     /// The wrapped endpoint.
@@ -130,6 +146,9 @@ impl<T: Transport> Transport for LinkFaults<T> {
     }
 
     fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError> {
+        if self.clean {
+            return self.inner.latest(neighbor);
+        }
         if !self.inner.is_alive(neighbor) {
             return Ok(None);
         }
@@ -145,13 +164,19 @@ impl<T: Transport> Transport for LinkFaults<T> {
     fn receive(
         &mut self,
         neighbor: u32,
-        _step: u64,
+        step: u64,
     ) -> Result<Option<StateMessage>, TransportError> {
+        if self.clean {
+            return self.inner.receive(neighbor, step);
+        }
         self.latest(neighbor)
     }
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
         self.inner.barrier(step)?;
+        if self.clean {
+            return Ok(());
+        }
         let me = self.inner.agent();
         for link in &mut self.links {
             let fault = self.plan.link(link.agent, me);
