@@ -320,6 +320,16 @@ impl<T: Transport> AgentRunner<T> {
         })
     }
 
+    /// The agent's transport endpoint.
+    pub fn transport(&self) -> &T {
+        &self.transport
+    }
+
+    /// The agent's transport endpoint, mutably (to collect its events).
+    pub fn transport_mut(&mut self) -> &mut T {
+        &mut self.transport
+    }
+
     /// The agent's index.
     pub fn index(&self) -> u32 {
         self.config.index
@@ -551,20 +561,33 @@ impl<T: Transport> AgentRunner<T> {
     ///
     /// # Errors
     /// [`SimError::Transport`] when the transport fails.
-    pub fn run(
+    pub fn run(&mut self, every: u64, on_sample: impl FnMut(AgentSample)) -> Result<(), SimError> {
+        self.run_until(every, None, on_sample).map(|_| ())
+    }
+
+    /// [`Self::run`], but stopping for good (no final sample) once `kill_after` steps
+    /// are done — the scenario's killed agent. Returns whether it stopped so.
+    ///
+    /// # Errors
+    /// [`SimError::Transport`] when the transport fails.
+    pub fn run_until(
         &mut self,
         every: u64,
+        kill_after: Option<u64>,
         mut on_sample: impl FnMut(AgentSample),
-    ) -> Result<(), SimError> {
+    ) -> Result<bool, SimError> {
         self.start()?;
         for _ in 0..self.config.steps {
+            if kill_after == Some(self.step) {
+                return Ok(true);
+            }
             self.step()?;
             if self.sample_step.is_multiple_of(every.max(1)) {
                 on_sample(self.last_sample());
             }
         }
         on_sample(self.final_sample()?);
-        Ok(())
+        Ok(false)
     }
 }
 

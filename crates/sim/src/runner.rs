@@ -17,8 +17,9 @@ use formation_so3::nalgebra::{Matrix3, Vector3};
 use crate::agent::{AgentConfig, AgentRunner, AttitudeLaw, Disturbance, attitude_of};
 use crate::error::SimError;
 use crate::graph::Graph;
-use crate::sample::{AgentSample, NetworkSample, RunLog};
+use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
 use crate::scenario::{DisagreementKind, DisturbanceSpec, PairSet, Scenario};
+use crate::transport::Transport;
 use crate::transport::faults::LinkFaults;
 use crate::transport::inproc::{InprocBus, InprocEndpoint};
 
@@ -60,6 +61,9 @@ pub struct Run {
     pub interrupted: bool,
 }
 
+/// One agent's samples, missed messages and events of a threaded run.
+type PerAgent = (u32, Vec<AgentSample>, u64, Vec<Event>);
+
 /// The observer: the global view, for metrics only (no law reads it).
 #[derive(Debug)]
 pub struct Observer {
@@ -73,7 +77,10 @@ pub struct Observer {
 }
 
 impl Observer {
-    /// The network sample at one instant from every agent's sample (index order).
+    /// The network sample at one instant from the agents' samples (index order); an
+    /// agent without a sample (killed) is left out, and the metrics are those of the
+    /// survivors on the graph reduced to them.
+    #[allow(clippy::too_many_lines)] // one metric after the other
     pub fn observe(&self, samples: &[AgentSample]) -> NetworkSample {
         if let Some((disagreement, lyapunov, rate_error)) = self
             .laws
@@ -105,13 +112,24 @@ impl Observer {
                 3.0 - attitudes[i].matrix().tr_mul(attitudes[j].matrix()).trace()
             }
         };
+        // Agents missing from `samples` (killed) are left out: the metrics are those
+        // of the survivors on the graph reduced to them.
+        let mut pos = vec![None; self.graph.len()];
+        for (p, s) in samples.iter().enumerate() {
+            if let Some(slot) = pos.get_mut(s.agent as usize) {
+                *slot = Some(p);
+            }
+        }
+        let at = |agent: usize| pos.get(agent).copied().flatten();
         let n = samples.len();
         let mut disagreement = 0.0;
         match self.pairs {
             PairSet::Edges => {
-                for i in 0..n {
-                    for l in self.graph.neighbors(i) {
-                        disagreement += l.weight * psi(i, l.agent as usize);
+                for (i, s) in samples.iter().enumerate() {
+                    for l in self.graph.neighbors(s.agent as usize) {
+                        if let Some(j) = at(l.agent as usize) {
+                            disagreement += l.weight * psi(i, j);
+                        }
                     }
                 }
             }
@@ -139,16 +157,22 @@ impl Observer {
                 .filter(|s| s.estimates.len() == 9)
                 .map(|s| Matrix3::from_row_slice(&s.estimates))
                 .collect();
+            let inertias: Vec<_> = samples
+                .iter()
+                .filter_map(|s| self.inertias.get(s.agent as usize).copied())
+                .collect();
             let weight = |k: usize, j: usize| {
-                self.graph
-                    .neighbors(k)
-                    .binary_search_by_key(&j, |l| l.agent as usize)
+                let (Some(a), Some(b)) = (samples.get(k), samples.get(j)) else {
+                    return 0.0;
+                };
+                let row = self.graph.neighbors(a.agent as usize);
+                row.binary_search_by_key(&b.agent, |l| l.agent)
                     .ok()
-                    .and_then(|i| self.graph.neighbors(k).get(i))
+                    .and_then(|i| row.get(i))
                     .map_or(0.0, |l| l.weight)
             };
             self.laws.first().map_or(0.0, |law| {
-                law.lyapunov(&states, &self.inertias, &estimates, &weight)
+                law.lyapunov(&states, &inertias, &estimates, &weight)
             })
         } else {
             0.0
@@ -330,6 +354,10 @@ impl Runner {
         for a in &mut agents {
             a.start()?;
         }
+        let kills: Vec<Option<u64>> = (0..self.scenario.agent_count())
+            .map(|k| self.scenario.kill_step(k))
+            .collect();
+        let mut alive = vec![true; n];
         let mut samples = Vec::with_capacity(n);
         let mut interrupted = false;
         let mut done = 0;
@@ -338,22 +366,42 @@ impl Runner {
                 interrupted = true;
                 break;
             }
-            for a in &mut agents {
+            for ((a, live), kill) in agents.iter_mut().zip(&mut alive).zip(&kills) {
+                if !*live {
+                    continue;
+                }
+                if *kill == Some(a.steps_done()) {
+                    kill_agent(a, &mut log);
+                    *live = false;
+                    continue;
+                }
                 a.step()?;
+            }
+            for a in &mut agents {
+                log.events.extend(a.transport_mut().take_events());
             }
             done = k;
             if (k - 1).is_multiple_of(every) {
                 samples.clear();
-                samples.extend(agents.iter().map(AgentRunner::last_sample));
+                samples.extend(
+                    agents
+                        .iter()
+                        .zip(&alive)
+                        .filter(|(_, l)| **l)
+                        .map(|(a, _)| a.last_sample()),
+                );
                 record(&observer, &samples, &mut log, hooks);
             }
             hooks.progress(k, total);
         }
         samples.clear();
-        for a in &mut agents {
-            samples.push(a.final_sample()?);
+        for (a, live) in agents.iter_mut().zip(&alive) {
+            if *live {
+                samples.push(a.final_sample()?);
+            }
         }
         record(&observer, &samples, &mut log, hooks);
+        add_drop_events(&agents, &mut log);
         let missed_messages = agents.iter().map(AgentRunner::missed_messages).sum();
         Ok(Run {
             log,
@@ -370,6 +418,7 @@ impl Runner {
     /// # Errors
     /// [`SimError`] from the agents or the transport, [`SimError::AgentThread`] if an
     /// agent thread panicked.
+    #[allow(clippy::too_many_lines)] // the thread body and the assembly read best together
     pub fn run_threaded(&self, threads: usize) -> Result<Run, SimError> {
         let n = self.scenario.agent_count() as usize;
         let total = self.scenario.steps();
@@ -380,35 +429,59 @@ impl Runner {
         for (k, a) in self.agents(&bus)?.into_iter().enumerate() {
             groups[k % threads].push(a);
         }
-        let per_agent: Vec<(u32, Vec<AgentSample>, u64)> = std::thread::scope(|scope| {
+        let scenario = &self.scenario;
+        let per_agent: Vec<PerAgent> = std::thread::scope(|scope| {
             let handles: Vec<_> = groups
                 .into_iter()
                 .enumerate()
                 .map(|(t, mut group)| {
-                    let h = scope.spawn(
-                        move || -> Result<Vec<(u32, Vec<AgentSample>, u64)>, SimError> {
-                            let mut out: Vec<Vec<AgentSample>> = vec![Vec::new(); group.len()];
-                            for a in &mut group {
-                                a.start()?;
-                            }
-                            for _ in 0..total {
-                                for (a, o) in group.iter_mut().zip(out.iter_mut()) {
-                                    a.step()?;
-                                    if (a.steps_done() - 1).is_multiple_of(every) {
-                                        o.push(a.last_sample());
-                                    }
+                    let h = scope.spawn(move || -> Result<Vec<PerAgent>, SimError> {
+                        let mut out: Vec<Vec<AgentSample>> = vec![Vec::new(); group.len()];
+                        let mut logs: Vec<RunLog> = vec![RunLog::default(); group.len()];
+                        let mut alive = vec![true; group.len()];
+                        for a in &mut group {
+                            a.start()?;
+                        }
+                        for _ in 0..total {
+                            for (((a, o), l), live) in group
+                                .iter_mut()
+                                .zip(out.iter_mut())
+                                .zip(logs.iter_mut())
+                                .zip(alive.iter_mut())
+                            {
+                                if !*live {
+                                    continue;
+                                }
+                                if scenario.kill_step(a.index()) == Some(a.steps_done()) {
+                                    kill_agent(a, l);
+                                    *live = false;
+                                    continue;
+                                }
+                                a.step()?;
+                                l.events.extend(a.transport_mut().take_events());
+                                if (a.steps_done() - 1).is_multiple_of(every) {
+                                    o.push(a.last_sample());
                                 }
                             }
-                            for (a, o) in group.iter_mut().zip(out.iter_mut()) {
+                        }
+                        for (((a, o), l), live) in group
+                            .iter_mut()
+                            .zip(out.iter_mut())
+                            .zip(logs.iter_mut())
+                            .zip(&alive)
+                        {
+                            if *live {
                                 o.push(a.final_sample()?);
                             }
-                            Ok(group
-                                .iter()
-                                .zip(out)
-                                .map(|(a, o)| (a.index(), o, a.missed_messages()))
-                                .collect())
-                        },
-                    );
+                            add_drop_events(std::slice::from_ref(a), l);
+                        }
+                        Ok(group
+                            .iter()
+                            .zip(out)
+                            .zip(logs)
+                            .map(|((a, o), l)| (a.index(), o, a.missed_messages(), l.events))
+                            .collect())
+                    });
                     (t, h)
                 })
                 .collect();
@@ -422,9 +495,13 @@ impl Runner {
             Ok::<_, SimError>(all)
         })?;
         let mut per_agent = per_agent;
-        per_agent.sort_by_key(|(k, _, _)| *k);
+        per_agent.sort_by_key(|(k, _, _, _)| *k);
         let observer = self.observer();
-        let count = per_agent.first().map_or(0, |(_, s, _)| s.len());
+        let count = per_agent
+            .iter()
+            .map(|(_, s, _, _)| s.len())
+            .max()
+            .unwrap_or(0);
         let mut log = RunLog {
             agents: vec![Vec::new(); n],
             ..RunLog::default()
@@ -433,16 +510,63 @@ impl Runner {
         let mut samples = Vec::with_capacity(n);
         for i in 0..count {
             samples.clear();
-            samples.extend(per_agent.iter().filter_map(|(_, s, _)| s.get(i).cloned()));
+            // Killed agents stop early; the last instant is everyone's final sample.
+            let last = i + 1 == count;
+            samples.extend(per_agent.iter().filter_map(|(_, s, _, _)| {
+                if last && s.len() < count {
+                    None
+                } else {
+                    s.get(i).cloned()
+                }
+            }));
             record(&observer, &samples, &mut log, &mut hooks);
         }
-        let missed_messages = per_agent.iter().map(|(_, _, m)| m).sum();
+        log.events = per_agent
+            .iter()
+            .flat_map(|(_, _, _, e)| e.iter().cloned())
+            .collect();
+        log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let missed_messages = per_agent.iter().map(|(_, _, m, _)| m).sum();
         Ok(Run {
             log,
             steps: total,
             missed_messages,
             interrupted: false,
         })
+    }
+}
+
+/// Kills agent `a` now (it publishes nothing more) and records it.
+fn kill_agent(a: &mut AgentRunner<LinkFaults<InprocEndpoint>>, log: &mut RunLog) {
+    a.transport().inner().die();
+    let time = a.last_sample().time;
+    log.events.push(Event {
+        time,
+        agent: a.index(),
+        kind: "agent_killed".to_owned(),
+        detail: format!(
+            "agent {} killed by the scenario after {} steps",
+            a.index(),
+            a.steps_done()
+        ),
+    });
+}
+
+/// One `message_dropped` event per agent whose incoming links lost messages.
+fn add_drop_events(agents: &[AgentRunner<LinkFaults<InprocEndpoint>>], log: &mut RunLog) {
+    for a in agents {
+        let lost = a.transport().dropped_total();
+        if lost > 0 {
+            log.events.push(Event {
+                time: a.last_sample().time,
+                agent: a.index(),
+                kind: "message_dropped".to_owned(),
+                detail: format!(
+                    "{lost} incoming messages lost on the links of agent {}",
+                    a.index()
+                ),
+            });
+        }
     }
 }
 
@@ -454,8 +578,10 @@ fn record(
 ) {
     let net = observer.observe(samples);
     hooks.sample(samples, &net);
-    for (series, s) in log.agents.iter_mut().zip(samples) {
-        series.push(s.clone());
+    for s in samples {
+        if let Some(series) = log.agents.get_mut(s.agent as usize) {
+            series.push(s.clone());
+        }
     }
     log.network.push(net);
 }

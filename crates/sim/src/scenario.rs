@@ -143,6 +143,20 @@ pub struct FaultsSpec {
     /// Per-link overrides.
     #[serde(default)]
     pub link: Vec<LinkFaultSpec>,
+    /// Agents killed during the run.
+    #[serde(default)]
+    pub kill: Vec<KillSpec>,
+}
+
+/// An agent killed at a time (a `[[faults.kill]]` entry): from then on it publishes
+/// nothing, and its neighbours carry on without it.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct KillSpec {
+    /// The agent.
+    pub agent: u32,
+    /// When \[s\]: the agent's last message is that of the step nearest this time.
+    pub time: f64,
 }
 
 /// The integrator (fixed step).
@@ -1204,6 +1218,47 @@ impl Scenario {
                 probability(v, &format!("faults.link[{k}].drop"), p);
             }
         }
+        for (k, x) in f.kill.iter().enumerate() {
+            if x.agent >= n {
+                v.push(
+                    &format!("faults.kill[{k}].agent"),
+                    x.agent,
+                    format!("an agent index below {n}"),
+                );
+            }
+            if !(x.time.is_finite() && x.time >= 0.0 && x.time <= self.duration) {
+                v.push(
+                    &format!("faults.kill[{k}].time"),
+                    x.time,
+                    format!("a time in [0, duration = {}]", self.duration),
+                );
+            }
+        }
+        if !f.kill.is_empty()
+            && f.kill
+                .iter()
+                .map(|x| x.agent)
+                .collect::<std::collections::BTreeSet<_>>()
+                .len()
+                == n as usize
+        {
+            v.push(
+                "faults.kill",
+                format!("{} entries", f.kill.len()),
+                "at least one agent that survives",
+            );
+        }
+    }
+
+    /// The number of steps agent `k` completes before it is killed (`None`: never).
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn kill_step(&self, k: u32) -> Option<u64> {
+        self.faults
+            .kill
+            .iter()
+            .filter(|x| x.agent == k)
+            .map(|x| ((x.time / self.step).round().max(0.0) as u64).min(self.steps()))
+            .min()
     }
 
     /// The link faults of this scenario, for [`crate::transport::faults::LinkFaults`].

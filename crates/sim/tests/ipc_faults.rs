@@ -96,3 +96,136 @@ fn bad_faults_are_rejected_with_their_key_path() {
         .to_string();
     assert!(err.contains("loss"), "{err}");
 }
+
+#[test]
+fn a_killed_agent_stops_its_neighbours_see_it_dead_and_the_survivors_synchronize() {
+    let runner = Runner::new(ring6(
+        "[faults]\ndrop = 0.1\n\n[[faults.kill]]\nagent = 2\ntime = 3.0\n",
+    ))
+    .unwrap();
+    let run = runner.run(&mut NoHooks).unwrap();
+    let threaded = runner.run_threaded(2).unwrap();
+    assert_eq!(threaded.log.agents, run.log.agents);
+    assert_eq!(threaded.log.network, run.log.network);
+
+    let dead = &run.log.agents[2];
+    let last = dead.last().unwrap().time;
+    assert!((2.9..=3.0).contains(&last), "{last}");
+    let full = run.log.agents[0].len();
+    assert!(dead.len() < full);
+    // The observer keeps going over the survivors to the end.
+    assert_eq!(run.log.network.len(), full);
+    assert!((run.log.network.last().unwrap().time - 15.0).abs() < 1e-9);
+
+    let kinds = |kind: &str| {
+        run.log
+            .events
+            .iter()
+            .filter(|e| e.kind == kind)
+            .map(|e| e.agent)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(kinds("agent_killed"), vec![2]);
+    // One report per neighbour that saw agent 2 die.
+    let seen = kinds("agent_dead");
+    assert_eq!(seen, vec![2, 2]);
+    assert!(!kinds("message_dropped").is_empty());
+    let mut threaded_kinds: Vec<_> = threaded
+        .log
+        .events
+        .iter()
+        .map(|e| (e.agent, e.kind.clone()))
+        .collect();
+    let mut kinds_seq: Vec<_> = run
+        .log
+        .events
+        .iter()
+        .map(|e| (e.agent, e.kind.clone()))
+        .collect();
+    threaded_kinds.sort();
+    kinds_seq.sort();
+    assert_eq!(threaded_kinds, kinds_seq);
+
+    let at_kill = run
+        .log
+        .network
+        .iter()
+        .find(|s| s.time >= 3.0)
+        .unwrap()
+        .disagreement;
+    let end = final_disagreement(&run);
+    assert!(end < 5e-3 && end < at_kill * 1e-2, "{at_kill} -> {end}");
+}
+
+#[test]
+fn kills_are_validated() {
+    for (faults, path) in [
+        (
+            "[[faults.kill]]\nagent = 6\ntime = 1.0\n",
+            "faults.kill[0].agent",
+        ),
+        (
+            "[[faults.kill]]\nagent = 1\ntime = 99.0\n",
+            "faults.kill[0].time",
+        ),
+    ] {
+        let err = Scenario::from_toml(&ring6_text(faults))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(path), "{faults}: {err}");
+    }
+}
+
+fn kinds(events: &[formation_sim::sample::Event], kind: &str) -> Vec<u32> {
+    let mut v: Vec<u32> = events
+        .iter()
+        .filter(|e| e.kind == kind)
+        .map(|e| e.agent)
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+const KILL: &str = "[faults]\ndrop = 0.1\n\n[[faults.kill]]\nagent = 2\ntime = 3.0\n";
+
+#[test]
+fn a_scenario_kill_over_iceoryx2_threads_is_detected_and_the_survivors_synchronize() {
+    let runner = Runner::new(ring6(KILL)).unwrap();
+    let run = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_kthr").unwrap())).unwrap();
+    assert_eq!(kinds(&run.log.events, "agent_killed"), vec![2]);
+    assert_eq!(kinds(&run.log.events, "agent_dead"), vec![2, 2]);
+    let full = run.log.agents[0].len();
+    assert!(run.log.agents[2].len() < full);
+    assert_eq!(run.log.network.len(), full);
+    let end = final_disagreement(&run);
+    assert!(end < 5e-3, "{end}");
+}
+
+#[test]
+fn a_scenario_kill_under_formation_run_processes_is_recorded_and_survivors_synchronize() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ring6_kill.toml");
+    std::fs::write(&file, ring6_text(KILL)).unwrap();
+    let rec = dir.path().join("run.mcap");
+    let domain = Domain::unique("fmt_kproc").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
+        .arg("run")
+        .arg(&file)
+        .args(["--transport", "iceoryx2", "--processes"])
+        .args(["--domain", domain.prefix()])
+        .arg("--record")
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let back = formation_sim::record::read(&rec).unwrap();
+    assert_eq!(kinds(&back.events, "agent_killed"), vec![2]);
+    assert_eq!(kinds(&back.events, "agent_dead"), vec![2, 2]);
+    let end = back.network.last().unwrap();
+    assert!((end.time - 15.0).abs() < 1e-9, "{}", end.time);
+    assert!(end.disagreement < 5e-3, "{}", end.disagreement);
+}

@@ -127,6 +127,11 @@ impl<T: Transport> LinkFaults<T> {
         &self.inner
     }
 
+    /// Messages lost on every incoming link so far.
+    pub fn dropped_total(&self) -> u64 {
+        self.links.iter().map(|l| l.dropped).sum()
+    }
+
     /// Messages lost on the link from `neighbor` so far.
     pub fn dropped(&self, neighbor: u32) -> u64 {
         self.links
@@ -148,9 +153,6 @@ impl<T: Transport> Transport for LinkFaults<T> {
     fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError> {
         if self.clean {
             return self.inner.latest(neighbor);
-        }
-        if !self.inner.is_alive(neighbor) {
-            return Ok(None);
         }
         Ok(self
             .links
@@ -180,7 +182,14 @@ impl<T: Transport> Transport for LinkFaults<T> {
         let me = self.inner.agent();
         for link in &mut self.links {
             let fault = self.plan.link(link.agent, me);
-            if let Some(msg) = self.inner.receive(link.agent, step)? {
+            let got = self.inner.receive(link.agent, step)?;
+            if got.is_none() && !self.inner.is_alive(link.agent) {
+                // Dead: nothing more arrives, nothing held is used.
+                link.history.clear();
+                link.delivered = None;
+                continue;
+            }
+            if let Some(msg) = got {
                 let newer = link.history.back().is_none_or(|m| m.step < msg.step);
                 if newer {
                     if self.plan.dropped(link.agent, me, msg.step) {

@@ -5,13 +5,14 @@
 //! sequential runner) or from one thread each (the threaded runner); the barrier
 //! blocks on a condition variable, so waiting agents do not spin.
 
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use formation_wire::StateMessage;
 
 use super::{Transport, TransportError};
+use crate::sample::Event;
 
 /// One sender's mailbox: its messages of the last two exchanges, by step parity.
 #[derive(Debug, Default)]
@@ -19,6 +20,8 @@ struct Mailbox {
     slots: Mutex<[Option<StateMessage>; 2]>,
     /// `1 + ` the last exchange published, `0` before the first.
     published: AtomicU64,
+    /// Set (after its last publish) when the agent is killed.
+    dead: AtomicBool,
 }
 
 /// The shared state behind every endpoint of one in-process network.
@@ -67,6 +70,8 @@ impl InprocBus {
             agent,
             neighbors,
             sequence: 0,
+            reported: Vec::new(),
+            events: Vec::new(),
         }
     }
 
@@ -87,6 +92,58 @@ pub struct InprocEndpoint {
     agent: u32,
     neighbors: Vec<u32>,
     sequence: u64,
+    /// Dead neighbours already reported.
+    reported: Vec<u32>,
+    events: Vec<Event>,
+}
+
+impl InprocEndpoint {
+    /// Kills this endpoint's agent: it publishes nothing more, and the barriers of its
+    /// neighbours stop waiting for it (they see it dead, as after a crash). Its
+    /// messages already published stay readable, so when a neighbour learns of the
+    /// death does not depend on thread timing.
+    pub fn die(&self) {
+        if let Ok(mailbox) = self.bus.mailbox(self.agent) {
+            mailbox.dead.store(true, Ordering::SeqCst);
+        }
+        if self.bus.waiters.load(Ordering::SeqCst) > 0 {
+            let mut generation = self.bus.wake.lock().unwrap_or_else(PoisonError::into_inner);
+            *generation = generation.wrapping_add(1);
+            self.bus.cond.notify_all();
+        }
+    }
+
+    fn note_deaths(&mut self) {
+        for &n in &self.neighbors {
+            let Some(mailbox) = self.bus.boxes.get(n as usize) else {
+                continue;
+            };
+            if mailbox.dead.load(Ordering::SeqCst) && !self.reported.contains(&n) {
+                self.reported.push(n);
+                let last = mailbox.published.load(Ordering::SeqCst);
+                let time = mailbox
+                    .slots
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .iter()
+                    .flatten()
+                    .filter(|m| m.step + 1 == last)
+                    .map(|m| m.time)
+                    .next()
+                    .unwrap_or(0.0);
+                self.events.push(Event {
+                    time,
+                    agent: n,
+                    kind: "agent_dead".to_owned(),
+                    detail: format!(
+                        "agent {} declared agent {n} dead: no exchange after {}",
+                        self.agent,
+                        last.saturating_sub(1)
+                    ),
+                });
+            }
+        }
+    }
 }
 
 /// Decrements the waiter count when a barrier returns, whichever way.
@@ -155,19 +212,25 @@ impl Transport for InprocEndpoint {
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
         let ready = |bus: &InprocBus, n: &u32| {
-            bus.boxes
-                .get(*n as usize)
-                .is_none_or(|m| m.published.load(Ordering::SeqCst) > step)
+            bus.boxes.get(*n as usize).is_none_or(|m| {
+                m.published.load(Ordering::SeqCst) > step || m.dead.load(Ordering::SeqCst)
+            })
         };
         if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
+            self.note_deaths();
             return Ok(());
         }
-        let deadline = Instant::now() + self.bus.timeout;
-        let mut generation = self.bus.wake.lock().unwrap_or_else(PoisonError::into_inner);
-        self.bus.waiters.fetch_add(1, Ordering::SeqCst);
-        let _leave = Leave(&self.bus.waiters);
+        let shared = Arc::clone(&self.bus);
+        let bus = &*shared;
+        let deadline = Instant::now() + bus.timeout;
+        let mut generation = bus.wake.lock().unwrap_or_else(PoisonError::into_inner);
+        bus.waiters.fetch_add(1, Ordering::SeqCst);
+        let leave = Leave(&bus.waiters);
         loop {
-            if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
+            if self.neighbors.iter().all(|n| ready(bus, n)) {
+                drop(generation);
+                drop(leave);
+                self.note_deaths();
                 return Ok(());
             }
             let now = Instant::now();
@@ -176,7 +239,7 @@ impl Transport for InprocEndpoint {
                     .neighbors
                     .iter()
                     .copied()
-                    .filter(|n| !ready(&self.bus, n))
+                    .filter(|n| !ready(bus, n))
                     .collect();
                 return Err(TransportError::BarrierTimeout { step, missing });
             }
@@ -190,7 +253,14 @@ impl Transport for InprocEndpoint {
     }
 
     fn is_alive(&self, neighbor: u32) -> bool {
-        (neighbor as usize) < self.bus.boxes.len()
+        self.bus
+            .boxes
+            .get(neighbor as usize)
+            .is_some_and(|m| !m.dead.load(Ordering::SeqCst))
+    }
+
+    fn take_events(&mut self) -> Vec<Event> {
+        std::mem::take(&mut self.events)
     }
 }
 

@@ -5,8 +5,10 @@
 //!
 //! The result is a [`Run`] like the in-process runner's, bit-identical in lockstep; the
 //! transports' events (rejected messages, deaths) are in its log. Network samples are
-//! computed by the observer at every instant for which every agent has a sample (after
-//! an agent died, none: the observer's metrics are defined over the whole network).
+//! computed by the observer at every sampling instant, over the agents that have a
+//! sample then: after a scenario kill (`[[faults.kill]]`), over the survivors. A
+//! killed agent stops after its kill step; as a thread it closes its node, as a
+//! process it exits at once without clean-up (status [`KILLED_EXIT`]), as a crash would.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -126,15 +128,24 @@ impl<T: Transport> Transport for EventTap<T> {
 
 fn assemble(runner: &Runner, per_agent: Vec<Vec<AgentSample>>, mut events: Vec<Event>) -> Run {
     let observer = runner.observer();
-    let count = per_agent.iter().map(Vec::len).min().unwrap_or(0);
+    let count = per_agent.iter().map(Vec::len).max().unwrap_or(0);
     let mut log = RunLog {
         agents: per_agent,
         ..RunLog::default()
     };
     let mut samples = Vec::with_capacity(log.agents.len());
     for i in 0..count {
+        // Killed agents stop early (the observer then covers the survivors); the
+        // last instant is the survivors' final sample.
+        let last = i + 1 == count;
         samples.clear();
-        samples.extend(log.agents.iter().filter_map(|s| s.get(i).cloned()));
+        samples.extend(log.agents.iter().filter_map(|s| {
+            if last && s.len() < count {
+                None
+            } else {
+                s.get(i).cloned()
+            }
+        }));
         log.network.push(observer.observe(&samples));
     }
     events.sort_by(|a, b| a.time.total_cmp(&b.time));
@@ -181,10 +192,19 @@ pub fn run_threads(runner: &Runner, ipc: &IpcRun) -> Result<Run, SimError> {
                 let handle = scope.spawn(move || -> Result<Vec<AgentSample>, SimError> {
                     let transport =
                         faulty(runner, IceoryxTransport::connect(options, links, k)?, k)?;
-                    let mut agent =
-                        AgentRunner::new(runner.agent_config(k)?, EventTap::new(transport, sink))?;
+                    let mut agent = AgentRunner::new(
+                        runner.agent_config(k)?,
+                        EventTap::new(transport, Arc::clone(&sink)),
+                    )?;
                     let mut out = Vec::new();
-                    agent.run(every, |s| out.push(s))?;
+                    let kill = runner.scenario().kill_step(k);
+                    if agent.run_until(every, kill, |s| out.push(s))? {
+                        let event = killed_event(&agent);
+                        if let Ok(mut sink) = sink.lock() {
+                            sink.push(event);
+                        }
+                    }
+                    // Dropping the agent closes its node: its neighbours see it gone.
                     Ok(out)
                 });
                 (k, handle)
@@ -229,7 +249,8 @@ pub fn run_agent_process(
         EventTap::new(transport, Arc::clone(&sink)),
     )?;
     let mut failure = None;
-    agent.run(every, |s| {
+    let kill = runner.scenario().kill_step(k);
+    let killed = agent.run_until(every, kill, |s| {
         let events = sink
             .lock()
             .map(|mut e| std::mem::take(&mut *e))
@@ -245,7 +266,30 @@ pub fn run_agent_process(
     if let Some(e) = failure {
         return Err(log_error(e));
     }
+    if killed {
+        file.event(&killed_event(&agent))
+            .and_then(|()| file.flush())
+            .map_err(log_error)?;
+        // Die abruptly, as a crash would: no node clean-up, no final sample.
+        std::process::exit(KILLED_EXIT);
+    }
     Ok(())
+}
+
+/// Exit status of an agent process killed by its scenario.
+pub const KILLED_EXIT: i32 = 86;
+
+fn killed_event<T: Transport>(agent: &AgentRunner<T>) -> Event {
+    Event {
+        time: agent.last_sample().time,
+        agent: agent.index(),
+        kind: "agent_killed".to_owned(),
+        detail: format!(
+            "agent {} killed by the scenario after {} steps",
+            agent.index(),
+            agent.steps_done()
+        ),
+    }
 }
 
 #[allow(clippy::needless_pass_by_value)] // used as `map_err(log_error)`
