@@ -231,8 +231,11 @@ pub struct AgentConfig {
     pub omega: Vector3<f64>,
     /// Initial estimates (length = the law's `estimate_len`).
     pub estimates: Vec<f64>,
-    /// The agent's neighbours and weights.
+    /// The agent's neighbours and weights (from the start).
     pub neighbors: Vec<Link>,
+    /// Topology switches: from the step starting at exchange `.0` on, the agent's
+    /// neighbours are `.1` (ascending in `.0`; empty for a fixed graph).
+    pub switches: Vec<(u64, Vec<Link>)>,
     /// The agent's law (shared with the observer, which evaluates its Lyapunov term).
     pub law: Arc<dyn AttitudeLaw>,
     /// The external torque on this agent.
@@ -241,6 +244,31 @@ pub struct AgentConfig {
     pub step: f64,
     /// Number of steps of the run.
     pub steps: u64,
+}
+
+impl AgentConfig {
+    /// Every agent this one ever reads (the union over its topologies), ascending: the
+    /// set its transport endpoint must listen to.
+    pub fn listens_to(&self) -> Vec<u32> {
+        let mut all: Vec<u32> = self
+            .neighbors
+            .iter()
+            .chain(self.switches.iter().flat_map(|(_, l)| l))
+            .map(|l| l.agent)
+            .collect();
+        all.sort_unstable();
+        all.dedup();
+        all
+    }
+
+    /// The neighbours of the step that starts at exchange `step`.
+    pub fn neighbors_at(&self, step: u64) -> &[Link] {
+        self.switches
+            .iter()
+            .rev()
+            .find(|(s, _)| *s <= step)
+            .map_or(&self.neighbors, |(_, l)| l)
+    }
 }
 
 /// The state one agent integrates.
@@ -392,7 +420,7 @@ impl<T: Transport> AgentRunner<T> {
         let k = self.step;
         self.transport.barrier(k)?;
         self.neighbors.clear();
-        for link in &self.config.neighbors {
+        for link in self.config.neighbors_at(k) {
             match self.transport.receive(link.agent, k)? {
                 Some(m) => self.neighbors.push(neighbor_from_message(&m, link.weight)),
                 None => self.missed += 1,

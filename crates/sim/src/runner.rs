@@ -68,6 +68,8 @@ type PerAgent = (u32, Vec<AgentSample>, u64, Vec<Event>);
 #[derive(Debug)]
 pub struct Observer {
     graph: Graph,
+    /// Topology switches `(start time, graph)`, ascending.
+    switches: Vec<(f64, Graph)>,
     laws: Vec<Arc<dyn AttitudeLaw>>,
     inertias: Vec<Matrix3<f64>>,
     omega_d: Vector3<f64>,
@@ -82,6 +84,13 @@ impl Observer {
     /// survivors on the graph reduced to them.
     #[allow(clippy::too_many_lines)] // one metric after the other
     pub fn observe(&self, samples: &[AgentSample]) -> NetworkSample {
+        let now = samples.first().map_or(0.0, |s| s.time);
+        let graph = self
+            .switches
+            .iter()
+            .rev()
+            .find(|(t, _)| *t <= now)
+            .map_or(&self.graph, |(_, g)| g);
         if let Some((disagreement, lyapunov, rate_error)) = self
             .laws
             .first()
@@ -114,7 +123,7 @@ impl Observer {
         };
         // Agents missing from `samples` (killed) are left out: the metrics are those
         // of the survivors on the graph reduced to them.
-        let mut pos = vec![None; self.graph.len()];
+        let mut pos = vec![None; graph.len()];
         for (p, s) in samples.iter().enumerate() {
             if let Some(slot) = pos.get_mut(s.agent as usize) {
                 *slot = Some(p);
@@ -126,7 +135,7 @@ impl Observer {
         match self.pairs {
             PairSet::Edges => {
                 for (i, s) in samples.iter().enumerate() {
-                    for l in self.graph.neighbors(s.agent as usize) {
+                    for l in graph.neighbors(s.agent as usize) {
                         if let Some(j) = at(l.agent as usize) {
                             disagreement += l.weight * psi(i, j);
                         }
@@ -165,7 +174,7 @@ impl Observer {
                 let (Some(a), Some(b)) = (samples.get(k), samples.get(j)) else {
                     return 0.0;
                 };
-                let row = self.graph.neighbors(a.agent as usize);
+                let row = graph.neighbors(a.agent as usize);
                 row.binary_search_by_key(&b.agent, |l| l.agent)
                     .ok()
                     .and_then(|i| row.get(i))
@@ -199,6 +208,7 @@ pub type LawFactory<'a> =
 pub struct Runner {
     scenario: Scenario,
     graph: Graph,
+    switches: Vec<(u64, Graph)>,
     laws: Vec<Arc<dyn AttitudeLaw>>,
 }
 
@@ -219,10 +229,12 @@ impl Runner {
     /// connected graph on a disconnected one.
     pub fn with_laws(scenario: Scenario, factory: &LawFactory<'_>) -> Result<Self, SimError> {
         let graph = scenario.graph()?;
+        let switches = scenario.topology_switches()?;
+        let union = scenario.union_graph()?;
         let laws = (0..scenario.agent_count())
             .map(|k| factory(&scenario, k))
             .collect::<Result<Vec<_>, _>>()?;
-        if laws.iter().any(|l| l.needs_connected_graph()) && !graph.is_connected() {
+        if laws.iter().any(|l| l.needs_connected_graph()) && !union.is_connected() {
             return Err(SimError::Config(format!(
                 "graph: law {} needs a connected graph",
                 laws[0].name()
@@ -231,6 +243,7 @@ impl Runner {
         Ok(Self {
             scenario,
             graph,
+            switches,
             laws,
         })
     }
@@ -266,8 +279,15 @@ impl Runner {
     /// The observer of this run.
     pub fn observer(&self) -> Observer {
         let s = &self.scenario;
+        #[allow(clippy::cast_precision_loss)]
+        let switches = self
+            .switches
+            .iter()
+            .map(|(step, g)| (*step as f64 * s.step, g.clone()))
+            .collect();
         Observer {
             graph: self.graph.clone(),
+            switches,
             laws: self.laws.clone(),
             inertias: (0..s.agent_count()).map(|k| s.inertia(k)).collect(),
             omega_d: Vector3::from(s.law.gains().omega_d),
@@ -313,6 +333,11 @@ impl Runner {
             omega: s.initial_rate(k),
             estimates,
             neighbors: self.graph.neighbors(k as usize).to_vec(),
+            switches: self
+                .switches
+                .iter()
+                .map(|(step, g)| (*step, g.neighbors(k as usize).to_vec()))
+                .collect(),
             law,
             disturbance,
             step: s.step,
@@ -328,7 +353,7 @@ impl Runner {
         (0..self.scenario.agent_count())
             .map(|k| {
                 let cfg = self.agent_config(k)?;
-                let neighbors: Vec<u32> = cfg.neighbors.iter().map(|l| l.agent).collect();
+                let neighbors = cfg.listens_to();
                 let ep =
                     LinkFaults::new(bus.endpoint(k, neighbors.clone()), &neighbors, plan.clone());
                 AgentRunner::new(cfg, ep)

@@ -108,6 +108,19 @@ pub struct Scenario {
     /// Link faults: message loss and delay.
     #[serde(default)]
     pub faults: FaultsSpec,
+    /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
+    #[serde(default)]
+    pub topology: Vec<TopologySpec>,
+}
+
+/// A switch of the communication graph (a `[[topology]]` entry).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TopologySpec {
+    /// From when \[s\] (rounded to a step): the steps starting then or later use `graph`.
+    pub time: f64,
+    /// The graph, as `[graph]`.
+    pub graph: GraphSpec,
 }
 
 /// The faults of one directed link `from → to` (a `[[faults.link]]` entry).
@@ -1167,9 +1180,24 @@ impl Scenario {
             }
         }
         self.validate_faults(&mut v, n);
+        let mut previous = 0.0;
+        for (k, t) in self.topology.iter().enumerate() {
+            if t.time.is_finite() && t.time >= previous && t.time <= self.duration {
+                previous = t.time;
+            } else {
+                v.push(
+                    &format!("topology[{k}].time"),
+                    t.time,
+                    format!(
+                        "a time in [{previous}, duration = {}] (entries in time order)",
+                        self.duration
+                    ),
+                );
+            }
+        }
         if v.0.is_empty() {
             // Graph-level checks need the graph itself.
-            if let Ok(graph) = self.graph()
+            if let Ok(graph) = self.union_graph()
                 && !graph.is_connected()
                 && self.law_needs_connected_graph()
             {
@@ -1312,8 +1340,12 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Invalid`] for a bad explicit edge list.
     pub fn graph(&self) -> Result<Graph, ScenarioError> {
+        self.graph_of(&self.graph, "graph.edges")
+    }
+
+    fn graph_of(&self, spec: &GraphSpec, path: &str) -> Result<Graph, ScenarioError> {
         let n = self.agent_count() as usize;
-        Ok(match &self.graph {
+        Ok(match spec {
             GraphSpec::Line => Graph::line(n),
             GraphSpec::Ring => Graph::ring(n),
             GraphSpec::Star => Graph::star(n),
@@ -1323,8 +1355,7 @@ impl Scenario {
             GraphSpec::Cube => Graph::cube(),
             GraphSpec::Edges { edges, weights } => {
                 let list = edge_list(edges, weights.as_deref());
-                Graph::check_edges(n, &list)
-                    .map_err(|e| ScenarioError::invalid("graph.edges", "…", e))?;
+                Graph::check_edges(n, &list).map_err(|e| ScenarioError::invalid(path, "…", e))?;
                 Graph::from_edges(n, &list)
             }
             GraphSpec::Random { p, seed } => Graph::random(
@@ -1333,6 +1364,43 @@ impl Scenario {
                 &mut stream(seed.unwrap_or(self.seed), Purpose::Graph, 0),
             ),
         })
+    }
+
+    /// The topology switches: `(first step, graph)`, ascending.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] for a bad explicit edge list.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn topology_switches(&self) -> Result<Vec<(u64, Graph)>, ScenarioError> {
+        self.topology
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                let step = ((t.time / self.step).round().max(0.0) as u64).min(self.steps());
+                Ok((
+                    step,
+                    self.graph_of(&t.graph, &format!("topology[{k}].graph.edges"))?,
+                ))
+            })
+            .collect()
+    }
+
+    /// The union of `[graph]` and every `[[topology]]` graph (what connectivity is
+    /// asked of when the graph switches: joint connectivity).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] for a bad explicit edge list.
+    pub fn union_graph(&self) -> Result<Graph, ScenarioError> {
+        let mut edges = std::collections::BTreeMap::new();
+        let first = self.graph()?;
+        let rest = self.topology_switches()?;
+        for g in std::iter::once(&first).chain(rest.iter().map(|(_, g)| g)) {
+            for (i, j, w) in g.edges() {
+                edges.entry((i.min(j), i.max(j))).or_insert(w);
+            }
+        }
+        let list: Vec<_> = edges.into_iter().map(|((i, j), w)| (i, j, w)).collect();
+        Ok(Graph::from_edges(self.agent_count() as usize, &list))
     }
 
     /// The true inertia of agent `k`.

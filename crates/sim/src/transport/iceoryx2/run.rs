@@ -64,11 +64,7 @@ impl IpcRun {
 /// [`SimError`] if an agent's configuration cannot be built.
 pub fn links_of(runner: &Runner) -> Result<Links, SimError> {
     let lists = (0..runner.scenario().agent_count())
-        .map(|k| {
-            runner
-                .agent_config(k)
-                .map(|c| c.neighbors.iter().map(|l| l.agent).collect())
-        })
+        .map(|k| runner.agent_config(k).map(|c| c.listens_to()))
         .collect::<Result<Vec<Vec<u32>>, SimError>>()?;
     Ok(Links::new(lists)?)
 }
@@ -161,12 +157,7 @@ fn assemble(runner: &Runner, per_agent: Vec<Vec<AgentSample>>, mut events: Vec<E
 
 /// Agent `k`'s transport under the scenario's link faults.
 fn faulty<T: Transport>(runner: &Runner, transport: T, k: u32) -> Result<LinkFaults<T>, SimError> {
-    let neighbors: Vec<u32> = runner
-        .agent_config(k)?
-        .neighbors
-        .iter()
-        .map(|l| l.agent)
-        .collect();
+    let neighbors = runner.agent_config(k)?.listens_to();
     Ok(LinkFaults::new(
         transport,
         &neighbors,
