@@ -276,6 +276,30 @@ impl Runner {
         }
     }
 
+    /// One `topology_switch` event per `[[topology]]` entry (agent 0 stands for the
+    /// network), for the recording.
+    #[allow(clippy::cast_precision_loss)]
+    pub fn switch_events(&self) -> Vec<Event> {
+        self.switches
+            .iter()
+            .enumerate()
+            .map(|(k, (step, g))| Event {
+                time: *step as f64 * self.scenario.step,
+                agent: 0,
+                kind: "topology_switch".to_owned(),
+                detail: format!(
+                    "graph of topology[{k}] from step {step} on ({} edges, {})",
+                    g.edge_count(),
+                    if g.is_connected() {
+                        "connected"
+                    } else {
+                        "disconnected"
+                    }
+                ),
+            })
+            .collect()
+    }
+
     /// The observer of this run.
     pub fn observer(&self) -> Observer {
         let s = &self.scenario;
@@ -427,6 +451,8 @@ impl Runner {
         }
         record(&observer, &samples, &mut log, hooks);
         add_drop_events(&agents, &mut log);
+        log.events.extend(self.switch_events());
+        log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
         let missed_messages = agents.iter().map(AgentRunner::missed_messages).sum();
         Ok(Run {
             log,
@@ -549,6 +575,7 @@ impl Runner {
         log.events = per_agent
             .iter()
             .flat_map(|(_, _, _, e)| e.iter().cloned())
+            .chain(self.switch_events())
             .collect();
         log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
         let missed_messages = per_agent.iter().map(|(_, _, m, _)| m).sum();

@@ -75,6 +75,14 @@ fn jointly_connected_switching_graphs_synchronize() {
     let stuck = frozen.log.network.last().unwrap().disagreement;
     assert!(stuck > 1e-1, "{stuck}");
 
+    let switches = run
+        .log
+        .events
+        .iter()
+        .filter(|e| e.kind == "topology_switch")
+        .count();
+    assert_eq!(switches, 39);
+
     let threaded = runner.run_threaded(3).unwrap();
     assert_eq!(threaded.log.agents, run.log.agents);
     let ipc = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_topo").unwrap())).unwrap();

@@ -144,6 +144,7 @@ fn assemble(runner: &Runner, per_agent: Vec<Vec<AgentSample>>, mut events: Vec<E
         }));
         log.network.push(observer.observe(&samples));
     }
+    events.extend(runner.switch_events());
     events.sort_by(|a, b| a.time.total_cmp(&b.time));
     log.events = events;
     let steps = runner.scenario().steps();
