@@ -231,8 +231,11 @@ pub struct AgentConfig {
     pub omega: Vector3<f64>,
     /// Initial estimates (length = the law's `estimate_len`).
     pub estimates: Vec<f64>,
-    /// The agent's neighbours and weights.
+    /// The agent's neighbours and weights (from the start).
     pub neighbors: Vec<Link>,
+    /// Topology switches: from the step starting at exchange `.0` on, the agent's
+    /// neighbours are `.1` (ascending in `.0`; empty for a fixed graph).
+    pub switches: Vec<(u64, Vec<Link>)>,
     /// The agent's law (shared with the observer, which evaluates its Lyapunov term).
     pub law: Arc<dyn AttitudeLaw>,
     /// The external torque on this agent.
@@ -241,6 +244,31 @@ pub struct AgentConfig {
     pub step: f64,
     /// Number of steps of the run.
     pub steps: u64,
+}
+
+impl AgentConfig {
+    /// Every agent this one ever reads (the union over its topologies), ascending: the
+    /// set its transport endpoint must listen to.
+    pub fn listens_to(&self) -> Vec<u32> {
+        let mut all: Vec<u32> = self
+            .neighbors
+            .iter()
+            .chain(self.switches.iter().flat_map(|(_, l)| l))
+            .map(|l| l.agent)
+            .collect();
+        all.sort_unstable();
+        all.dedup();
+        all
+    }
+
+    /// The neighbours of the step that starts at exchange `step`.
+    pub fn neighbors_at(&self, step: u64) -> &[Link] {
+        self.switches
+            .iter()
+            .rev()
+            .find(|(s, _)| *s <= step)
+            .map_or(&self.neighbors, |(_, l)| l)
+    }
 }
 
 /// The state one agent integrates.
@@ -320,6 +348,16 @@ impl<T: Transport> AgentRunner<T> {
         })
     }
 
+    /// The agent's transport endpoint.
+    pub fn transport(&self) -> &T {
+        &self.transport
+    }
+
+    /// The agent's transport endpoint, mutably (to collect its events).
+    pub fn transport_mut(&mut self) -> &mut T {
+        &mut self.transport
+    }
+
     /// The agent's index.
     pub fn index(&self) -> u32 {
         self.config.index
@@ -382,7 +420,7 @@ impl<T: Transport> AgentRunner<T> {
         let k = self.step;
         self.transport.barrier(k)?;
         self.neighbors.clear();
-        for link in &self.config.neighbors {
+        for link in self.config.neighbors_at(k) {
             match self.transport.receive(link.agent, k)? {
                 Some(m) => self.neighbors.push(neighbor_from_message(&m, link.weight)),
                 None => self.missed += 1,
@@ -551,20 +589,33 @@ impl<T: Transport> AgentRunner<T> {
     ///
     /// # Errors
     /// [`SimError::Transport`] when the transport fails.
-    pub fn run(
+    pub fn run(&mut self, every: u64, on_sample: impl FnMut(AgentSample)) -> Result<(), SimError> {
+        self.run_until(every, None, on_sample).map(|_| ())
+    }
+
+    /// [`Self::run`], but stopping for good (no final sample) once `kill_after` steps
+    /// are done — the scenario's killed agent. Returns whether it stopped so.
+    ///
+    /// # Errors
+    /// [`SimError::Transport`] when the transport fails.
+    pub fn run_until(
         &mut self,
         every: u64,
+        kill_after: Option<u64>,
         mut on_sample: impl FnMut(AgentSample),
-    ) -> Result<(), SimError> {
+    ) -> Result<bool, SimError> {
         self.start()?;
         for _ in 0..self.config.steps {
+            if kill_after == Some(self.step) {
+                return Ok(true);
+            }
             self.step()?;
             if self.sample_step.is_multiple_of(every.max(1)) {
                 on_sample(self.last_sample());
             }
         }
         on_sample(self.final_sample()?);
-        Ok(())
+        Ok(false)
     }
 }
 

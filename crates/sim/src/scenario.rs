@@ -105,6 +105,71 @@ pub struct Scenario {
     /// Thresholds of the summary.
     #[serde(default)]
     pub summary: SummarySpec,
+    /// Link faults: message loss and delay.
+    #[serde(default)]
+    pub faults: FaultsSpec,
+    /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
+    #[serde(default)]
+    pub topology: Vec<TopologySpec>,
+}
+
+/// A switch of the communication graph (a `[[topology]]` entry).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TopologySpec {
+    /// From when \[s\] (rounded to a step): the steps starting then or later use `graph`.
+    pub time: f64,
+    /// The graph, as `[graph]`.
+    pub graph: GraphSpec,
+}
+
+/// The faults of one directed link `from → to` (a `[[faults.link]]` entry).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinkFaultSpec {
+    /// The sending agent.
+    pub from: u32,
+    /// The receiving agent.
+    pub to: u32,
+    /// Probability in `[0, 1]` that a message on this link is lost (default: `faults.drop`).
+    #[serde(default)]
+    pub drop: Option<f64>,
+    /// Delay in steps (default: `faults.delay`).
+    #[serde(default)]
+    pub delay: Option<u64>,
+}
+
+/// Link faults (`[faults]`): by default every link is clean.
+///
+/// Whether a message is lost is a pure function of the scenario seed, the link and the
+/// step ([`crate::transport::faults::FaultPlan::dropped`]), so a faulty scenario gives
+/// the same trajectory over every transport.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FaultsSpec {
+    /// Probability in `[0, 1]` that a message on any link is lost.
+    #[serde(default)]
+    pub drop: f64,
+    /// Delay of every link in steps: the law of step `k` sees exchange `k − 1 − delay`.
+    #[serde(default)]
+    pub delay: u64,
+    /// Per-link overrides.
+    #[serde(default)]
+    pub link: Vec<LinkFaultSpec>,
+    /// Agents killed during the run.
+    #[serde(default)]
+    pub kill: Vec<KillSpec>,
+}
+
+/// An agent killed at a time (a `[[faults.kill]]` entry): from then on it publishes
+/// nothing, and its neighbours carry on without it.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct KillSpec {
+    /// The agent.
+    pub agent: u32,
+    /// When \[s\]: the agent's last message is that of the step nearest this time.
+    pub time: f64,
 }
 
 /// The integrator (fixed step).
@@ -1114,9 +1179,25 @@ impl Scenario {
                 );
             }
         }
+        self.validate_faults(&mut v, n);
+        let mut previous = 0.0;
+        for (k, t) in self.topology.iter().enumerate() {
+            if t.time.is_finite() && t.time >= previous && t.time <= self.duration {
+                previous = t.time;
+            } else {
+                v.push(
+                    &format!("topology[{k}].time"),
+                    t.time,
+                    format!(
+                        "a time in [{previous}, duration = {}] (entries in time order)",
+                        self.duration
+                    ),
+                );
+            }
+        }
         if v.0.is_empty() {
             // Graph-level checks need the graph itself.
-            if let Ok(graph) = self.graph()
+            if let Ok(graph) = self.union_graph()
                 && !graph.is_connected()
                 && self.law_needs_connected_graph()
             {
@@ -1129,6 +1210,110 @@ impl Scenario {
             }
         }
         v.finish()
+    }
+
+    fn validate_faults(&self, v: &mut Problems, n: u32) {
+        let f = &self.faults;
+        let probability = |v: &mut Problems, path: &str, p: f64| {
+            if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
+                v.push(path, p, "a probability in [0, 1]");
+            }
+        };
+        probability(v, "faults.drop", f.drop);
+        for (k, l) in f.link.iter().enumerate() {
+            if l.from >= n {
+                v.push(
+                    &format!("faults.link[{k}].from"),
+                    l.from,
+                    format!("an agent index below {n}"),
+                );
+            }
+            if l.to >= n {
+                v.push(
+                    &format!("faults.link[{k}].to"),
+                    l.to,
+                    format!("an agent index below {n}"),
+                );
+            }
+            if l.from == l.to {
+                v.push(
+                    &format!("faults.link[{k}].to"),
+                    l.to,
+                    "an agent other than `from`",
+                );
+            }
+            if let Some(p) = l.drop {
+                probability(v, &format!("faults.link[{k}].drop"), p);
+            }
+        }
+        for (k, x) in f.kill.iter().enumerate() {
+            if x.agent >= n {
+                v.push(
+                    &format!("faults.kill[{k}].agent"),
+                    x.agent,
+                    format!("an agent index below {n}"),
+                );
+            }
+            if !(x.time.is_finite() && x.time >= 0.0 && x.time <= self.duration) {
+                v.push(
+                    &format!("faults.kill[{k}].time"),
+                    x.time,
+                    format!("a time in [0, duration = {}]", self.duration),
+                );
+            }
+        }
+        if !f.kill.is_empty()
+            && f.kill
+                .iter()
+                .map(|x| x.agent)
+                .collect::<std::collections::BTreeSet<_>>()
+                .len()
+                == n as usize
+        {
+            v.push(
+                "faults.kill",
+                format!("{} entries", f.kill.len()),
+                "at least one agent that survives",
+            );
+        }
+    }
+
+    /// The number of steps agent `k` completes before it is killed (`None`: never).
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn kill_step(&self, k: u32) -> Option<u64> {
+        self.faults
+            .kill
+            .iter()
+            .filter(|x| x.agent == k)
+            .map(|x| ((x.time / self.step).round().max(0.0) as u64).min(self.steps()))
+            .min()
+    }
+
+    /// The link faults of this scenario, for [`crate::transport::faults::LinkFaults`].
+    pub fn fault_plan(&self) -> crate::transport::faults::FaultPlan {
+        use crate::transport::faults::{FaultPlan, LinkFault};
+        let f = &self.faults;
+        let default = LinkFault {
+            drop: f.drop,
+            delay: f.delay,
+        };
+        FaultPlan {
+            seed: self.seed,
+            default,
+            links: f
+                .link
+                .iter()
+                .map(|l| {
+                    (
+                        (l.from, l.to),
+                        LinkFault {
+                            drop: l.drop.unwrap_or(default.drop),
+                            delay: l.delay.unwrap_or(default.delay),
+                        },
+                    )
+                })
+                .collect(),
+        }
     }
 
     /// Whether the law's theorem asks for a connected graph.
@@ -1155,8 +1340,12 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Invalid`] for a bad explicit edge list.
     pub fn graph(&self) -> Result<Graph, ScenarioError> {
+        self.graph_of(&self.graph, "graph.edges")
+    }
+
+    fn graph_of(&self, spec: &GraphSpec, path: &str) -> Result<Graph, ScenarioError> {
         let n = self.agent_count() as usize;
-        Ok(match &self.graph {
+        Ok(match spec {
             GraphSpec::Line => Graph::line(n),
             GraphSpec::Ring => Graph::ring(n),
             GraphSpec::Star => Graph::star(n),
@@ -1166,8 +1355,7 @@ impl Scenario {
             GraphSpec::Cube => Graph::cube(),
             GraphSpec::Edges { edges, weights } => {
                 let list = edge_list(edges, weights.as_deref());
-                Graph::check_edges(n, &list)
-                    .map_err(|e| ScenarioError::invalid("graph.edges", "…", e))?;
+                Graph::check_edges(n, &list).map_err(|e| ScenarioError::invalid(path, "…", e))?;
                 Graph::from_edges(n, &list)
             }
             GraphSpec::Random { p, seed } => Graph::random(
@@ -1176,6 +1364,43 @@ impl Scenario {
                 &mut stream(seed.unwrap_or(self.seed), Purpose::Graph, 0),
             ),
         })
+    }
+
+    /// The topology switches: `(first step, graph)`, ascending.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] for a bad explicit edge list.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn topology_switches(&self) -> Result<Vec<(u64, Graph)>, ScenarioError> {
+        self.topology
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                let step = ((t.time / self.step).round().max(0.0) as u64).min(self.steps());
+                Ok((
+                    step,
+                    self.graph_of(&t.graph, &format!("topology[{k}].graph.edges"))?,
+                ))
+            })
+            .collect()
+    }
+
+    /// The union of `[graph]` and every `[[topology]]` graph (what connectivity is
+    /// asked of when the graph switches: joint connectivity).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] for a bad explicit edge list.
+    pub fn union_graph(&self) -> Result<Graph, ScenarioError> {
+        let mut edges = std::collections::BTreeMap::new();
+        let first = self.graph()?;
+        let rest = self.topology_switches()?;
+        for g in std::iter::once(&first).chain(rest.iter().map(|(_, g)| g)) {
+            for (i, j, w) in g.edges() {
+                edges.entry((i.min(j), i.max(j))).or_insert(w);
+            }
+        }
+        let list: Vec<_> = edges.into_iter().map(|((i, j), w)| (i, j, w)).collect();
+        Ok(Graph::from_edges(self.agent_count() as usize, &list))
     }
 
     /// The true inertia of agent `k`.

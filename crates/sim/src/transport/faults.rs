@@ -65,6 +65,15 @@ impl FaultPlan {
         u < p
     }
 
+    /// Whether no link drops or delays anything.
+    pub fn is_clean(&self) -> bool {
+        self.links
+            .iter()
+            .map(|(_, f)| f)
+            .chain(core::iter::once(&self.default))
+            .all(|f| f.drop <= 0.0 && f.delay == 0)
+    }
+
     /// The largest delay of any link.
     pub fn max_delay(&self) -> u64 {
         self.links
@@ -89,6 +98,7 @@ pub struct LinkFaults<T> {
     inner: T,
     plan: FaultPlan,
     links: Vec<Held>,
+    clean: bool,
 }
 
 impl<T: Transport> LinkFaults<T> {
@@ -103,12 +113,23 @@ impl<T: Transport> LinkFaults<T> {
                 dropped: 0,
             })
             .collect();
-        Self { inner, plan, links }
+        let clean = plan.is_clean();
+        Self {
+            inner,
+            plan,
+            links,
+            clean,
+        }
     }
 
     /// The wrapped endpoint.
     pub fn inner(&self) -> &T {
         &self.inner
+    }
+
+    /// Messages lost on every incoming link so far.
+    pub fn dropped_total(&self) -> u64 {
+        self.links.iter().map(|l| l.dropped).sum()
     }
 
     /// Messages lost on the link from `neighbor` so far.
@@ -130,8 +151,8 @@ impl<T: Transport> Transport for LinkFaults<T> {
     }
 
     fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError> {
-        if !self.inner.is_alive(neighbor) {
-            return Ok(None);
+        if self.clean {
+            return self.inner.latest(neighbor);
         }
         Ok(self
             .links
@@ -145,17 +166,30 @@ impl<T: Transport> Transport for LinkFaults<T> {
     fn receive(
         &mut self,
         neighbor: u32,
-        _step: u64,
+        step: u64,
     ) -> Result<Option<StateMessage>, TransportError> {
+        if self.clean {
+            return self.inner.receive(neighbor, step);
+        }
         self.latest(neighbor)
     }
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
         self.inner.barrier(step)?;
+        if self.clean {
+            return Ok(());
+        }
         let me = self.inner.agent();
         for link in &mut self.links {
             let fault = self.plan.link(link.agent, me);
-            if let Some(msg) = self.inner.receive(link.agent, step)? {
+            let got = self.inner.receive(link.agent, step)?;
+            if got.is_none() && !self.inner.is_alive(link.agent) {
+                // Dead: nothing more arrives, nothing held is used.
+                link.history.clear();
+                link.delivered = None;
+                continue;
+            }
+            if let Some(msg) = got {
                 let newer = link.history.back().is_none_or(|m| m.step < msg.step);
                 if newer {
                     if self.plan.dropped(link.agent, me, msg.step) {
