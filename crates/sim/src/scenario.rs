@@ -27,6 +27,14 @@
 //! mu = 5.0
 //! alpha = 1.0
 //! ```
+//!
+//! Optional sections: `[disturbance]` (none, constant, sinusoidal, bounded random),
+//! `[reference]` (the attitude reference of the tracking law), `[faults]` (default
+//! link `drop` probability and `delay` in steps, `[[faults.link]]` overrides,
+//! `[[faults.kill]]` agents killed at a time), `[[topology]]` (graphs switched in at
+//! given times; connectivity is required of their union), and `[record]`,
+//! `[observer]`, `[summary]` for what is recorded, measured and summarized. The
+//! bundled files under `scenarios/` and the simulator's tests show them in use.
 
 use std::f64::consts::PI;
 
