@@ -88,7 +88,7 @@ pub use trace_known::TraceKnownInertia;
 use nalgebra::{Matrix3, Vector3};
 
 use crate::Real;
-use crate::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
+use crate::attitude_error::{AntipodalPolicy, half_angle_error};
 use crate::law::{Neighbor, RigidBodyState};
 
 /// A virtual rate (`F` or `G`) and its analytic time derivative (`Ḟ` or `N`).
@@ -107,10 +107,20 @@ pub(crate) fn trace_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
 ) -> Coupling<T> {
     let mut value = Vector3::zeros();
     let mut rate = Vector3::zeros();
+    let half = T::lit(0.5);
     for n in neighbours {
-        let e = trace_error(&own.attitude, &n.attitude, &own.omega, &n.omega);
-        value += e.vector * n.weight;
-        rate += e.rate * n.weight;
+        // The vector and rate of `trace_error`, term for term (so bit-identical), without
+        // the potential's value, which the laws do not need.
+        let q = own.attitude.matrix().tr_mul(n.attitude.matrix());
+        let om = n.omega - q.tr_mul(&own.omega);
+        let v = Vector3::new(
+            (q.m32 - q.m23) * half,
+            (q.m13 - q.m31) * half,
+            (q.m21 - q.m12) * half,
+        );
+        let r = (Matrix3::identity() * q.trace() - q.transpose()) * om * half;
+        value += v * n.weight;
+        rate += r * n.weight;
     }
     let k = alpha * T::lit(2.0);
     Coupling {
@@ -216,6 +226,32 @@ pub(crate) fn adaptation_rate<T: Real>(
 mod tests {
     use super::*;
     use crate::SO3;
+    use crate::attitude_error::trace_error;
+
+    #[test]
+    fn trace_coupling_is_bit_identical_to_the_trace_error_function() {
+        let own = RigidBodyState {
+            attitude: SO3::exp(&Vector3::new(0.3, -0.2, 0.1)),
+            omega: Vector3::new(0.1, 0.2, 1.0),
+        };
+        for (i, angle) in [0.0, 1e-8, 0.4, 1.5, 2.5, 3.1, core::f64::consts::PI]
+            .into_iter()
+            .enumerate()
+        {
+            #[allow(clippy::cast_precision_loss)]
+            let axis = Vector3::new(1.0, -0.5 + i as f64 * 0.1, 0.25).normalize();
+            let n = Neighbor {
+                weight: 1.0,
+                attitude: own.attitude * SO3::exp(&(axis * angle)),
+                omega: Vector3::new(-0.3, 0.4, 0.9),
+            };
+            let c = trace_coupling(&own, [n], 0.5);
+            let e = trace_error(&own.attitude, &n.attitude, &own.omega, &n.omega);
+            // F = 2α Σ a e with α = 0.5: exactly e and ė.
+            assert_eq!(c.value, e.vector, "angle {angle}");
+            assert_eq!(c.rate, e.rate, "angle {angle}");
+        }
+    }
 
     #[test]
     fn fast_half_angle_path_matches_the_general_error_function() {
