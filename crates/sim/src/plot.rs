@@ -434,7 +434,7 @@ fn draw_panel<DB: DrawingBackend>(
     let mut chart = ChartBuilder::on(cell)
         .caption(caption, ("sans-serif", 20))
         .margin(10)
-        .margin_right(25)
+        .margin_right(35)
         .x_label_area_size(42)
         .y_label_area_size(75)
         .build_cartesian_2d(x.clone(), y.clone())?;
