@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::trace::impl_adaptive_law;
 use super::{
-    Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains, adaptation_rate, backstepping,
+    Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains, adaptive_output, backstepping,
     half_angle_coupling, sliding,
 };
 use crate::Real;
@@ -121,21 +121,9 @@ impl<T: Real> HalfAngleAdaptive<T> {
             self.sync.alpha(),
             self.policy,
         );
-        let s = sliding(own, &c, &self.sync);
-        let u = backstepping(j_hat, &own.omega, &c, &s, self.sync.mu());
-        let rate = adaptation_rate(
-            &s,
-            &c.rate,
-            &own.omega,
-            j_hat,
-            &self.adaptation,
-            self.sync.l(),
-            true,
-        );
-        Output {
-            command: u,
-            estimate_rate: rate,
-        }
+        adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, true, |_| {
+            Vector3::zeros()
+        })
     }
 }
 
@@ -177,21 +165,9 @@ impl<T: Real> HalfAngleRobustSign<T> {
             self.sync.alpha(),
             self.policy,
         );
-        let s = sliding(own, &c, &self.sync);
-        let u = backstepping(j_hat, &own.omega, &c, &s, self.sync.mu()) + self.sign.term(&s);
-        let rate = adaptation_rate(
-            &s,
-            &c.rate,
-            &own.omega,
-            j_hat,
-            &self.adaptation,
-            self.sync.l(),
-            false,
-        );
-        Output {
-            command: u,
-            estimate_rate: rate,
-        }
+        adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
+            self.sign.term(s)
+        })
     }
 }
 

@@ -201,6 +201,35 @@ pub(crate) fn backstepping<T: Real>(
     -(j * omega).cross(omega) + j * c.rate - s * mu
 }
 
+/// The adaptive laws' common step: sliding variable `s`, backstepping torque with the
+/// estimate `Ĵ` plus the law's robust term `robust(s)`, and the adaptation rate.
+#[inline]
+pub(crate) fn adaptive_output<T: Real>(
+    own: &RigidBodyState<T>,
+    j_hat: &Matrix3<T>,
+    c: &Coupling<T>,
+    sync: &SyncGains<T>,
+    adaptation: &Adaptation<T>,
+    symmetric: bool,
+    robust: impl FnOnce(&Vector3<T>) -> Vector3<T>,
+) -> crate::law::Output<Vector3<T>, Matrix3<T>> {
+    let s = sliding(own, c, sync);
+    let u = backstepping(j_hat, &own.omega, c, &s, sync.mu()) + robust(&s);
+    let rate = adaptation_rate(
+        &s,
+        &c.rate,
+        &own.omega,
+        j_hat,
+        adaptation,
+        sync.l(),
+        symmetric,
+    );
+    crate::law::Output {
+        command: u,
+        estimate_rate: rate,
+    }
+}
+
 /// `Ĵ̇ = −d l [s ρᵀ + (s×Ω)Ωᵀ] − d σ Ĵ` (exact gradient form), or its symmetric part
 /// (3.73) when `symmetric`.
 #[inline]

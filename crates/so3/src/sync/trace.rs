@@ -3,10 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{
-    Adaptation, SignRobust, SmoothRobust, SyncGains, adaptation_rate, backstepping, sliding,
-    trace_coupling,
-};
+use super::{Adaptation, SignRobust, SmoothRobust, SyncGains, adaptive_output, trace_coupling};
 use crate::Real;
 use crate::law::{AgentLaw, Neighbor, Output, RigidBodyState};
 
@@ -59,21 +56,9 @@ impl<T: Real> TraceAdaptive<T> {
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
-        let s = sliding(own, &c, &self.sync);
-        let u = backstepping(j_hat, &own.omega, &c, &s, self.sync.mu());
-        let rate = adaptation_rate(
-            &s,
-            &c.rate,
-            &own.omega,
-            j_hat,
-            &self.adaptation,
-            self.sync.l(),
-            false,
-        );
-        Output {
-            command: u,
-            estimate_rate: rate,
-        }
+        adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |_| {
+            Vector3::zeros()
+        })
     }
 }
 
@@ -110,21 +95,9 @@ impl<T: Real> TraceRobustSmooth<T> {
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
-        let s = sliding(own, &c, &self.sync);
-        let u = backstepping(j_hat, &own.omega, &c, &s, self.sync.mu()) + self.robust.term(&s);
-        let rate = adaptation_rate(
-            &s,
-            &c.rate,
-            &own.omega,
-            j_hat,
-            &self.adaptation,
-            self.sync.l(),
-            false,
-        );
-        Output {
-            command: u,
-            estimate_rate: rate,
-        }
+        adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
+            self.robust.term(s)
+        })
     }
 }
 
@@ -159,21 +132,9 @@ impl<T: Real> TraceRobustSign<T> {
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
-        let s = sliding(own, &c, &self.sync);
-        let u = backstepping(j_hat, &own.omega, &c, &s, self.sync.mu()) + self.sign.term(&s);
-        let rate = adaptation_rate(
-            &s,
-            &c.rate,
-            &own.omega,
-            j_hat,
-            &self.adaptation,
-            self.sync.l(),
-            false,
-        );
-        Output {
-            command: u,
-            estimate_rate: rate,
-        }
+        adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
+            self.sign.term(s)
+        })
     }
 }
 
