@@ -1,40 +1,60 @@
 //! Transport benchmarks: one-hop latency over iceoryx2 with blocking waits, and lockstep
-//! steps per second for 3, 13 and 50 agents as threads and as processes, against an
-//! in-process transport.
+//! steps per second for 3, 13 and 50 agents (a ring) as threads and as processes,
+//! against the in-process transport.
 //!
-//! Process runs re-execute this bench binary with the agent's parameters in an
-//! environment variable; each agent process times its own loop (after the rendezvous),
-//! and the slowest agent's time is the run's time.
+//! Every network is set up once per benchmark (nodes, services, ports, the rendezvous
+//! and a warm-up) and then measured over many steps: each criterion iteration is one
+//! lockstep step of the whole network. The driver sends every agent "run `n` more
+//! steps" and times until every agent has reported back (wall clock of the driver).
+//!
+//! Process networks re-execute this bench binary with the agent's parameters in an
+//! environment variable; commands go to an agent process's stdin, its replies come from
+//! its stdout.
+//!
+//! Knobs (environment): `FORMATION_BENCH_SPIN_US` (spin before blocking),
+//! `FORMATION_BENCH_YIELD_US` (yield before blocking), `FORMATION_BENCH_POLL_MS`
+//! (liveness poll). Select cases with criterion's name filter as usual; a network is
+//! only set up for a case that runs.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::hint::black_box;
-use std::path::Path;
-use std::process::{Command, Stdio};
-use std::sync::{Arc, Barrier, Mutex};
+use std::io::{BufRead, BufReader, Write};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::sync::mpsc;
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion};
-use formation_sim::supervisor::Supervisor;
+use formation_sim::transport::Transport;
 use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links};
-use formation_sim::transport::{Transport, TransportError};
+use formation_sim::transport::inproc::InprocBus;
 use formation_wire::StateMessage;
 
 const ENV: &str = "FORMATION_BENCH_AGENT";
 
+/// Lockstep steps every network runs once after setup, before any measurement.
+const WARMUP: u64 = 300;
+
 fn ring(n: u32) -> Vec<(u32, u32)> {
     (0..n).map(|i| (i, (i + 1) % n)).collect()
+}
+
+fn env_duration_us(name: &str) -> Option<Duration> {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .map(Duration::from_micros)
 }
 
 fn options(domain: &Domain, run: &str) -> IpcOptions {
     let mut o = IpcOptions::lockstep(domain.clone(), run);
     o.deadline = Duration::from_secs(30);
     o.connect_timeout = Duration::from_secs(60);
-    // Busy-poll before blocking; override with FORMATION_BENCH_SPIN_US to explore.
-    if let Some(us) = std::env::var("FORMATION_BENCH_SPIN_US")
-        .ok()
-        .and_then(|v| v.parse().ok())
-    {
-        o.spin = Duration::from_micros(us);
+    if let Some(d) = env_duration_us("FORMATION_BENCH_SPIN_US") {
+        o.spin = d;
+    }
+    if let Some(d) = env_duration_us("FORMATION_BENCH_YIELD_US") {
+        o.yield_for = d;
     }
     if let Some(ms) = std::env::var("FORMATION_BENCH_POLL_MS")
         .ok()
@@ -45,246 +65,339 @@ fn options(domain: &Domain, run: &str) -> IpcOptions {
     o
 }
 
-/// The lockstep loop of one agent without any law: publish, barrier, read neighbours.
-fn lockstep<T: Transport>(t: &mut T, neighbours: &[u32], steps: u64) -> Duration {
-    let agent = t.agent();
+/// One agent's side of a lockstep network without any law, the same transport calls as
+/// the agent loop: barrier on exchange `k`, read the neighbours' exchange `k`, publish
+/// `k + 1`. Runs the warm-up, then one batch per command; `reply` gets each batch's time.
+fn agent<T: Transport>(
+    t: &mut T,
+    neighbours: &[u32],
+    commands: impl Iterator<Item = u64>,
+    mut reply: impl FnMut(Duration),
+) {
     let mut msg = StateMessage {
-        agent,
+        agent: t.agent(),
         ..StateMessage::default()
     };
     t.publish(&msg).unwrap();
-    t.barrier(0).unwrap();
-    // Untimed warm-up: every agent past its start-up transient.
-    let mut start = Instant::now();
-    for k in 1..=WARMUP + steps {
-        if k == WARMUP + 1 {
-            start = Instant::now();
+    let mut k = 0;
+    let mut run = |t: &mut T, steps: u64| {
+        for _ in 0..steps {
+            t.barrier(k).unwrap();
+            for &j in neighbours {
+                black_box(t.receive(j, k).unwrap());
+            }
+            k += 1;
+            msg.step = k;
+            t.publish(&msg).unwrap();
         }
-        for &j in neighbours {
-            black_box(t.latest(j).unwrap());
-        }
-        msg.step = k;
-        msg.sequence = k;
-        t.publish(&msg).unwrap();
-        t.barrier(k).unwrap();
-    }
-    start.elapsed()
-}
-
-/// Lockstep steps run before the timed ones.
-const WARMUP: u64 = 300;
-
-/// A minimal in-process transport: shared table, global barrier.
-#[derive(Clone)]
-struct Shared {
-    table: Arc<Mutex<Vec<Option<StateMessage>>>>,
-    barrier: Arc<Barrier>,
-}
-
-struct InProc {
-    agent: u32,
-    shared: Shared,
-}
-
-impl Transport for InProc {
-    fn agent(&self) -> u32 {
-        self.agent
-    }
-    fn publish(&mut self, msg: &StateMessage) -> Result<(), TransportError> {
-        self.shared.barrier.wait();
-        self.shared.table.lock().unwrap()[self.agent as usize] = Some(*msg);
-        Ok(())
-    }
-    fn latest(&mut self, neighbor: u32) -> Result<Option<StateMessage>, TransportError> {
-        Ok(self.shared.table.lock().unwrap()[neighbor as usize])
-    }
-    fn receive(
-        &mut self,
-        neighbor: u32,
-        _step: u64,
-    ) -> Result<Option<StateMessage>, TransportError> {
-        self.latest(neighbor)
-    }
-    fn barrier(&mut self, _step: u64) -> Result<(), TransportError> {
-        self.shared.barrier.wait();
-        Ok(())
-    }
-    fn is_alive(&self, _neighbor: u32) -> bool {
-        true
-    }
-}
-
-fn neighbour_lists(n: u32) -> Vec<Vec<u32>> {
-    let links = Links::undirected(n as usize, &ring(n)).unwrap();
-    (0..n).map(|k| links.neighbors(k).to_vec()).collect()
-}
-
-/// Runs `n` agents as threads for `steps`; returns the slowest agent's loop time.
-fn threads_inproc(n: u32, steps: u64) -> Duration {
-    let shared = Shared {
-        table: Arc::new(Mutex::new(vec![None; n as usize])),
-        barrier: Arc::new(Barrier::new(n as usize)),
     };
-    let lists = neighbour_lists(n);
-    std::thread::scope(|s| {
-        let hs: Vec<_> = (0..n)
-            .map(|k| {
-                let mut t = InProc {
-                    agent: k,
-                    shared: shared.clone(),
-                };
-                let l = &lists[k as usize];
-                s.spawn(move || lockstep(&mut t, l, steps))
-            })
-            .collect();
-        hs.into_iter().map(|h| h.join().unwrap()).max().unwrap()
-    })
+    run(t, WARMUP);
+    reply(Duration::ZERO);
+    for steps in commands {
+        let start = Instant::now();
+        run(t, steps);
+        reply(start.elapsed());
+    }
 }
 
-fn threads_ipc(n: u32, steps: u64) -> Duration {
+/// A network set up once, driven batch by batch.
+trait Net {
+    /// Runs `steps` more lockstep steps on every agent; the driver's wall time.
+    fn run(&mut self, steps: u64) -> Duration;
+}
+
+/// Agents as threads of this process, each owning its endpoint.
+struct ThreadNet {
+    commands: Vec<mpsc::Sender<u64>>,
+    replies: mpsc::Receiver<Duration>,
+    handles: Vec<JoinHandle<()>>,
+}
+
+impl ThreadNet {
+    /// `make(k)` builds agent `k`'s endpoint inside its thread (iceoryx2 endpoints
+    /// rendezvous with their neighbours, so all must connect concurrently).
+    fn launch<T: Transport + 'static>(
+        n: u32,
+        make: impl Fn(u32) -> T + Send + Sync + Clone + 'static,
+    ) -> Self {
+        let links = Links::undirected(n as usize, &ring(n)).unwrap();
+        let (reply_tx, replies) = mpsc::channel();
+        let mut commands = Vec::new();
+        let mut handles = Vec::new();
+        for k in 0..n {
+            let (tx, rx) = mpsc::channel::<u64>();
+            commands.push(tx);
+            let neighbours = links.neighbors(k).to_vec();
+            let reply = reply_tx.clone();
+            let make = make.clone();
+            handles.push(std::thread::spawn(move || {
+                let mut t = make(k);
+                agent(&mut t, &neighbours, rx.into_iter(), |d| {
+                    reply.send(d).unwrap();
+                });
+            }));
+        }
+        let net = Self {
+            commands,
+            replies,
+            handles,
+        };
+        for _ in 0..n {
+            net.replies.recv().unwrap();
+        }
+        net
+    }
+}
+
+impl Net for ThreadNet {
+    fn run(&mut self, steps: u64) -> Duration {
+        let start = Instant::now();
+        for c in &self.commands {
+            c.send(steps).unwrap();
+        }
+        for _ in &self.commands {
+            self.replies.recv().unwrap();
+        }
+        start.elapsed()
+    }
+}
+
+impl Drop for ThreadNet {
+    fn drop(&mut self) {
+        self.commands.clear();
+        for h in self.handles.drain(..) {
+            h.join().unwrap();
+        }
+    }
+}
+
+fn inproc_threads(n: u32) -> ThreadNet {
+    let links = Links::undirected(n as usize, &ring(n)).unwrap();
+    let bus = InprocBus::new(n as usize);
+    ThreadNet::launch(n, move |k| bus.endpoint(k, links.neighbors(k).to_vec()))
+}
+
+fn ipc_threads(n: u32) -> ThreadNet {
     let domain = Domain::unique("fmb_thr").unwrap();
     let links = Links::undirected(n as usize, &ring(n)).unwrap();
-    std::thread::scope(|s| {
-        let hs: Vec<_> = (0..n)
-            .map(|k| {
-                let (links, domain) = (&links, &domain);
-                s.spawn(move || {
-                    let mut t =
-                        IceoryxTransport::connect(options(domain, "thr"), links, k).unwrap();
-                    let l = links.neighbors(k).to_vec();
-                    lockstep(&mut t, &l, steps)
-                })
-            })
-            .collect();
-        hs.into_iter().map(|h| h.join().unwrap()).max().unwrap()
+    ThreadNet::launch(n, move |k| {
+        IceoryxTransport::connect(options(&domain, "thr"), &links, k).unwrap()
     })
 }
 
-fn processes_ipc(n: u32, steps: u64, dir: &Path) -> Duration {
-    let domain = Domain::unique("fmb_proc").unwrap();
-    let exe = std::env::current_exe().unwrap();
-    let mut commands = Vec::new();
-    let mut outs = Vec::new();
-    for k in 0..n {
-        let out = dir.join(format!("{}-{k}.txt", domain.prefix()));
-        let mut c = Command::new(&exe);
-        c.env(
-            ENV,
-            format!("{};{k};{n};{steps};{}", domain.prefix(), out.display()),
-        )
-        .stdout(Stdio::null())
-        .stderr(Stdio::inherit());
-        commands.push((k, c));
-        outs.push(out);
-    }
-    let sup = Supervisor::launch(commands).unwrap();
-    let exits = sup.wait(Duration::from_secs(600)).unwrap();
-    assert!(
-        exits
-            .iter()
-            .all(formation_sim::supervisor::AgentExit::succeeded)
-    );
-    outs.iter()
-        .map(|p| Duration::from_nanos(std::fs::read_to_string(p).unwrap().trim().parse().unwrap()))
-        .max()
-        .unwrap()
+/// Agents as processes: one child per agent, commanded through its stdin.
+struct ProcessNet {
+    children: Vec<(Child, ChildStdin, BufReader<ChildStdout>)>,
 }
 
-/// Entry of an agent process of [`processes_ipc`].
+impl ProcessNet {
+    fn launch(n: u32) -> Self {
+        let domain = Domain::unique("fmb_proc").unwrap();
+        let exe = std::env::current_exe().unwrap();
+        let mut children: Vec<_> = (0..n)
+            .map(|k| {
+                let mut child = Command::new(&exe)
+                    .env(ENV, format!("{};{k};{n}", domain.prefix()))
+                    .stdin(Stdio::piped())
+                    .stdout(Stdio::piped())
+                    .stderr(Stdio::inherit())
+                    .spawn()
+                    .unwrap();
+                let stdin = child.stdin.take().unwrap();
+                let stdout = BufReader::new(child.stdout.take().unwrap());
+                (child, stdin, stdout)
+            })
+            .collect();
+        let mut line = String::new();
+        for (_, _, out) in &mut children {
+            line.clear();
+            out.read_line(&mut line).unwrap();
+            assert_eq!(line.trim(), "0", "agent process failed its warm-up");
+        }
+        Self { children }
+    }
+}
+
+impl Net for ProcessNet {
+    fn run(&mut self, steps: u64) -> Duration {
+        let start = Instant::now();
+        for (_, stdin, _) in &mut self.children {
+            writeln!(stdin, "{steps}").unwrap();
+            stdin.flush().unwrap();
+        }
+        let mut line = String::new();
+        for (_, _, out) in &mut self.children {
+            line.clear();
+            out.read_line(&mut line).unwrap();
+            assert!(!line.is_empty(), "an agent process ended early");
+        }
+        start.elapsed()
+    }
+}
+
+impl Drop for ProcessNet {
+    fn drop(&mut self) {
+        for (mut child, stdin, _) in self.children.drain(..) {
+            drop(stdin);
+            let _ = child.wait();
+        }
+    }
+}
+
+/// Entry of an agent process of [`ProcessNet`]: steps on command from stdin until EOF.
 fn agent_process(spec: &str) {
     let f: Vec<&str> = spec.split(';').collect();
-    let [prefix, k, n, steps, out] = f[..] else {
+    let [prefix, k, n] = f[..] else {
         panic!("bad spec {spec}")
     };
-    let (k, n, steps): (u32, u32, u64) = (
-        k.parse().unwrap(),
-        n.parse().unwrap(),
-        steps.parse().unwrap(),
-    );
+    let (k, n): (u32, u32) = (k.parse().unwrap(), n.parse().unwrap());
     let links = Links::undirected(n as usize, &ring(n)).unwrap();
     let mut t =
         IceoryxTransport::connect(options(&Domain::new(prefix).unwrap(), "proc"), &links, k)
             .unwrap();
-    let l = links.neighbors(k).to_vec();
-    let took = lockstep(&mut t, &l, steps);
+    let stdin = std::io::stdin();
+    let commands = stdin
+        .lock()
+        .lines()
+        .map_while(Result::ok)
+        .map(|l| l.trim().parse::<u64>().unwrap());
+    let mut out = std::io::stdout().lock();
+    agent(&mut t, links.neighbors(k), commands, |d| {
+        writeln!(out, "{}", d.as_nanos()).unwrap();
+        out.flush().unwrap();
+    });
     if std::env::var_os("FORMATION_BENCH_VERBOSE").is_some() {
-        eprintln!("agent {k}: {steps} steps in {took:?}, {:?}", t.wait_stats());
+        eprintln!("agent {k}: {:?}", t.wait_stats());
     }
-    std::fs::write(out, took.as_nanos().to_string()).unwrap();
 }
 
-/// One hop: agent 0 publishes, agent 1 waits (blocking, after a short spin) and
-/// answers; half the round trip.
-fn one_hop(iters: u64, spin: Duration) -> Duration {
-    let domain = Domain::unique("fmb_hop").unwrap();
-    let options = |d: &Domain, r: &str| {
-        let mut o = options(d, r);
-        o.spin = spin;
-        o
-    };
-    let links = Links::undirected(2, &[(0, 1)]).unwrap();
-    std::thread::scope(|s| {
-        let links = &links;
-        let domain = &domain;
-        let echo = s.spawn(move || {
-            let mut t = IceoryxTransport::connect(options(domain, "hop"), links, 1).unwrap();
-            let mut msg = StateMessage {
-                agent: 1,
-                ..StateMessage::default()
-            };
-            for k in 0..=iters {
-                t.barrier(k).unwrap();
-                msg.step = k;
-                msg.sequence = k + 1;
-                t.publish(&msg).unwrap();
-            }
-        });
-        let mut t = IceoryxTransport::connect(options(domain, "hop"), links, 0).unwrap();
-        // Warm-up exchange 0, then time the rest.
-        let mut msg = StateMessage {
-            sequence: 1,
-            ..StateMessage::default()
-        };
-        t.publish(&msg).unwrap();
-        t.barrier(0).unwrap();
-        let start = Instant::now();
-        for k in 1..=iters {
-            msg.step = k;
-            msg.sequence = k + 1;
-            t.publish(&msg).unwrap();
-            t.barrier(k).unwrap();
+/// One hop, set up once: a ping-pong of two agents. The pinger publishes exchange
+/// `k` and blocks in its barrier; the echo, blocked in its barrier, wakes, reads it and
+/// publishes its own `k`, which wakes the pinger. An iteration is one hop: half a round
+/// trip.
+struct HopNet {
+    inner: ThreadNet,
+}
+
+impl HopNet {
+    fn launch(spin: Duration, yield_for: Duration) -> Self {
+        let domain = Domain::unique("fmb_hop").unwrap();
+        let links = Links::undirected(2, &[(0, 1)]).unwrap();
+        let (reply_tx, replies) = mpsc::channel();
+        let mut commands = Vec::new();
+        let mut handles = Vec::new();
+        for k in 0..2u32 {
+            let (tx, rx) = mpsc::channel::<u64>();
+            commands.push(tx);
+            let reply = reply_tx.clone();
+            let (domain, links) = (domain.clone(), links.clone());
+            handles.push(std::thread::spawn(move || {
+                let mut o = options(&domain, "hop");
+                o.spin = spin;
+                o.yield_for = yield_for;
+                let mut t = IceoryxTransport::connect(o, &links, k).unwrap();
+                let mut msg = StateMessage {
+                    agent: k,
+                    ..StateMessage::default()
+                };
+                let mut step = 0;
+                let mut exchange = |t: &mut IceoryxTransport| {
+                    msg.step = step;
+                    if k == 0 {
+                        t.publish(&msg).unwrap();
+                        t.barrier(step).unwrap();
+                        black_box(t.receive(1, step).unwrap());
+                    } else {
+                        t.barrier(step).unwrap();
+                        black_box(t.receive(0, step).unwrap());
+                        t.publish(&msg).unwrap();
+                    }
+                    step += 1;
+                };
+                for _ in 0..WARMUP {
+                    exchange(&mut t);
+                }
+                reply.send(Duration::ZERO).unwrap();
+                for n in rx {
+                    let start = Instant::now();
+                    for _ in 0..n {
+                        exchange(&mut t);
+                    }
+                    reply.send(start.elapsed()).unwrap();
+                }
+            }));
         }
-        let took = start.elapsed();
-        echo.join().unwrap();
-        took / 2
-    })
+        for _ in 0..2 {
+            replies.recv().unwrap();
+        }
+        Self {
+            inner: ThreadNet {
+                commands,
+                replies,
+                handles,
+            },
+        }
+    }
+}
+
+impl Net for HopNet {
+    fn run(&mut self, hops: u64) -> Duration {
+        // One exchange is a round trip, two hops.
+        self.inner.run(hops) / 2
+    }
+}
+
+/// Times `iters` iterations on the network `make` builds the first time criterion runs
+/// this benchmark (never, if a filter excludes it); the network lives until `slot` is
+/// dropped.
+fn bench_net<N: Net>(
+    b: &mut criterion::Bencher<'_>,
+    slot: &mut Option<N>,
+    make: impl FnOnce() -> N,
+) {
+    let net = slot.get_or_insert_with(make);
+    b.iter_custom(|iters| net.run(iters));
 }
 
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("one_hop_latency");
-    g.bench_function("iceoryx2_threads_blocking", |b| {
-        b.iter_custom(|i| one_hop(i, Duration::ZERO));
-    });
-    g.bench_function("iceoryx2_threads_spin20us", |b| {
-        b.iter_custom(|i| one_hop(i, Duration::from_micros(20)));
-    });
-    g.bench_function("iceoryx2_threads_spin1ms", |b| {
-        b.iter_custom(|i| one_hop(i, Duration::from_millis(1)));
-    });
+    for (name, spin, yield_for) in [
+        ("iceoryx2_threads_blocking", Duration::ZERO, Duration::ZERO),
+        (
+            "iceoryx2_threads_spin20us",
+            Duration::from_micros(20),
+            Duration::ZERO,
+        ),
+        (
+            "iceoryx2_threads_yield20us",
+            Duration::ZERO,
+            Duration::from_micros(20),
+        ),
+    ] {
+        let mut net = None;
+        g.bench_function(name, |b| {
+            bench_net(b, &mut net, || HopNet::launch(spin, yield_for));
+        });
+    }
     g.finish();
 
     // One iteration = one lockstep step of the whole network.
-    let dir = std::env::temp_dir();
     let mut g = c.benchmark_group("lockstep_step");
+    g.sample_size(20);
     for n in [3u32, 13, 50] {
+        let mut net = None;
         g.bench_with_input(BenchmarkId::new("in_process_threads", n), &n, |b, &n| {
-            b.iter_custom(|iters| threads_inproc(n, iters));
+            bench_net(b, &mut net, || inproc_threads(n));
         });
+        drop(net);
+        let mut net = None;
         g.bench_with_input(BenchmarkId::new("iceoryx2_threads", n), &n, |b, &n| {
-            b.iter_custom(|iters| threads_ipc(n, iters));
+            bench_net(b, &mut net, || ipc_threads(n));
         });
+        drop(net);
+        let mut net = None;
         g.bench_with_input(BenchmarkId::new("iceoryx2_processes", n), &n, |b, &n| {
-            b.iter_custom(|iters| processes_ipc(n, iters, &dir));
+            bench_net(b, &mut net, || ProcessNet::launch(n));
         });
     }
     g.finish();

@@ -284,6 +284,9 @@ pub struct IpcOptions {
     pub liveness_poll: Duration,
     /// Busy-poll this long before blocking on the wake event (0: block at once).
     pub spin: Duration,
+    /// After the spin, yield the processor this long before blocking (0: no yield
+    /// phase).
+    pub yield_for: Duration,
     /// How long [`IceoryxTransport::connect`] waits for the neighbours to appear.
     pub connect_timeout: Duration,
     /// Observers (recorders) that subscribe to every state service besides the agents.
@@ -308,6 +311,7 @@ impl IpcOptions {
             deadline: Duration::from_millis(500),
             liveness_poll: Duration::from_millis(50),
             spin: Duration::ZERO,
+            yield_for: Duration::ZERO,
             connect_timeout: Duration::from_secs(10),
             observers: 0,
             max_delay: 0,
@@ -787,8 +791,13 @@ impl IceoryxTransport {
                     continue;
                 }
             }
-            if now.duration_since(start) < self.options.spin {
+            let waited = now.duration_since(start);
+            if waited < self.options.spin {
                 core::hint::spin_loop();
+                continue;
+            }
+            if waited < self.options.spin + self.options.yield_for {
+                std::thread::yield_now();
                 continue;
             }
             let wait = self
