@@ -11,7 +11,8 @@
 //! environment variable; commands go to an agent process's stdin, its replies come from
 //! its stdout.
 //!
-//! Knobs (environment): `FORMATION_BENCH_SPIN_US` (spin before blocking),
+//! Knobs (environment, overriding the defaults of [`IpcOptions::lockstep`] in the
+//! default cases): `FORMATION_BENCH_SPIN_US` (spin before blocking),
 //! `FORMATION_BENCH_YIELD_US` (yield before blocking), `FORMATION_BENCH_POLL_MS`
 //! (liveness poll). Select cases with criterion's name filter as usual; a network is
 //! only set up for a case that runs.
@@ -177,11 +178,15 @@ fn inproc_threads(n: u32) -> ThreadNet {
     ThreadNet::launch(n, move |k| bus.endpoint(k, links.neighbors(k).to_vec()))
 }
 
-fn ipc_threads(n: u32) -> ThreadNet {
+fn ipc_threads(n: u32, block_at_once: bool) -> ThreadNet {
     let domain = Domain::unique("fmb_thr").unwrap();
     let links = Links::undirected(n as usize, &ring(n)).unwrap();
     ThreadNet::launch(n, move |k| {
-        IceoryxTransport::connect(options(&domain, "thr"), &links, k).unwrap()
+        let mut o = options(&domain, "thr");
+        if block_at_once {
+            o.yield_for = Duration::ZERO;
+        }
+        IceoryxTransport::connect(o, &links, k).unwrap()
     })
 }
 
@@ -191,13 +196,17 @@ struct ProcessNet {
 }
 
 impl ProcessNet {
-    fn launch(n: u32) -> Self {
+    /// `n` agent processes; `block_at_once` turns the yield phase off.
+    fn launch(n: u32, block_at_once: bool) -> Self {
         let domain = Domain::unique("fmb_proc").unwrap();
         let exe = std::env::current_exe().unwrap();
         let mut children: Vec<_> = (0..n)
             .map(|k| {
                 let mut child = Command::new(&exe)
-                    .env(ENV, format!("{};{k};{n}", domain.prefix()))
+                    .env(
+                        ENV,
+                        format!("{};{k};{n};{}", domain.prefix(), u8::from(block_at_once)),
+                    )
                     .stdin(Stdio::piped())
                     .stdout(Stdio::piped())
                     .stderr(Stdio::inherit())
@@ -247,14 +256,16 @@ impl Drop for ProcessNet {
 /// Entry of an agent process of [`ProcessNet`]: steps on command from stdin until EOF.
 fn agent_process(spec: &str) {
     let f: Vec<&str> = spec.split(';').collect();
-    let [prefix, k, n] = f[..] else {
+    let [prefix, k, n, block_at_once] = f[..] else {
         panic!("bad spec {spec}")
     };
     let (k, n): (u32, u32) = (k.parse().unwrap(), n.parse().unwrap());
     let links = Links::undirected(n as usize, &ring(n)).unwrap();
-    let mut t =
-        IceoryxTransport::connect(options(&Domain::new(prefix).unwrap(), "proc"), &links, k)
-            .unwrap();
+    let mut o = options(&Domain::new(prefix).unwrap(), "proc");
+    if block_at_once == "1" {
+        o.yield_for = Duration::ZERO;
+    }
+    let mut t = IceoryxTransport::connect(o, &links, k).unwrap();
     let stdin = std::io::stdin();
     let commands = stdin
         .lock()
@@ -361,17 +372,20 @@ fn bench_net<N: Net>(
 
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("one_hop_latency");
+    let default = IpcOptions::lockstep(Domain::new("unused").unwrap(), "unused");
     for (name, spin, yield_for) in [
-        ("iceoryx2_threads_blocking", Duration::ZERO, Duration::ZERO),
+        // The defaults: yield while polling, block after `yield_for`.
+        ("iceoryx2_threads_default", default.spin, default.yield_for),
+        // Asleep in the kernel at once: every hop is a wake-up.
+        (
+            "iceoryx2_threads_block_at_once",
+            Duration::ZERO,
+            Duration::ZERO,
+        ),
         (
             "iceoryx2_threads_spin20us",
             Duration::from_micros(20),
             Duration::ZERO,
-        ),
-        (
-            "iceoryx2_threads_yield20us",
-            Duration::ZERO,
-            Duration::from_micros(20),
         ),
     ] {
         let mut net = None;
@@ -392,13 +406,30 @@ fn benches(c: &mut Criterion) {
         drop(net);
         let mut net = None;
         g.bench_with_input(BenchmarkId::new("iceoryx2_threads", n), &n, |b, &n| {
-            bench_net(b, &mut net, || ipc_threads(n));
+            bench_net(b, &mut net, || ipc_threads(n, false));
         });
         drop(net);
         let mut net = None;
         g.bench_with_input(BenchmarkId::new("iceoryx2_processes", n), &n, |b, &n| {
-            bench_net(b, &mut net, || ProcessNet::launch(n));
+            bench_net(b, &mut net, || ProcessNet::launch(n, false));
         });
+        drop(net);
+        if n == 13 {
+            // The same without the yield phase, for comparison.
+            let mut net = None;
+            g.bench_with_input(
+                BenchmarkId::new("iceoryx2_threads_block_at_once", n),
+                &n,
+                |b, &n| bench_net(b, &mut net, || ipc_threads(n, true)),
+            );
+            drop(net);
+            let mut net = None;
+            g.bench_with_input(
+                BenchmarkId::new("iceoryx2_processes_block_at_once", n),
+                &n,
+                |b, &n| bench_net(b, &mut net, || ProcessNet::launch(n, true)),
+            );
+        }
     }
     g.finish();
 }

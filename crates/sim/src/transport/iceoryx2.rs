@@ -5,7 +5,11 @@
 //! - `formation/R/agent/k/state` — publish-subscribe of [`StateMessage`]: agent `k` is
 //!   the only publisher, each agent reading `k` (and an optional observer) subscribes.
 //! - `formation/R/agent/k/wake` — event: every agent that `k` reads notifies it after
-//!   publishing, so `k` blocks in [`Transport::barrier`] instead of spinning.
+//!   publishing, so that `k`, waiting in [`Transport::barrier`], wakes. A barrier first
+//!   polls while yielding the processor ([`IpcOptions::yield_for`]) and blocks on the
+//!   event only after that; iceoryx2 sends a notification through the kernel only to a
+//!   listener that has consumed the previous one, so a neighbour that is never blocked
+//!   costs its notifiers no system call.
 //!
 //! Service limits are computed from the graph ([`Links`]), never the small defaults:
 //! subscribers per state service = the largest out-degree + observers, notifiers per wake
@@ -284,8 +288,8 @@ pub struct IpcOptions {
     pub liveness_poll: Duration,
     /// Busy-poll this long before blocking on the wake event (0: block at once).
     pub spin: Duration,
-    /// After the spin, yield the processor this long before blocking (0: no yield
-    /// phase).
+    /// After the spin, yield the processor (poll, `sched_yield`, poll, …) this long
+    /// before blocking on the wake event (0: block right after the spin).
     pub yield_for: Duration,
     /// How long [`IceoryxTransport::connect`] waits for the neighbours to appear.
     pub connect_timeout: Duration,
@@ -299,10 +303,16 @@ pub struct IpcOptions {
 }
 
 impl IpcOptions {
-    /// Lockstep options with a 500 ms deadline, 50 ms liveness poll, no spin (block at
-    /// once: on a machine with fewer cores than agents spinning only delays the
-    /// neighbour it waits for; raise [`IpcOptions::spin`] when every agent has its own
-    /// core) and a 10 s connect timeout.
+    /// Lockstep options with a 500 ms deadline, 50 ms liveness poll, no spin, 1 ms of
+    /// yielding before blocking, and a 10 s connect timeout.
+    ///
+    /// Why yield and not spin or block at once: with fewer cores than agents, a
+    /// spinning agent holds the core the neighbour it waits for needs, and an agent
+    /// that blocks at once pays a wake-up through the kernel (a datagram, a context
+    /// switch, on a virtual machine an inter-processor interrupt) for every exchange.
+    /// Yielding lets the neighbours run, and the waiter sees their message on its next
+    /// turn without being woken; only a wait longer than [`IpcOptions::yield_for`]
+    /// blocks. Raise [`IpcOptions::spin`] only when every agent has a core of its own.
     pub fn lockstep(domain: Domain, run: &str) -> Self {
         Self {
             domain,
@@ -311,7 +321,7 @@ impl IpcOptions {
             deadline: Duration::from_millis(500),
             liveness_poll: Duration::from_millis(50),
             spin: Duration::ZERO,
-            yield_for: Duration::ZERO,
+            yield_for: Duration::from_millis(1),
             connect_timeout: Duration::from_secs(10),
             observers: 0,
             max_delay: 0,
@@ -395,6 +405,7 @@ pub struct IceoryxTransport {
     waits: WaitStats,
     last_heartbeat: Instant,
     woken_by: Vec<usize>,
+    missing: Vec<usize>,
     sequence: u64,
     // The node owns every port's resources; it is dropped last.
     node: Node<Ipc>,
@@ -436,6 +447,59 @@ fn rendezvous(
         }
         std::thread::sleep(Duration::from_micros(500));
     }
+}
+
+/// Drains one subscriber, validating each message: accepted ones go to the link's
+/// history, rejected ones are counted and reported in `events`.
+fn drain(
+    link: &mut Inbound,
+    history_len: usize,
+    max_step: u64,
+    now: Instant,
+    agent: u32,
+    own_time: f64,
+    events: &mut Vec<Event>,
+) -> Result<(), TransportError> {
+    while let Some(sample) = link.subscriber.receive().map_err(backend)? {
+        let msg = *sample.payload();
+        drop(sample);
+        if !link.alive {
+            continue;
+        }
+        let expect = Expectation {
+            sender: link.agent,
+            last_sequence: link.last_sequence,
+            max_step,
+        };
+        link.last_heard = Some(now);
+        match validate(&msg, &expect) {
+            Ok(()) => {
+                link.last_sequence = Some(msg.sequence);
+                link.pending_rejected = 0;
+                link.stats.accepted += 1;
+                if link.history.len() >= history_len {
+                    link.history.pop_front();
+                }
+                link.history.push_back(msg);
+            }
+            Err(rejection) => {
+                link.stats.rejected += 1;
+                link.pending_rejected = link.pending_rejected.saturating_add(1);
+                events.push(Event {
+                    time: own_time,
+                    agent: link.agent,
+                    kind: "message_rejected".to_owned(),
+                    detail: format!(
+                        "agent {agent} rejected a message of agent {} ({}): {rejection}; {} rejected so far",
+                        link.agent,
+                        rejection.kind(),
+                        link.stats.rejected
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 impl IceoryxTransport {
@@ -542,6 +606,7 @@ impl IceoryxTransport {
             waits: WaitStats::default(),
             last_heartbeat: Instant::now(),
             woken_by: Vec::new(),
+            missing: Vec::new(),
             sequence: 0,
             node,
         })
@@ -583,47 +648,35 @@ impl IceoryxTransport {
         let max_step = self.max_step();
         let now = Instant::now();
         for link in &mut self.inbound {
-            loop {
-                let sample = link.subscriber.receive().map_err(backend)?;
-                let Some(sample) = sample else { break };
-                let msg = *sample.payload();
-                drop(sample);
-                if !link.alive {
-                    continue;
-                }
-                let expect = Expectation {
-                    sender: link.agent,
-                    last_sequence: link.last_sequence,
+            drain(
+                link,
+                self.history_len,
+                max_step,
+                now,
+                self.agent,
+                self.own_time,
+                &mut self.events,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Drains the subscribers of the links `indices` only (a barrier polling the
+    /// neighbours it still waits for).
+    fn pump_some(&mut self, indices: &[usize]) -> Result<(), TransportError> {
+        let max_step = self.max_step();
+        let now = Instant::now();
+        for &i in indices {
+            if let Some(link) = self.inbound.get_mut(i) {
+                drain(
+                    link,
+                    self.history_len,
                     max_step,
-                };
-                link.last_heard = Some(now);
-                match validate(&msg, &expect) {
-                    Ok(()) => {
-                        link.last_sequence = Some(msg.sequence);
-                        link.pending_rejected = 0;
-                        link.stats.accepted += 1;
-                        if link.history.len() >= self.history_len {
-                            link.history.pop_front();
-                        }
-                        link.history.push_back(msg);
-                    }
-                    Err(rejection) => {
-                        link.stats.rejected += 1;
-                        link.pending_rejected = link.pending_rejected.saturating_add(1);
-                        self.events.push(Event {
-                            time: self.own_time,
-                            agent: link.agent,
-                            kind: "message_rejected".to_owned(),
-                            detail: format!(
-                                "agent {} rejected a message of agent {} ({}): {rejection}; {} rejected so far",
-                                self.agent,
-                                link.agent,
-                                rejection.kind(),
-                                link.stats.rejected
-                            ),
-                        });
-                    }
-                }
+                    now,
+                    self.agent,
+                    self.own_time,
+                    &mut self.events,
+                )?;
             }
         }
         Ok(())
@@ -735,9 +788,11 @@ impl IceoryxTransport {
     fn lockstep_barrier(&mut self, step: u64) -> Result<(), TransportError> {
         let start = Instant::now();
         let mut last_check = start;
-        let mut missing = Vec::new();
+        // Reused across barriers: a waiting barrier allocates nothing.
+        let mut missing = std::mem::take(&mut self.missing);
+        missing.clear();
+        self.pump()?;
         loop {
-            self.pump()?;
             missing.clear();
             for (index, link) in self.inbound.iter().enumerate() {
                 let arrived =
@@ -753,6 +808,7 @@ impl IceoryxTransport {
                     }
                 }
                 self.done_step = Some(step);
+                self.missing = missing;
                 return Ok(());
             }
             let now = Instant::now();
@@ -788,24 +844,26 @@ impl IceoryxTransport {
                     .collect();
                 if !quiet.is_empty() {
                     self.check_liveness(&quiet)?;
+                    self.pump_some(&missing)?;
                     continue;
                 }
             }
             let waited = now.duration_since(start);
             if waited < self.options.spin {
                 core::hint::spin_loop();
-                continue;
-            }
-            if waited < self.options.spin + self.options.yield_for {
+            } else if waited < self.options.spin + self.options.yield_for {
                 std::thread::yield_now();
-                continue;
+            } else {
+                let wait = self
+                    .options
+                    .liveness_poll
+                    .saturating_sub(now.duration_since(last_check))
+                    .max(Duration::from_micros(100));
+                self.wait_wake(wait)?;
             }
-            let wait = self
-                .options
-                .liveness_poll
-                .saturating_sub(now.duration_since(last_check))
-                .max(Duration::from_micros(100));
-            self.wait_wake(wait)?;
+            // Only the links still awaited: the others' news can wait for the
+            // next drain.
+            self.pump_some(&missing)?;
         }
     }
 
@@ -902,7 +960,13 @@ impl Transport for IceoryxTransport {
         neighbor: u32,
         step: u64,
     ) -> Result<Option<StateMessage>, TransportError> {
-        self.pump()?;
+        // In lockstep, a completed barrier for `step` has drained every message up to
+        // `step` (nothing later is read); only otherwise is there news to drain.
+        let drained = self.options.mode == SyncMode::Lockstep
+            && self.done_step.is_some_and(|done| done >= step);
+        if !drained {
+            self.pump()?;
+        }
         let Some(link) = self.inbound.iter().find(|l| l.agent == neighbor) else {
             return Ok(None);
         };
