@@ -16,7 +16,9 @@ use formation_sim::record::{AgentChannel, RecordOptions, Recorder};
 use formation_sim::runner::{Run, RunHooks};
 use formation_sim::sample::{AgentSample, NetworkSample};
 use formation_sim::scenario::{ALIASES, BUNDLED, bundled};
+#[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::Domain;
+#[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::run::{self as ipc_runs, IpcRun};
 use formation_sim::{Runner, Scenario, SimError, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -37,7 +39,7 @@ enum TransportKind {
     /// In-process, all agents on this thread.
     Inproc,
     /// iceoryx2 shared memory: one node per agent, agents as threads (or processes with
-    /// `--processes`).
+    /// `--processes`). Only in builds with the `iceoryx2` feature (the default).
     Iceoryx2,
 }
 
@@ -301,18 +303,27 @@ impl RunHooks for CliHooks {
 /// How the agents of a run exchange messages.
 struct Exchange {
     transport: TransportKind,
+    #[cfg_attr(not(feature = "iceoryx2"), allow(dead_code))]
     processes: bool,
+    #[cfg_attr(not(feature = "iceoryx2"), allow(dead_code))]
     domain: String,
     /// Agent threads of an in-process run.
     threads: u32,
 }
 
+/// Why `--transport iceoryx2` fails in a build without the `iceoryx2` feature.
+#[cfg(not(feature = "iceoryx2"))]
+const NO_IPC: &str = "--transport iceoryx2: this formation binary was built without the \
+     `iceoryx2` feature (rebuild formation-sim with `--features iceoryx2`)";
+
+#[cfg(feature = "iceoryx2")]
 fn ipc_run(domain: &str) -> Result<IpcRun, Failure> {
     let domain = Domain::new(domain).map_err(|e| fail(2, e.to_string()))?;
     Ok(IpcRun::new(domain))
 }
 
 /// The hidden `agent` subcommand: one agent of a process run.
+#[cfg(feature = "iceoryx2")]
 fn agent_process(
     source: &str,
     agent: u32,
@@ -327,7 +338,26 @@ fn agent_process(
     Ok(())
 }
 
+/// The hidden `agent` subcommand without the `iceoryx2` feature: always an error.
+#[cfg(not(feature = "iceoryx2"))]
+fn agent_process(
+    _source: &str,
+    _agent: u32,
+    _domain: &str,
+    _run: &str,
+    _log: &Path,
+) -> Result<(), Failure> {
+    Err(fail(2, NO_IPC))
+}
+
+/// Without the `iceoryx2` feature: always an error.
+#[cfg(not(feature = "iceoryx2"))]
+fn run_ipc(_source: &str, _runner: &Runner, _exchange: &Exchange) -> Result<Run, Failure> {
+    Err(fail(2, NO_IPC))
+}
+
 /// A run over iceoryx2, as threads or as one supervised process per agent.
+#[cfg(feature = "iceoryx2")]
 fn run_ipc(source: &str, runner: &Runner, exchange: &Exchange) -> Result<Run, Failure> {
     let ipc = ipc_run(&exchange.domain)?;
     let cleaned = ipc.domain.cleanup_stale().map_err(SimError::from)?;
@@ -363,6 +393,7 @@ fn run_ipc(source: &str, runner: &Runner, exchange: &Exchange) -> Result<Run, Fa
     Ok(run)
 }
 
+#[cfg(feature = "iceoryx2")]
 fn tempfile_dir() -> Result<PathBuf, Failure> {
     let dir = std::env::temp_dir().join(format!("formation-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| fail(1, format!("{}: {e}", dir.display())))?;
@@ -401,6 +432,11 @@ fn execute(
 
 fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failure> {
     let (record, plot, summary) = (out.record, out.plot, out.summary);
+    #[cfg(not(feature = "iceoryx2"))]
+    if matches!(exchange.transport, TransportKind::Iceoryx2) {
+        // Before any output file is created.
+        return Err(fail(2, NO_IPC));
+    }
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
     // Ctrl-C stops the run between steps; the recording is then finished and indexed.
