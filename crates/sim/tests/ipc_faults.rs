@@ -194,6 +194,8 @@ fn a_scenario_kill_over_iceoryx2_threads_is_detected_and_the_survivors_synchroni
     let run = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_kthr").unwrap())).unwrap();
     assert_eq!(kinds(&run.log.events, "agent_killed"), vec![2]);
     assert_eq!(kinds(&run.log.events, "agent_dead"), vec![2, 2]);
+    let inproc = runner.run(&mut NoHooks).unwrap();
+    assert_eq!(drops(&run.log.events), drops(&inproc.log.events));
     let full = run.log.agents[0].len();
     assert!(run.log.agents[2].len() < full);
     assert_eq!(run.log.network.len(), full);
@@ -225,7 +227,55 @@ fn a_scenario_kill_under_formation_run_processes_is_recorded_and_survivors_synch
     let back = formation_sim::record::read(&rec).unwrap();
     assert_eq!(kinds(&back.events, "agent_killed"), vec![2]);
     assert_eq!(kinds(&back.events, "agent_dead"), vec![2, 2]);
+    assert!(!kinds(&back.events, "message_dropped").is_empty());
     let end = back.network.last().unwrap();
     assert!((end.time - 15.0).abs() < 1e-9, "{}", end.time);
     assert!(end.disagreement < 5e-3, "{}", end.disagreement);
+}
+
+/// The `message_dropped` events of a run: (agent, time, detail), sorted.
+fn drops(events: &[formation_sim::sample::Event]) -> Vec<(u32, u64, String)> {
+    let mut v: Vec<_> = events
+        .iter()
+        .filter(|e| e.kind == "message_dropped")
+        .map(|e| (e.agent, e.time.to_bits(), e.detail.clone()))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn message_drops_are_recorded_alike_in_process_over_iceoryx2_threads_and_processes() {
+    let faults = "[faults]\ndrop = 0.2\n";
+    let runner = Runner::new(ring6(faults)).unwrap();
+    let inproc = drops(&runner.run(&mut NoHooks).unwrap().log.events);
+    // Every agent of the ring loses some of its neighbours' messages.
+    assert_eq!(
+        inproc.iter().map(|d| d.0).collect::<Vec<_>>(),
+        (0..6).collect::<Vec<_>>()
+    );
+    let threads = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_dthr").unwrap())).unwrap();
+    assert_eq!(drops(&threads.log.events), inproc);
+
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ring6_drop.toml");
+    std::fs::write(&file, ring6_text(faults)).unwrap();
+    let rec = dir.path().join("run.mcap");
+    let domain = Domain::unique("fmt_dproc").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
+        .arg("run")
+        .arg(&file)
+        .args(["--transport", "iceoryx2", "--processes"])
+        .args(["--domain", domain.prefix()])
+        .arg("--record")
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let back = formation_sim::record::read(&rec).unwrap();
+    assert_eq!(drops(&back.events), inproc);
 }

@@ -4,7 +4,8 @@
 //! would, over its own [`IceoryxTransport`].
 //!
 //! The result is a [`Run`] like the in-process runner's, bit-identical in lockstep; the
-//! transports' events (rejected messages, deaths) are in its log. Network samples are
+//! transports' events (rejected messages, deaths) and one `message_dropped` event per
+//! agent whose links lost messages to drop faults (as in-process) are in its log. Network samples are
 //! computed by the observer at every sampling instant, over the agents that have a
 //! sample then: after a scenario kill (`[[faults.kill]]`), over the survivors. A
 //! killed agent stops after its kill step; as a thread it closes its node, as a
@@ -80,6 +81,11 @@ impl<T: Transport> EventTap<T> {
     /// Wraps `inner`; events go to `sink`.
     pub fn new(inner: T, sink: Arc<Mutex<Vec<Event>>>) -> Self {
         Self { inner, sink }
+    }
+
+    /// The wrapped transport.
+    pub fn inner(&self) -> &T {
+        &self.inner
     }
 
     fn drain(&mut self) {
@@ -190,11 +196,12 @@ pub fn run_threads(runner: &Runner, ipc: &IpcRun) -> Result<Run, SimError> {
                     )?;
                     let mut out = Vec::new();
                     let kill = runner.scenario().kill_step(k);
-                    if agent.run_until(every, kill, |s| out.push(s))? {
-                        let event = killed_event(&agent);
-                        if let Ok(mut sink) = sink.lock() {
-                            sink.push(event);
+                    let killed = agent.run_until(every, kill, |s| out.push(s))?;
+                    if let Ok(mut sink) = sink.lock() {
+                        if killed {
+                            sink.push(killed_event(&agent));
                         }
+                        sink.extend(dropped_event(&agent));
                     }
                     // Dropping the agent closes its node: its neighbours see it gone.
                     Ok(out)
@@ -258,13 +265,20 @@ pub fn run_agent_process(
     if let Some(e) = failure {
         return Err(log_error(e));
     }
+    let dropped = dropped_event(&agent);
     if killed {
         file.event(&killed_event(&agent))
+            .and_then(|()| dropped.iter().try_for_each(|e| file.event(e)))
             .and_then(|()| file.flush())
             .map_err(log_error)?;
         // Die abruptly, as a crash would: no node clean-up, no final sample.
         std::process::exit(KILLED_EXIT);
     }
+    dropped
+        .iter()
+        .try_for_each(|e| file.event(e))
+        .and_then(|()| file.flush())
+        .map_err(log_error)?;
     Ok(())
 }
 
@@ -282,6 +296,22 @@ fn killed_event<T: Transport>(agent: &AgentRunner<T>) -> Event {
             agent.steps_done()
         ),
     }
+}
+
+/// The `message_dropped` event of an agent whose incoming links lost messages to the
+/// scenario's drop faults (the in-process runner records the same one), `None` if none
+/// were lost.
+fn dropped_event<T: Transport>(agent: &AgentRunner<EventTap<LinkFaults<T>>>) -> Option<Event> {
+    let lost = agent.transport().inner().dropped_total();
+    (lost > 0).then(|| Event {
+        time: agent.last_sample().time,
+        agent: agent.index(),
+        kind: "message_dropped".to_owned(),
+        detail: format!(
+            "{lost} incoming messages lost on the links of agent {}",
+            agent.index()
+        ),
+    })
 }
 
 #[allow(clippy::needless_pass_by_value)] // used as `map_err(log_error)`
