@@ -112,6 +112,8 @@ struct ThreadNet {
     commands: Vec<mpsc::Sender<u64>>,
     replies: mpsc::Receiver<Duration>,
     handles: Vec<JoinHandle<()>>,
+    /// Released when the network is dropped.
+    domain: Option<Domain>,
 }
 
 impl ThreadNet {
@@ -142,6 +144,7 @@ impl ThreadNet {
             commands,
             replies,
             handles,
+            domain: None,
         };
         for _ in 0..n {
             net.replies.recv().unwrap();
@@ -169,6 +172,9 @@ impl Drop for ThreadNet {
         for h in self.handles.drain(..) {
             h.join().unwrap();
         }
+        if let Some(d) = &self.domain {
+            d.release().unwrap();
+        }
     }
 }
 
@@ -181,18 +187,22 @@ fn inproc_threads(n: u32) -> ThreadNet {
 fn ipc_threads(n: u32, block_at_once: bool) -> ThreadNet {
     let domain = Domain::unique("fmb_thr").unwrap();
     let links = Links::undirected(n as usize, &ring(n)).unwrap();
-    ThreadNet::launch(n, move |k| {
+    let d = domain.clone();
+    let mut net = ThreadNet::launch(n, move |k| {
         let mut o = options(&domain, "thr");
         if block_at_once {
             o.yield_for = Duration::ZERO;
         }
         IceoryxTransport::connect(o, &links, k).unwrap()
-    })
+    });
+    net.domain = Some(d);
+    net
 }
 
 /// Agents as processes: one child per agent, commanded through its stdin.
 struct ProcessNet {
     children: Vec<(Child, ChildStdin, BufReader<ChildStdout>)>,
+    domain: Domain,
 }
 
 impl ProcessNet {
@@ -223,7 +233,7 @@ impl ProcessNet {
             out.read_line(&mut line).unwrap();
             assert_eq!(line.trim(), "0", "agent process failed its warm-up");
         }
-        Self { children }
+        Self { children, domain }
     }
 }
 
@@ -250,6 +260,7 @@ impl Drop for ProcessNet {
             drop(stdin);
             let _ = child.wait();
         }
+        self.domain.release().unwrap();
     }
 }
 
@@ -346,6 +357,7 @@ impl HopNet {
                 commands,
                 replies,
                 handles,
+                domain: Some(domain),
             },
         }
     }

@@ -228,6 +228,9 @@ fn a_scenario_kill_under_formation_run_processes_is_recorded_and_survivors_synch
     assert_eq!(kinds(&back.events, "agent_killed"), vec![2]);
     assert_eq!(kinds(&back.events, "agent_dead"), vec![2, 2]);
     assert!(!kinds(&back.events, "message_dropped").is_empty());
+    // The killed agent's stale node and the domain's management segment are gone.
+    assert_eq!(domain.node_counts().unwrap(), (0, 0));
+    assert!(domain.management_segments().is_empty());
     let end = back.network.last().unwrap();
     assert!((end.time - 15.0).abs() < 1e-9, "{}", end.time);
     assert!(end.disagreement < 5e-3, "{}", end.disagreement);

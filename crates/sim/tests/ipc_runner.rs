@@ -15,16 +15,27 @@ use formation_sim::{Runner, Scenario};
 
 const TREE: &str = "fig3_11_tree13_optimal_adaptive";
 
+/// Every shared-memory object whose name holds the domain's prefix.
+fn shm_leftovers(domain: &Domain) -> Vec<String> {
+    iceoryx2_bb_posix::shared_memory::SharedMemory::list()
+        .iter()
+        .map(ToString::to_string)
+        .filter(|name| name.contains(domain.prefix()))
+        .collect()
+}
+
 #[test]
 fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
     let scenario = Scenario::from_toml(bundled(TREE).unwrap()).unwrap();
     let runner = Runner::new(scenario).unwrap();
     let inproc = runner.run(&mut NoHooks).unwrap();
 
-    let threads = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_rthr").unwrap())).unwrap();
+    let threads_domain = Domain::unique("fmt_rthr").unwrap();
+    let threads = run_threads(&runner, &IpcRun::new(threads_domain.clone())).unwrap();
     assert!(threads.log.events.is_empty(), "{:?}", threads.log.events);
     assert_eq!(threads.log.agents, inproc.log.agents);
     assert_eq!(threads.log.network, inproc.log.network);
+    assert_eq!(shm_leftovers(&threads_domain), Vec::<String>::new());
 
     let ipc = IpcRun::new(Domain::unique("fmt_rproc").unwrap());
     let dir = tempfile::tempdir().unwrap();
@@ -58,6 +69,7 @@ fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
         processes.log.events
     );
     assert_eq!(processes.log.agents, inproc.log.agents);
+    assert_eq!(shm_leftovers(&ipc.domain), Vec::<String>::new());
     assert_eq!(processes.log.network, inproc.log.network);
     assert_eq!(ipc.domain.node_counts().unwrap(), (0, 0));
 

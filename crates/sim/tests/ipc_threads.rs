@@ -356,3 +356,32 @@ fn free_running_agents_use_the_latest_sample_and_synchronize() {
     let d = final_disagreement(&run.samples, None);
     assert!(d < 1e-2 * initial_disagreement(3), "{d}");
 }
+
+#[test]
+fn a_domain_in_use_keeps_its_management_segment_and_a_released_one_leaves_nothing() {
+    let domain = Domain::unique("fmt_rel").unwrap();
+    let leftovers = || {
+        iceoryx2_bb_posix::shared_memory::SharedMemory::list()
+            .iter()
+            .map(ToString::to_string)
+            .filter(|name| name.contains(domain.prefix()))
+            .collect::<Vec<_>>()
+    };
+    let links = Links::undirected(1, &[]).unwrap();
+    let t = IceoryxTransport::connect(options(&domain, "rel"), &links, 0).unwrap();
+    assert_eq!(domain.management_segments().len(), 1);
+    assert!(!domain.release().unwrap(), "a node is alive");
+    assert_eq!(domain.management_segments().len(), 1);
+    drop(t);
+    assert!(!leftovers().is_empty(), "the segment outlives the nodes");
+    assert!(domain.release().unwrap());
+    assert_eq!(leftovers(), Vec::<String>::new());
+    assert!(!domain.release().unwrap(), "nothing left to release");
+    // A domain whose prefix merely starts with another's is not touched.
+    let longer = Domain::new(&format!("{}x_", domain.prefix())).unwrap();
+    let t = IceoryxTransport::connect(options(&longer, "rel"), &links, 0).unwrap();
+    drop(t);
+    assert!(!domain.release().unwrap());
+    assert_eq!(longer.management_segments().len(), 1);
+    assert!(longer.release().unwrap());
+}

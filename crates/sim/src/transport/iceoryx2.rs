@@ -45,6 +45,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
+use iceoryx2_bb_posix::shared_memory::SharedMemory;
 
 use self::validate::{Expectation, validate};
 use super::{Transport, TransportError};
@@ -139,6 +140,54 @@ impl Domain {
             }
         }
         Ok(cleaned)
+    }
+
+    /// Releases what a finished domain leaves behind: the stale resources of its dead
+    /// nodes, then, if no node of the domain is left (alive or dead), iceoryx2's
+    /// management segment of the domain (a small shared-memory object holding a node
+    /// counter, which iceoryx2 creates with the first node and never removes). Returns
+    /// whether the segment was removed; with a node still present it stays, and
+    /// nothing else is touched.
+    ///
+    /// Call it when every endpoint of the domain is dropped ([`run::run_threads`] and
+    /// [`run::run_processes`] do). Another run that starts in the same domain at that
+    /// very moment only gets a fresh counter.
+    ///
+    /// # Errors
+    /// [`TransportError::Backend`] if the nodes cannot be listed or the segment cannot
+    /// be removed.
+    pub fn release(&self) -> Result<bool, TransportError> {
+        self.cleanup_stale()?;
+        if self.node_counts()? != (0, 0) {
+            return Ok(false);
+        }
+        let mut removed = false;
+        for name in self.management_segments() {
+            removed |= SharedMemory::remove(&name).map_err(backend)?;
+        }
+        Ok(removed)
+    }
+
+    /// The names of this domain's iceoryx2 management segments present now
+    /// (`<prefix><hash>_node.<version>.global_mgmt`, one per iceoryx2 version).
+    pub fn management_segments(&self) -> Vec<FileName> {
+        SharedMemory::list()
+            .into_iter()
+            .filter(|name| self.is_management_segment(name.as_bytes()))
+            .collect()
+    }
+
+    fn is_management_segment(&self, name: &[u8]) -> bool {
+        let Some(rest) = name.strip_prefix(self.prefix.as_bytes()) else {
+            return false;
+        };
+        // The hash keeps a domain whose prefix merely starts with ours apart.
+        let Some((hash, tail)) = rest.split_at_checked(40) else {
+            return false;
+        };
+        hash.iter().all(u8::is_ascii_hexdigit)
+            && tail.starts_with(b"_node.")
+            && tail.ends_with(b".global_mgmt")
     }
 
     /// Counts the nodes of this domain by state: `(alive, dead)`.

@@ -172,7 +172,9 @@ fn faulty<T: Transport>(runner: &Runner, transport: T, k: u32) -> Result<LinkFau
     ))
 }
 
-/// Runs every agent as a thread of this process, each over its own iceoryx2 node.
+/// Runs every agent as a thread of this process, each over its own iceoryx2 node; at
+/// the end, [`Domain::release`] leaves nothing of the domain in shared memory unless
+/// another run still uses it.
 ///
 /// # Errors
 /// [`SimError`] from an agent or its transport, [`SimError::AgentThread`] if an agent
@@ -215,6 +217,9 @@ pub fn run_threads(runner: &Runner, ipc: &IpcRun) -> Result<Run, SimError> {
         }
         Ok::<_, SimError>(all)
     })?;
+    // Every node is closed now: nothing of the run stays in shared memory (best
+    // effort; a failure here does not spoil the run).
+    let _ = ipc.domain.release();
     let events = sink
         .lock()
         .map(|mut e| std::mem::take(&mut *e))
@@ -322,7 +327,8 @@ fn log_error(e: crate::supervisor::SupervisorError) -> SimError {
 /// Launches one process per agent (`command(k, log)` builds agent `k`'s command line,
 /// which must end up in [`run_agent_process`] with the same [`IpcRun`]), supervises
 /// them (at most `timeout`), merges their logs. Dead nodes left in the domain by an
-/// earlier killed run are cleaned up first.
+/// earlier killed run are cleaned up first; at the end, [`Domain::release`] leaves
+/// nothing of the domain in shared memory unless another run still uses it.
 ///
 /// # Errors
 /// [`SimError::Transport`] if a process cannot be started or a log not read.
@@ -345,6 +351,9 @@ pub fn run_processes(
         .collect();
     let supervisor = Supervisor::launch(commands).map_err(log_error)?;
     let exits = supervisor.wait(timeout).map_err(log_error)?;
+    // Removes killed agents' stale nodes and, the domain then empty, its management
+    // segment (best effort; a failure here does not spoil the run).
+    let _ = ipc.domain.release();
     let merged = merge_agent_logs(&logs).map_err(log_error)?;
     for log in &logs {
         let _ = std::fs::remove_file(log);
