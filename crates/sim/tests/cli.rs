@@ -364,3 +364,28 @@ fn tracking_law_on_rigid_body_agents_is_one_line_naming_both_keys_and_exit_2() {
     );
     assert_bad(&text, &["agents.kind", "reference"]);
 }
+
+/// Built without the `iceoryx2` feature, the shared-memory transport is refused with
+/// exit 2 and one line naming the feature, before any output file is written.
+#[cfg(not(feature = "iceoryx2"))]
+#[test]
+fn iceoryx2_transport_without_the_feature_is_one_line_and_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = write(dir.path(), "good.toml", GOOD);
+    let rec = dir.path().join("run.mcap");
+    let rec = rec.to_str().unwrap();
+    for extra in [&[][..], &["--processes"][..]] {
+        let mut args = vec!["run", scenario.as_str(), "--transport", "iceoryx2"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--record", rec]);
+        let o = formation(&args);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        let err = stderr(&o);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains("`iceoryx2` feature"), "{err}");
+        assert!(!Path::new(rec).exists());
+    }
+    // The in-process transport works as usual.
+    let o = formation(&["run", scenario.as_str()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -6,7 +6,9 @@
 use std::fmt::Write;
 
 use formation_sim::runner::NoHooks;
+#[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::Domain;
+#[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::run::{IpcRun, run_threads};
 use formation_sim::{Runner, Scenario};
 
@@ -85,7 +87,11 @@ fn jointly_connected_switching_graphs_synchronize() {
 
     let threaded = runner.run_threaded(3).unwrap();
     assert_eq!(threaded.log.agents, run.log.agents);
-    let ipc = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_topo").unwrap())).unwrap();
-    assert_eq!(ipc.log.agents, run.log.agents);
-    assert_eq!(ipc.log.network, run.log.network);
+    #[cfg(feature = "iceoryx2")]
+    {
+        let domain = Domain::unique("fmt_topo").unwrap();
+        let ipc = run_threads(&runner, &IpcRun::new(domain)).unwrap();
+        assert_eq!(ipc.log.agents, run.log.agents);
+        assert_eq!(ipc.log.network, run.log.network);
+    }
 }
