@@ -4,8 +4,9 @@
 use serde::Serialize;
 
 use crate::runner::Run;
-use crate::sample::NetworkSample;
+use crate::sample::{AgentSample, NetworkSample};
 use crate::scenario::Scenario;
+use crate::tracking::TrackingReference;
 
 /// The network metrics at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -16,7 +17,7 @@ pub struct Metrics {
     pub disagreement: f64,
     /// Lyapunov value of the law.
     pub lyapunov: f64,
-    /// `max_k ‖Ω_k − Ω_d‖` \[rad/s\].
+    /// `max_k ‖Ω_k − Ω_d‖`, for a tracking law `max_k ‖e_ω,k‖` (3.100) \[rad/s\].
     pub rate_error: f64,
 }
 
@@ -40,10 +41,28 @@ pub struct Tail {
     pub max_rate_error: f64,
     /// Largest disagreement in the window.
     pub max_disagreement: f64,
-    /// Largest `|Ω_k,i − Ω_d,i|` over agents `k` and axes `i` in the window \[rad/s\].
+    /// Largest `|Ω_k,i − Ω_d,i|` over agents `k` and axes `i` in the window; for a
+    /// tracking law the components of `e_ω = ω − RᵀR_r ω_r` (3.100) against the
+    /// scenario's reference \[rad/s\].
     pub max_component_error: f64,
-    /// Per body axis `i`, the largest `|Ω_k,i − Ω_d,i|` over agents `k` in the window \[rad/s\].
+    /// Per body axis `i`, the largest `|Ω_k,i − Ω_d,i|` (tracking: `|e_ω,i|`) over
+    /// agents `k` in the window \[rad/s\].
     pub max_axis_error: [f64; 3],
+}
+
+/// The attitude tracking error `e_R` (3.104) of a tracking run against its reference
+/// `R_r(t)` (the rate error `e_ω` (3.100) is in [`Metrics::rate_error`] and
+/// [`Tail::max_axis_error`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TrackingErrors {
+    /// `max_k ‖e_R,k‖` at `t = 0`.
+    pub initial_attitude_error: f64,
+    /// `max_k ‖e_R,k‖` at the end.
+    pub final_attitude_error: f64,
+    /// Largest `‖e_R,k‖` over agents `k` in the tail window.
+    pub tail_max_attitude_error: f64,
+    /// Per body axis `i`, the largest `|e_R,k,i|` over agents `k` in the tail window.
+    pub tail_max_attitude_axis_error: [f64; 3],
 }
 
 /// When the metrics entered their tolerance for good (first sample after which they
@@ -125,6 +144,9 @@ pub struct Summary {
     pub checkpoints: Vec<Metrics>,
     /// Every agent's final state.
     pub agents: Vec<AgentFinal>,
+    /// The attitude tracking error, for a run of the tracking law (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tracking: Option<TrackingErrors>,
 }
 
 impl Summary {
@@ -143,15 +165,16 @@ impl Summary {
             .summary
             .tail_from
             .unwrap_or(0.8 * scenario.duration);
-        let omega_d = scenario.law.gains().omega_d;
-        let mut max_axis_error = [0.0_f64; 3];
-        for series in &run.log.agents {
-            for s in series.iter().filter(|s| s.time >= tail_from) {
-                for ((m, w), d) in max_axis_error.iter_mut().zip(s.omega).zip(omega_d) {
-                    *m = m.max((w - d).abs());
-                }
-            }
-        }
+        let reference = TrackingReference::of(scenario);
+        let max_axis_error = max_rate_axis_error(
+            reference.as_ref(),
+            scenario.law.gains().omega_d,
+            &run.log.agents,
+            tail_from,
+        );
+        let tracking = reference
+            .as_ref()
+            .map(|r| tracking_errors(r, &run.log.agents, tail_from));
         let max_component_error = max_axis_error.iter().copied().fold(0.0, f64::max);
         let in_tail = || net.iter().filter(|s| s.time >= tail_from);
         let tail = Tail {
@@ -223,11 +246,63 @@ impl Summary {
             convergence,
             checkpoints,
             agents,
+            tracking,
         }
     }
 
     /// The summary as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+/// Per body axis, the largest rate error over the agents' samples at `t ≥ tail_from`:
+/// `|Ω_i − Ω_d,i|`, or `|e_ω,i|` (3.100) against the reference of a tracking run.
+fn max_rate_axis_error(
+    reference: Option<&TrackingReference>,
+    omega_d: [f64; 3],
+    agents: &[Vec<AgentSample>],
+    tail_from: f64,
+) -> [f64; 3] {
+    let mut max = [0.0_f64; 3];
+    for s in agents.iter().flatten().filter(|s| s.time >= tail_from) {
+        let e: [f64; 3] = match reference {
+            Some(r) => r.errors(s).1.into(),
+            None => [0, 1, 2].map(|i| s.omega[i] - omega_d[i]),
+        };
+        for (m, e) in max.iter_mut().zip(e) {
+            *m = m.max(e.abs());
+        }
+    }
+    max
+}
+
+/// `e_R` (3.104) of every agent's samples against the reference.
+fn tracking_errors(
+    reference: &TrackingReference,
+    agents: &[Vec<AgentSample>],
+    tail_from: f64,
+) -> TrackingErrors {
+    let norm_at = |pick: fn(&[AgentSample]) -> Option<&AgentSample>| {
+        agents
+            .iter()
+            .filter_map(|series| pick(series))
+            .map(|s| reference.errors(s).0.norm())
+            .fold(0.0, f64::max)
+    };
+    let mut tail_max = 0.0_f64;
+    let mut axes = [0.0_f64; 3];
+    for s in agents.iter().flatten().filter(|s| s.time >= tail_from) {
+        let e_r = reference.errors(s).0;
+        tail_max = tail_max.max(e_r.norm());
+        for (m, e) in axes.iter_mut().zip(e_r.iter()) {
+            *m = m.max(e.abs());
+        }
+    }
+    TrackingErrors {
+        initial_attitude_error: norm_at(<[AgentSample]>::first),
+        final_attitude_error: norm_at(<[AgentSample]>::last),
+        tail_max_attitude_error: tail_max,
+        tail_max_attitude_axis_error: axes,
     }
 }

@@ -258,6 +258,50 @@ fn rejected(path: &str, reason: impl core::fmt::Display) -> SimError {
     .into()
 }
 
+/// `K_p = exp(u) diag(weight) exp(u)ᵀ`, checked by the core.
+fn weight_of(spec: &TrackingSpec) -> Result<ErrorWeight<f64>, SimError> {
+    let u = SO3::exp(&Vector3::from(spec.weight_rotation));
+    let kp =
+        u.matrix() * Matrix3::from_diagonal(&Vector3::from(spec.weight)) * u.matrix().transpose();
+    ErrorWeight::try_new((kp + kp.transpose()) * 0.5).map_err(|e| rejected("law.weight", e))
+}
+
+/// The reference of a tracking scenario with its error weight `K_p`: what the
+/// summary measures a tracking run's samples against, after the run (the same table of
+/// `R_r(t)`, bit for bit, as the law used).
+#[derive(Debug)]
+pub struct TrackingReference {
+    weight: ErrorWeight<f64>,
+    table: ReferenceTable,
+}
+
+impl TrackingReference {
+    /// The reference of `scenario`, `None` unless its law is `geometric_tracking` with
+    /// a `[reference]` and a valid weight.
+    pub fn of(scenario: &Scenario) -> Option<Self> {
+        let spec = spec_of(scenario)?;
+        let reference = scenario.reference.as_ref()?;
+        Some(Self {
+            weight: weight_of(spec).ok()?,
+            table: ReferenceTable::new(reference, scenario.step, scenario.steps()),
+        })
+    }
+
+    /// `(e_R, e_ω)` of one sample: the attitude error (3.104) and the angular-velocity
+    /// error `e_ω = ω − RᵀR_r ω_r` (3.100), both in body axes.
+    pub fn errors(&self, sample: &AgentSample) -> (Vector3<f64>, Vector3<f64>) {
+        let reference = self.table.at(sample.time);
+        let e = weighted_error(
+            &self.weight,
+            &attitude_of(sample),
+            &Vector3::from(sample.omega),
+            &reference.attitude,
+            &reference.omega,
+        );
+        (e.e_r, e.e_omega)
+    }
+}
+
 /// The tracking law of every agent, for a scenario whose law is `geometric_tracking`.
 ///
 /// # Errors
@@ -283,11 +327,7 @@ pub fn build(scenario: &Scenario, spec: &TrackingSpec) -> Result<Arc<dyn Attitud
         [t.depletion],
     )
     .map_err(|e| rejected("agents.fuel_tank", e))?;
-    let u = SO3::exp(&Vector3::from(spec.weight_rotation));
-    let kp =
-        u.matrix() * Matrix3::from_diagonal(&Vector3::from(spec.weight)) * u.matrix().transpose();
-    let weight =
-        ErrorWeight::try_new((kp + kp.transpose()) * 0.5).map_err(|e| rejected("law.weight", e))?;
+    let weight = weight_of(spec)?;
     let per = |a: [f64; 2]| PerTerm {
         rigid: a[0],
         terms: [a[1]],

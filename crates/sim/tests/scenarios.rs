@@ -278,6 +278,29 @@ fn tracking_3_108_with_fuel_depletion_converges_with_bounded_projected_estimates
         s.last,
         s.initial
     );
+    // AND the tail's per-axis rate errors are the components of e_ω (3.100) against the
+    // reference, not of ω against a constant Ω_d: each is at most ‖e_ω‖ (ω itself
+    // follows ω_r, whose components reach 0.1 rad/s and more over the tail)
+    assert!(
+        s.tail.max_component_error <= s.tail.max_rate_error * (1.0 + 1e-12),
+        "{:?}",
+        s.tail
+    );
+    assert!(s.tail.max_component_error < 1e-2, "{:?}", s.tail);
+    // AND e_R (3.104) against R_r(t) falls by orders of magnitude too
+    let e = s.tracking.unwrap();
+    assert!(e.initial_attitude_error > 0.5, "{e:?}");
+    assert!(
+        e.tail_max_attitude_error < 2e-2 * e.initial_attitude_error
+            && e.final_attitude_error <= e.tail_max_attitude_error,
+        "{e:?}"
+    );
+    assert!(
+        e.tail_max_attitude_axis_error
+            .iter()
+            .all(|&x| x <= e.tail_max_attitude_error * (1.0 + 1e-12)),
+        "{e:?}"
+    );
     // AND V (3.106) never increases (RK4 at h = 0.01; tolerance 1e-8·V(0))
     assert!(
         s.max_lyapunov_increase <= 1e-8 * s.initial.lyapunov,
