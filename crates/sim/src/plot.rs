@@ -2,8 +2,14 @@
 //!
 //! [`render`] stacks the chosen [`Panel`]s in one figure: the body-rate components
 //! `Ω₁, Ω₂, Ω₃` against time with one line per agent (three panels), the network's
-//! attitude disagreement against time, and the value of the law's Lyapunov function
-//! against time. The format follows the file's extension (`.png` or `.svg`).
+//! attitude disagreement against time, its rate error, and the value of the law's
+//! Lyapunov function against time. The format follows the file's extension (`.png` or
+//! `.svg`).
+//!
+//! The titles and axis labels name what the metrics measure ([`Metrics`]): for a
+//! synchronization law the disagreement and `max‖Ω_k − Ω_d‖`, for the tracking law
+//! (3.108) the attitude tracking error `Ψ` (3.101), `‖e_ω‖` (3.100) and the Lyapunov
+//! function (3.106). [`PlotOptions::for_scenario`] picks them from the scenario.
 //!
 //! Text is laid out and rasterised with DejaVu Sans, which is compiled into the crate
 //! (its licence is in `assets/fonts/LICENSE-DejaVu.txt`), so figures render the same on a
@@ -41,6 +47,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::sample::RunLog;
+use crate::scenario::{LawSpec, Scenario};
 
 /// DejaVu Sans, embedded so that text renders without system fonts.
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -89,8 +96,11 @@ pub enum PlotError {
 pub enum Panel {
     /// Body rates `Ω₁, Ω₂, Ω₃` \[rad/s\] against time, one panel each, one line per agent.
     Rates,
-    /// Attitude disagreement of the network against time.
+    /// Attitude disagreement of the network against time (for the tracking law, the
+    /// attitude tracking error `Ψ` (3.101)).
     Disagreement,
+    /// Rate error against time: `max_k ‖Ω_k − Ω_d‖` (for the tracking law `‖e_ω‖` (3.100)).
+    RateError,
     /// Value of the law's Lyapunov function against time.
     Lyapunov,
 }
@@ -99,8 +109,49 @@ impl Panel {
     fn rows(self) -> u32 {
         match self {
             Self::Rates => 3,
-            Self::Disagreement | Self::Lyapunov => 1,
+            Self::Disagreement | Self::RateError | Self::Lyapunov => 1,
         }
+    }
+}
+
+/// What the network metrics of a run measure, for the titles and axis labels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Metrics {
+    /// A synchronization law: disagreement of the agents, rates against `Ω_d`.
+    #[default]
+    Synchronization,
+    /// The tracking law (3.108): errors against the reference `R_r(t)`, `ω_r(t)`.
+    Tracking,
+}
+
+impl Metrics {
+    /// `(caption, y-axis label)` of a panel of one network metric.
+    fn network_labels(self, panel: Panel) -> (&'static str, &'static str) {
+        match (self, panel) {
+            (Self::Synchronization, Panel::Disagreement) => {
+                ("Attitude disagreement", "Disagreement")
+            }
+            (Self::Synchronization, Panel::RateError) => {
+                ("Rate error max‖Ω − Ω_d‖", "Rate error [rad/s]")
+            }
+            (Self::Synchronization, _) => ("Lyapunov function", "V"),
+            (Self::Tracking, Panel::Disagreement) => ("Attitude tracking error Ψ (3.101)", "Ψ"),
+            (Self::Tracking, Panel::RateError) => (
+                "Angular velocity tracking error ‖e_ω‖ (3.100)",
+                "‖e_ω‖ [rad/s]",
+            ),
+            (Self::Tracking, _) => ("Lyapunov function V (3.106)", "V"),
+        }
+    }
+
+    /// The name of body-rate component `axis` (0-based).
+    fn rate_name(self, axis: usize) -> &'static str {
+        let names = match self {
+            Self::Synchronization => ["Ω₁", "Ω₂", "Ω₃"],
+            Self::Tracking => ["ω₁", "ω₂", "ω₃"],
+        };
+        names.get(axis).copied().unwrap_or("?")
     }
 }
 
@@ -119,6 +170,8 @@ pub struct PlotOptions {
     pub agent_labels: Vec<String>,
     /// Most agents that get a legend; with more, the legend is left out.
     pub max_legend_entries: usize,
+    /// What the network metrics measure (titles and axis labels).
+    pub metrics: Metrics,
 }
 
 impl Default for PlotOptions {
@@ -130,6 +183,39 @@ impl Default for PlotOptions {
             title: None,
             agent_labels: Vec::new(),
             max_legend_entries: 16,
+            metrics: Metrics::Synchronization,
+        }
+    }
+}
+
+impl PlotOptions {
+    /// The figure of a run of `scenario`: for a synchronization law the default
+    /// panels; for the tracking law the body rates, the attitude tracking error `Ψ`
+    /// (3.101), `‖e_ω‖` (3.100) and the Lyapunov function (3.106), labelled as such.
+    ///
+    /// # Examples
+    /// ```
+    /// use formation_sim::plot::{Metrics, PlotOptions};
+    /// use formation_sim::scenario::{Scenario, bundled};
+    /// let s = Scenario::from_toml(bundled("tracking_fuel_depletion").unwrap())?;
+    /// assert_eq!(PlotOptions::for_scenario(&s).metrics, Metrics::Tracking);
+    /// let s = Scenario::from_toml(bundled("tree13").unwrap())?;
+    /// assert_eq!(PlotOptions::for_scenario(&s), PlotOptions::default());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn for_scenario(scenario: &Scenario) -> Self {
+        match scenario.law {
+            LawSpec::GeometricTracking(_) => Self {
+                panels: vec![
+                    Panel::Rates,
+                    Panel::Disagreement,
+                    Panel::RateError,
+                    Panel::Lyapunov,
+                ],
+                metrics: Metrics::Tracking,
+                ..Self::default()
+            },
+            _ => Self::default(),
         }
     }
 }
@@ -348,7 +434,8 @@ fn draw<DB: DrawingBackend>(
     for panel in &options.panels {
         match panel {
             Panel::Rates => {
-                for (axis, name) in ["Ω₁", "Ω₂", "Ω₃"].iter().enumerate() {
+                for axis in 0..3 {
+                    let name = options.metrics.rate_name(axis);
                     let series = log
                         .agents
                         .iter()
@@ -368,15 +455,12 @@ fn draw<DB: DrawingBackend>(
                     }
                 }
             }
-            Panel::Disagreement | Panel::Lyapunov => {
-                let (caption, y_desc, value): (
-                    &str,
-                    &str,
-                    fn(&crate::sample::NetworkSample) -> f64,
-                ) = if *panel == Panel::Disagreement {
-                    ("Attitude disagreement", "Disagreement", |n| n.disagreement)
-                } else {
-                    ("Lyapunov function", "V", |n| n.lyapunov)
+            Panel::Disagreement | Panel::RateError | Panel::Lyapunov => {
+                let (caption, y_desc) = options.metrics.network_labels(*panel);
+                let value: fn(&crate::sample::NetworkSample) -> f64 = match panel {
+                    Panel::Disagreement => |n| n.disagreement,
+                    Panel::RateError => |n| n.rate_error,
+                    _ => |n| n.lyapunov,
                 };
                 let series = [Series {
                     colour: 0,

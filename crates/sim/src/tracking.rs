@@ -11,9 +11,10 @@
 //!
 //! Estimate words (19): `Î₀` row-major (9), `Î₁` row-major (9), `ψ₁` (1).
 //!
-//! Network metrics (one entry per agent, summed or maximized): disagreement = `Ψ` of
-//! the weighted attitude error (3.100), Lyapunov = (3.106) with the true `I(ψ)`,
-//! `I₀`, `I₁`, rate error = `‖e_ω‖` (3.104).
+//! Network metrics (one entry per agent, summed or maximized): disagreement = the
+//! attitude tracking error `Ψ = ½ tr(K_p(I − R_rᵀR))` (3.101), Lyapunov = (3.106) with
+//! the true `I(ψ)`, `I₀`, `I₁`, rate error = `‖e_ω‖`, `e_ω = ω − RᵀR_r ω_r` (3.100).
+//! [`TrackingReference`] measures `e_R` (3.104) and `e_ω` of recorded samples.
 
 use std::sync::Arc;
 

@@ -459,8 +459,13 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failu
         s.agent_count(),
         elapsed.as_secs_f64()
     );
+    let (attitude, rate) = if formation_sim::tracking::spec_of(s).is_some() {
+        ("tracking error Ψ", "‖e_ω‖")
+    } else {
+        ("disagreement", "rate error")
+    };
     println!(
-        "{}: disagreement {:.6e} → {:.6e}, rate error {:.6e} → {:.6e} rad/s, settled (rate ≤ {}) at {}",
+        "{}: {attitude} {:.6e} → {:.6e}, {rate} {:.6e} → {:.6e} rad/s, settled (rate ≤ {}) at {}",
         s.name,
         sum.initial.disagreement,
         sum.last.disagreement,
@@ -486,7 +491,7 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failu
     if let Some(path) = plot {
         let options = PlotOptions {
             title: Some(format!("{} — {}", s.name, runner.law_name())),
-            ..PlotOptions::default()
+            ..PlotOptions::for_scenario(s)
         };
         plot::render(&result.log, path, &options).map_err(|e| fail(1, e.to_string()))?;
         eprintln!("{}: plot written", path.display());
