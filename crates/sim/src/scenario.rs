@@ -822,6 +822,14 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "tracking_fuel_depletion",
         include_str!("../../../scenarios/tracking_fuel_depletion.toml"),
     ),
+    (
+        "tracking_fuel_depletion_gradient",
+        include_str!("../../../scenarios/tracking_fuel_depletion_gradient.toml"),
+    ),
+    (
+        "tracking_fuel_depletion_sigma",
+        include_str!("../../../scenarios/tracking_fuel_depletion_sigma.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.

@@ -329,3 +329,146 @@ fn tracking_3_108_with_fuel_depletion_converges_with_bounded_projected_estimates
     let (first, last) = (&series[0], series.last().unwrap());
     assert!(last.estimates[18] > first.estimates[18], "ψ₁ did not grow");
 }
+
+/// A bundled tracking scenario's run, summary and true inertia parameters `(I₀, I₁)`.
+fn tracking_run(
+    name: &str,
+) -> (
+    Scenario,
+    formation_sim::Run,
+    Summary,
+    (Matrix3<f64>, Matrix3<f64>),
+) {
+    let sc = Scenario::from_toml(bundled(name).unwrap()).unwrap();
+    let formation_sim::scenario::AgentsSpec::TimeVaryingInertia(agents) = &sc.agents else {
+        panic!("not a time-varying inertia scenario");
+    };
+    let t = &agents.fuel_tank;
+    let tank = formation_so3::tracking::FuelTank::<f64, 1>::try_new(
+        Matrix3::from_diagonal(&Vector3::from(t.dry_inertia)),
+        t.initial_mass,
+        Vector3::from(t.tank_position),
+        formation_so3::tracking::FuelTank::<f64, 1>::spherical_shape(t.tank_radius),
+        [t.depletion],
+    )
+    .unwrap();
+    let truth = tank.model().parameters;
+    let runner = Runner::new(sc.clone()).unwrap();
+    let run = runner.run(&mut NoHooks).unwrap();
+    assert!(!run.interrupted);
+    let s = Summary::new(&sc, runner.law_name(), runner.graph().edge_count(), &run);
+    (sc, run, s, (truth.rigid, truth.terms[0]))
+}
+
+/// `(Î₀, Î₁)` of one sample of the tracking law.
+fn tracking_estimates(x: &formation_sim::sample::AgentSample) -> (Matrix3<f64>, Matrix3<f64>) {
+    (
+        Matrix3::from_row_slice(&x.estimates[..9]),
+        Matrix3::from_row_slice(&x.estimates[9..18]),
+    )
+}
+
+/// e_R and e_ω fall by orders of magnitude and V (3.106) never increases.
+fn assert_tracks(s: &Summary) {
+    let e = s.tracking.unwrap();
+    assert!(e.initial_attitude_error > 0.5, "{e:?}");
+    assert!(
+        e.tail_max_attitude_error < 5e-2 * e.initial_attitude_error,
+        "{e:?}"
+    );
+    assert!(
+        s.tail.max_rate_error < 5e-2 * s.initial.rate_error,
+        "{:?} vs {:?}",
+        s.tail,
+        s.initial
+    );
+    assert!(
+        s.max_lyapunov_increase <= 1e-8 * s.initial.lyapunov,
+        "{} (V(0) = {})",
+        s.max_lyapunov_increase,
+        s.initial.lyapunov
+    );
+}
+
+#[test]
+fn tracking_3_108_with_the_gradient_law_converges_with_estimates_in_the_lyapunov_ball() {
+    // GIVEN the tracking law with the plain gradient adaptation (3.116), started with
+    // an inertia estimate far from the truth
+    let (sc, run, s, (i0, i1)) = tracking_run("tracking_fuel_depletion_gradient");
+    let formation_sim::scenario::LawSpec::GeometricTracking(spec) = &sc.law else {
+        panic!("not a tracking law");
+    };
+    assert_eq!(
+        spec.adaptation,
+        formation_sim::scenario::TrackingAdaptationSpec::Gradient
+    );
+    // THEN e_R, e_ω → 0 and V (3.106) never increases (Theorem 3.4)
+    assert_tracks(&s);
+    // AND so every estimate stays in ‖Îᵢ − Iᵢ‖²_F ≤ 2kᵢV(0)
+    let v0 = s.initial.lyapunov;
+    let series = &run.log.agents[0];
+    for x in series {
+        let (e0, e1) = tracking_estimates(x);
+        assert!(
+            (e0 - i0).norm_squared() <= 2.0 * spec.k[0] * v0,
+            "t = {}",
+            x.time
+        );
+        assert!(
+            (e1 - i1).norm_squared() <= 2.0 * spec.k[1] * v0,
+            "t = {}",
+            x.time
+        );
+    }
+    // AND the estimate, started outside the ball ‖Î₀‖_F ≤ 1.2‖I₀‖_F, is left outside it
+    // (no drift correction: compare the σ-modification's scenario)
+    let last = tracking_estimates(series.last().unwrap()).0;
+    assert!(last.norm() > 1.2 * i0.norm(), "‖Î₀‖_F = {}", last.norm());
+}
+
+#[test]
+fn tracking_3_108_with_switching_sigma_pulls_the_estimate_into_its_ball() {
+    // GIVEN the tracking law with the switching σ-modification (3.137), M₀ᵢ ≥ ‖Iᵢ‖_F,
+    // started with Î₀ outside its ball ‖Î₀‖_F ≤ M₀₀
+    let (sc, run, s, (i0, i1)) = tracking_run("tracking_fuel_depletion_sigma");
+    let formation_sim::scenario::LawSpec::GeometricTracking(spec) = &sc.law else {
+        panic!("not a tracking law");
+    };
+    let formation_sim::scenario::TrackingAdaptationSpec::Sigma { m0, .. } = spec.adaptation else {
+        panic!("not the σ-modification");
+    };
+    let series = &run.log.agents[0];
+    let first = tracking_estimates(&series[0]);
+    let last = tracking_estimates(series.last().unwrap());
+    assert!(i0.norm() <= m0[0] && i1.norm() <= m0[1]);
+    assert!(first.0.norm() > m0[0] && first.1.norm() < m0[1]);
+    // THEN e_R, e_ω → 0 and V (3.106) never increases (Theorem 3.6, (3.139))
+    assert_tracks(&s);
+    // AND the σ term has pulled Î₀ into its ball, Î₁ never left its own (Remark 3.9),
+    // and every estimate stayed finite and symmetric
+    assert!(
+        last.0.norm() <= m0[0],
+        "‖Î₀‖_F = {} > M₀₀ = {}",
+        last.0.norm(),
+        m0[0]
+    );
+    for x in series {
+        let (e0, e1) = tracking_estimates(x);
+        assert!(e1.norm() <= m0[1], "t = {}", x.time);
+        assert!(e0.iter().all(|w| w.is_finite()), "t = {}", x.time);
+        assert!(
+            (e0 - e0.transpose()).norm() <= 1e-9 * e0.norm(),
+            "t = {}",
+            x.time
+        );
+    }
+    // AND the plain gradient law (3.116) from the same start leaves Î₀ outside it
+    let (_, gradient, _, _) = tracking_run("tracking_fuel_depletion_gradient");
+    assert_eq!(
+        tracking_estimates(&gradient.log.agents[0][0]),
+        first,
+        "different starts"
+    );
+    let g_last = tracking_estimates(gradient.log.agents[0].last().unwrap()).0;
+    assert!(g_last.norm() > m0[0], "‖Î₀‖_F = {}", g_last.norm());
+}
