@@ -28,6 +28,12 @@
 //! alpha = 1.0
 //! ```
 //!
+//! Agent kinds: `rigid_body` (`count`, `inertia`, `attitude`, `rate`) for the
+//! synchronization laws, and `time_varying_inertia` (`count`, `attitude`, `rate` and
+//! one inertia model: `fuel_tank` (3.94)–(3.99) or `moving_mass` (3.93), see
+//! [`FuelTankSpec`] and [`MovingMassSpec`]) for the tracking law `geometric_tracking`,
+//! whose `adaptation` is `gradient` (3.116), `sigma` (3.137) or `projection` (3.154).
+//!
 //! Optional sections: `[disturbance]` (none, constant, sinusoidal, bounded random),
 //! `[reference]` (the attitude reference of the tracking law), `[faults]` (default
 //! link `drop` probability and `delay` in steps, `[[faults.link]]` overrides,
@@ -196,19 +202,25 @@ pub enum Integrator {
 pub enum AgentsSpec {
     /// Rigid bodies `J Ω̇ = (JΩ)×Ω + u + δ`, `Ṙ = R hat(Ω)` (3.4)–(3.5).
     RigidBody(RigidBodyAgents),
-    /// Spacecraft whose inertia varies with fuel depletion, `I ω̇ = M − İω − ω×Iω`
-    /// (3.90) with `I = I₀ + ψ₁I₁` of the fuel-tank model (3.94)–(3.99).
+    /// Spacecraft whose inertia varies in time, `I ω̇ = M − İω − ω×Iω` (3.90) with
+    /// `I = I₀ + ψ₁I₁` (3.92) of the fuel-tank model (3.94)–(3.99) or of a moving
+    /// mass (3.93).
     TimeVaryingInertia(TimeVaryingInertiaAgents),
 }
 
-/// A group of spacecraft with a depleting fuel tank, (3.94)–(3.99).
+/// A group of spacecraft whose inertia varies in time, by one of two models (exactly
+/// one of `fuel_tank` and `moving_mass`).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TimeVaryingInertiaAgents {
     /// Number of agents.
     pub count: u32,
-    /// The fuel tank, the same on every agent.
-    pub fuel_tank: FuelTankSpec,
+    /// A depleting fuel tank (3.94)–(3.99), the same on every agent.
+    #[serde(default)]
+    pub fuel_tank: Option<FuelTankSpec>,
+    /// A mass moving on a line through the centre of mass (3.93), the same on every agent.
+    #[serde(default)]
+    pub moving_mass: Option<MovingMassSpec>,
     /// Their initial attitudes.
     #[serde(default)]
     pub attitude: AttitudeSpec,
@@ -235,6 +247,47 @@ pub struct FuelTankSpec {
     /// `ψ₁(0)`, the integrated moment norm already spent \[N·m·s\] (default 0).
     #[serde(default)]
     pub initial_psi: f64,
+}
+
+/// A body of mass `m` moving along the line `r(t) = ρ(t) d` through the centre of
+/// mass, the case of (3.93) that fits the linear model (3.92): `I = I₀ + ψ₁I₁` with
+/// `I₁ = m(dᵀd I − d dᵀ)`, the measured signal `ψ₁ = ρ²`, `ψ̇₁ = 2ρρ̇`, and the
+/// prescribed position `ρ(t) = offset + amplitude · sin(frequency · t + phase)`.
+///
+/// (3.93) assumes that the centre of mass does not move (`Σ rᵢmᵢ = 0`): read the mass
+/// as one of a balanced pair, or as a body small against the spacecraft.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MovingMassSpec {
+    /// Principal moments of `I₀ = I_main + I_m`, the spacecraft with the moving body's
+    /// own inertia about its centre \[kg·m²\].
+    pub rigid_inertia: [f64; 3],
+    /// The moving mass `m` \[kg\].
+    pub mass: f64,
+    /// The direction `d` of its line in body axes (not necessarily unit: `r = ρ d`).
+    pub direction: [f64; 3],
+    /// Mean position `offset` along the line \[m\].
+    pub offset: f64,
+    /// Amplitude of its oscillation \[m\] (default 0: at rest).
+    #[serde(default)]
+    pub amplitude: f64,
+    /// Angular frequency \[rad/s\] (default 0).
+    #[serde(default)]
+    pub frequency: f64,
+    /// Phase \[rad\] (default 0).
+    #[serde(default)]
+    pub phase: f64,
+}
+
+impl MovingMassSpec {
+    /// `(ρ(t), ρ̇(t))` [m, m/s].
+    pub fn position(&self, t: f64) -> (f64, f64) {
+        let angle = self.frequency * t + self.phase;
+        (
+            self.offset + self.amplitude * angle.sin(),
+            self.amplitude * self.frequency * angle.cos(),
+        )
+    }
 }
 
 /// A reference trajectory: `R_r(0)` and a smooth `ω_r(t)`, `Ṙ_r = R_r hat(ω_r)` (3.91).
@@ -830,6 +883,10 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "tracking_fuel_depletion_sigma",
         include_str!("../../../scenarios/tracking_fuel_depletion_sigma.toml"),
     ),
+    (
+        "tracking_moving_mass",
+        include_str!("../../../scenarios/tracking_moving_mass.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
@@ -928,31 +985,7 @@ impl Scenario {
         let inertia_spec = match &self.agents {
             AgentsSpec::RigidBody(a) => &a.inertia,
             AgentsSpec::TimeVaryingInertia(a) => {
-                let t = &a.fuel_tank;
-                v.principal("agents.fuel_tank.dry_inertia", &t.dry_inertia);
-                v.positive(
-                    "agents.fuel_tank.initial_mass",
-                    t.initial_mass,
-                    "a positive mass in kg",
-                );
-                v.finite3("agents.fuel_tank.tank_position", &t.tank_position);
-                v.positive(
-                    "agents.fuel_tank.tank_radius",
-                    t.tank_radius,
-                    "a positive radius in m",
-                );
-                v.positive(
-                    "agents.fuel_tank.depletion",
-                    t.depletion,
-                    "a positive coefficient c₁",
-                );
-                if !(t.initial_psi.is_finite() && t.initial_psi >= 0.0) {
-                    v.push(
-                        "agents.fuel_tank.initial_psi",
-                        t.initial_psi,
-                        "a finite value ≥ 0",
-                    );
-                }
+                validate_inertia_model(&mut v, a);
                 if !matches!(self.law, LawSpec::GeometricTracking(_)) {
                     v.push(
                         "law.kind",
@@ -1421,13 +1454,22 @@ impl Scenario {
 
     /// The true inertia of agent `k`.
     ///
-    /// For time-varying inertia agents, the inertia at `t = 0`,
-    /// `I_dry + (m₀ − c₁ψ₁(0))α₁` (3.94)–(3.99).
+    /// For time-varying inertia agents, the inertia at `t = 0`: with a fuel tank
+    /// `I_dry + (m₀ − c₁ψ₁(0))α₁` (3.94)–(3.99), with a moving mass `I₀ + ρ(0)²I₁` (3.93).
     pub fn inertia(&self, k: u32) -> Matrix3<f64> {
         let a = match &self.agents {
             AgentsSpec::RigidBody(a) => a,
             AgentsSpec::TimeVaryingInertia(a) => {
-                let t = &a.fuel_tank;
+                if let Some(m) = &a.moving_mass {
+                    let d = Vector3::from(m.direction);
+                    let rho = m.position(0.0).0;
+                    let i1 = (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m.mass;
+                    return Matrix3::from_diagonal(&Vector3::from(m.rigid_inertia))
+                        + i1 * (rho * rho);
+                }
+                let Some(t) = &a.fuel_tank else {
+                    return Matrix3::identity();
+                };
                 let r = Vector3::from(t.tank_position);
                 let alpha1 =
                     Matrix3::from_diagonal(&Vector3::repeat(0.4 * t.tank_radius * t.tank_radius))
@@ -1531,6 +1573,84 @@ impl Scenario {
             EstimateSpec::Scaled { factor } => self.inertia(k) * *factor,
             EstimateSpec::Principal { values } => Matrix3::from_diagonal(&Vector3::from(*values)),
             EstimateSpec::Identity => Matrix3::identity(),
+        }
+    }
+}
+
+/// Checks the inertia model of time-varying inertia agents: exactly one of
+/// `fuel_tank` and `moving_mass`, each field in range.
+fn validate_inertia_model(v: &mut Problems, a: &TimeVaryingInertiaAgents) {
+    match (&a.fuel_tank, &a.moving_mass) {
+        (None, None) => v.push(
+            "agents.fuel_tank",
+            "none",
+            "an inertia model: `fuel_tank` (3.94)–(3.99) or `moving_mass` (3.93)",
+        ),
+        (Some(_), Some(_)) => v.push(
+            "agents.moving_mass",
+            "given with agents.fuel_tank",
+            "one inertia model: `fuel_tank` or `moving_mass`, not both",
+        ),
+        _ => {}
+    }
+    if let Some(t) = &a.fuel_tank {
+        v.principal("agents.fuel_tank.dry_inertia", &t.dry_inertia);
+        v.positive(
+            "agents.fuel_tank.initial_mass",
+            t.initial_mass,
+            "a positive mass in kg",
+        );
+        v.finite3("agents.fuel_tank.tank_position", &t.tank_position);
+        v.positive(
+            "agents.fuel_tank.tank_radius",
+            t.tank_radius,
+            "a positive radius in m",
+        );
+        v.positive(
+            "agents.fuel_tank.depletion",
+            t.depletion,
+            "a positive coefficient c₁",
+        );
+        if !(t.initial_psi.is_finite() && t.initial_psi >= 0.0) {
+            v.push(
+                "agents.fuel_tank.initial_psi",
+                t.initial_psi,
+                "a finite value ≥ 0",
+            );
+        }
+    }
+    if let Some(m) = &a.moving_mass {
+        v.principal("agents.moving_mass.rigid_inertia", &m.rigid_inertia);
+        v.positive("agents.moving_mass.mass", m.mass, "a positive mass in kg");
+        let d = m.direction;
+        if !(d.iter().all(|x| x.is_finite()) && d.iter().any(|x| *x != 0.0)) {
+            v.push(
+                "agents.moving_mass.direction",
+                format!("{d:?}"),
+                "a finite non-zero direction",
+            );
+        }
+        for (key, x, expected) in [
+            (
+                "agents.moving_mass.offset",
+                m.offset,
+                "a finite position in m",
+            ),
+            (
+                "agents.moving_mass.amplitude",
+                m.amplitude,
+                "a finite amplitude in m",
+            ),
+            (
+                "agents.moving_mass.frequency",
+                m.frequency,
+                "a finite angular frequency in rad/s",
+            ),
+            ("agents.moving_mass.phase", m.phase, "a finite phase in rad"),
+        ] {
+            if !x.is_finite() {
+                v.push(key, x, expected);
+            }
         }
     }
 }
@@ -1700,6 +1820,73 @@ alpha = 1.0
         let r0 = s.initial_attitude(0);
         for k in 1..3 {
             assert!(r0.angle_to(&s.initial_attitude(k)) >= 2.8 - 1e-12);
+        }
+    }
+
+    fn moving_mass_scenario(model: &str) -> String {
+        let text = bundled("tracking_moving_mass").unwrap();
+        let start = text.find("moving_mass = {").unwrap();
+        let end = start + text[start..].find('\n').unwrap();
+        format!("{}{model}{}", &text[..start], &text[end..])
+    }
+
+    #[test]
+    fn moving_mass_parses_with_defaults() {
+        let s = Scenario::from_toml(&moving_mass_scenario(
+            "moving_mass = { rigid_inertia = [30.0, 35.0, 40.0], mass = 2.0, direction = [1.0, 0.0, 0.0], offset = 0.5 }",
+        ))
+        .unwrap();
+        let AgentsSpec::TimeVaryingInertia(a) = &s.agents else {
+            panic!("kind");
+        };
+        let m = a.moving_mass.as_ref().unwrap();
+        assert_eq!((m.amplitude, m.frequency, m.phase), (0.0, 0.0, 0.0));
+        assert_eq!(m.position(3.0), (0.5, 0.0));
+        // I(0) = I₀ + ρ² m (dᵀd I − d dᵀ): the x axis is unchanged, y and z gain 0.5
+        let i = s.inertia(0);
+        assert!((i - Matrix3::from_diagonal(&Vector3::new(30.0, 35.5, 40.5))).norm() < 1e-12);
+    }
+
+    #[test]
+    fn moving_mass_errors_name_key_and_value() {
+        for (model, key, value) in [
+            (
+                "moving_mass = { rigid_inertia = [30.0, 35.0, 40.0], mass = -2.0, direction = [1.0, 0.0, 0.0], offset = 0.5 }",
+                "agents.moving_mass.mass",
+                "-2",
+            ),
+            (
+                "moving_mass = { rigid_inertia = [30.0, 35.0, 40.0], mass = 2.0, direction = [0.0, 0.0, 0.0], offset = 0.5 }",
+                "agents.moving_mass.direction",
+                "[0.0, 0.0, 0.0]",
+            ),
+            (
+                "moving_mass = { rigid_inertia = [30.0, 0.0, 40.0], mass = 2.0, direction = [1.0, 0.0, 0.0], offset = 0.5 }",
+                "agents.moving_mass.rigid_inertia",
+                "[30.0, 0.0, 40.0]",
+            ),
+            (
+                "moving_mass = { rigid_inertia = [30.0, 35.0, 40.0], mass = 2.0, direction = [1.0, 0.0, 0.0], offset = nan }",
+                "agents.moving_mass.offset",
+                "NaN",
+            ),
+            (
+                "moving_mass = { rigid_inertia = [30.0, 35.0, 40.0], mass = 2.0, direction = [1.0, 0.0, 0.0], offset = 0.5, speed = 1.0 }",
+                "moving_mass",
+                "speed",
+            ),
+            ("", "agents.fuel_tank", "none"),
+            (
+                "moving_mass = { rigid_inertia = [30.0, 35.0, 40.0], mass = 2.0, direction = [1.0, 0.0, 0.0], offset = 0.5 }\nfuel_tank = { dry_inertia = [30.0, 35.0, 40.0], initial_mass = 20.0, tank_position = [0.8, -0.6, 0.4], tank_radius = 0.4, depletion = 0.02 }",
+                "agents.moving_mass",
+                "not both",
+            ),
+        ] {
+            let e = Scenario::from_toml(&moving_mass_scenario(model))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key) && e.contains(value), "{model}: {e}");
+            assert!(!e.contains('\n'), "{e}");
         }
     }
 

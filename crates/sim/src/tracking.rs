@@ -1,13 +1,16 @@
 //! The tracking law kind `geometric_tracking`: the geometric adaptive tracking law of
-//! Section 3.4 for a spacecraft with fuel depletion, driven as an [`AttitudeLaw`].
+//! Section 3.4 for a spacecraft with time-varying inertia, driven as an [`AttitudeLaw`].
 //!
-//! The law is the core's: [`torque_input_dependent`] ((3.108) with `ν` of (3.161),
-//! `ψ̇₁ = ‖M‖` solved by (3.162)) with the adaptation (3.116), (3.137) or (3.154),
-//! its gains validated by the core's `try_new` (`b₂` from (3.126)). This wrapper
-//! adds the plant the agent kind `time_varying_inertia` names — `I ω̇ = M − İω − ω×Iω`
-//! (3.90) with `I = I₀ + ψ₁I₁` of the fuel tank (3.94)–(3.99) — because `ψ₁` is both
-//! the plant's state and the law's measured signal (3.92): the agent integrates it
-//! as the last of the law's words.
+//! The law is the core's, with the adaptation (3.116), (3.137) or (3.154) and its gains
+//! validated by the core's `try_new` (`b₂` from (3.126)): for a fuel tank
+//! [`torque_input_dependent`] ((3.108) with `ν` of (3.161), `ψ̇₁ = ‖M‖` solved by
+//! (3.162)), for a moving mass [`torque`] ((3.108) with the prescribed `ψ₁ = ρ²`,
+//! `ψ̇₁ = 2ρρ̇` of (3.93)). This wrapper adds the plant the agent kind
+//! `time_varying_inertia` names — `I ω̇ = M − İω − ω×Iω` (3.90) with `I = I₀ + ψ₁I₁`
+//! (3.92) of the fuel tank (3.94)–(3.99) or the moving mass (3.93) — because `ψ₁` is
+//! both the plant's state and the law's measured signal (3.92): the agent integrates
+//! it as the last of the law's words (for the moving mass, `ψ̇₁(t)` is a function of
+//! time alone and the word follows `ρ(t)²` to the integrator's accuracy).
 //!
 //! Estimate words (19): `Î₀` row-major (9), `Î₁` row-major (9), `ψ₁` (1).
 //!
@@ -22,8 +25,9 @@ use formation_so3::SO3;
 use formation_so3::law::{Neighbor, RigidBodyState};
 use formation_so3::nalgebra::{Matrix3, Vector3};
 use formation_so3::tracking::{
-    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, PerTerm, Reference,
-    TrackingGains, clamp_to_ball, lyapunov, torque_input_dependent, tracking_terms,
+    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, InertiaSignals, MovingMass,
+    PerTerm, Reference, TrackingGains, clamp_to_ball, lyapunov, torque, torque_input_dependent,
+    tracking_terms,
 };
 use formation_so3::weighted_error::{ErrorWeight, weighted_error};
 
@@ -31,7 +35,8 @@ use crate::agent::{AttitudeLaw, attitude_of};
 use crate::error::{ScenarioError, SimError};
 use crate::sample::AgentSample;
 use crate::scenario::{
-    AgentsSpec, LawSpec, ReferenceSpec, Scenario, TrackingAdaptationSpec, TrackingSpec,
+    AgentsSpec, LawSpec, MovingMassSpec, ReferenceSpec, Scenario, TrackingAdaptationSpec,
+    TrackingSpec,
 };
 
 /// Number of estimate words of the tracking law.
@@ -98,11 +103,20 @@ impl ReferenceTable {
     }
 }
 
-/// The geometric adaptive tracking law (3.108)/(3.161) on a fuel-depleting spacecraft.
+/// What makes the inertia vary, and so how `ψ̇₁` is found.
+#[derive(Debug)]
+enum Plant {
+    /// A fuel tank (3.94)–(3.99): `ψ̇₁ = ‖M‖`, solved with the moment by (3.162).
+    FuelTank(FuelTank<f64, 1>),
+    /// A moving mass (3.93): `ψ₁ = ρ(t)²` prescribed.
+    MovingMass(MovingMassSpec),
+}
+
+/// The geometric adaptive tracking law (3.108) on a spacecraft with time-varying inertia.
 #[derive(Debug)]
 pub struct TrackingLaw {
     gains: TrackingGains<f64, 1>,
-    tank: FuelTank<f64, 1>,
+    plant: Plant,
     model: InertiaModel<f64, 1>,
     clamp: Option<PerTerm<f64, 1>>,
     reference: Arc<ReferenceTable>,
@@ -139,16 +153,28 @@ impl TrackingLaw {
         psi: f64,
     ) -> (Vector3<f64>, f64, Estimates<f64, 1>) {
         let reference = self.reference.at(time);
+        let tank = match &self.plant {
+            Plant::FuelTank(tank) => tank,
+            Plant::MovingMass(spec) => {
+                let (rho, rho_dot) = spec.position(time);
+                let signals = InertiaSignals {
+                    psi: [psi],
+                    psi_dot: [MovingMass::signal(rho, rho_dot).1],
+                };
+                let out = torque(&self.gains, own, &reference, &signals, est);
+                return (out.command, signals.psi_dot[0], out.estimate_rate);
+            }
+        };
         if let Ok(out) = torque_input_dependent(&self.gains, own, &reference, &[psi], est) {
             return (
                 out.output.command,
-                self.tank.psi_rate(out.moment_norm, &[psi])[0],
+                tank.psi_rate(out.moment_norm, &[psi])[0],
                 out.output.estimate_rate,
             );
         }
         let terms = tracking_terms(&self.gains, own, &reference, &[psi], est);
         let m = terms.base_moment;
-        let psi_dot = self.tank.psi_rate(m.norm(), &[psi])[0];
+        let psi_dot = tank.psi_rate(m.norm(), &[psi])[0];
         let signals = formation_so3::tracking::InertiaSignals {
             psi: [psi],
             psi_dot: [psi_dot],
@@ -160,7 +186,10 @@ impl TrackingLaw {
 
 impl AttitudeLaw for TrackingLaw {
     fn name(&self) -> &'static str {
-        "(3.108)+(3.161)"
+        match self.plant {
+            Plant::FuelTank(_) => "(3.108)+(3.161)",
+            Plant::MovingMass(_) => "(3.108)",
+        }
     }
 
     fn estimate_len(&self) -> usize {
@@ -215,7 +244,8 @@ impl AttitudeLaw for TrackingLaw {
         let i = self.model.inertia(&[psi]);
         let i_dot = self.model.rate(&[psi_dot]);
         let rhs = torque - i_dot * omega - omega.cross(&(i * omega));
-        // I(ψ) stays positive definite while fuel remains (I_dry + m_T α₁).
+        // I(ψ) stays positive definite: while fuel remains (I_dry + m_T α₁), and for
+        // a moving mass always (I₀ + ρ²I₁ with I₁ ⪰ 0).
         i.cholesky()
             .map_or_else(|| Vector3::repeat(f64::NAN), |c| c.solve(&rhs))
     }
@@ -319,15 +349,38 @@ pub fn build(scenario: &Scenario, spec: &TrackingSpec) -> Result<Arc<dyn Attitud
         .reference
         .as_ref()
         .ok_or_else(|| rejected("reference", "missing, geometric_tracking needs it"))?;
-    let t = &agents.fuel_tank;
-    let tank = FuelTank::try_new(
-        Matrix3::from_diagonal(&Vector3::from(t.dry_inertia)),
-        t.initial_mass,
-        Vector3::from(t.tank_position),
-        FuelTank::<f64, 1>::spherical_shape(t.tank_radius),
-        [t.depletion],
-    )
-    .map_err(|e| rejected("agents.fuel_tank", e))?;
+    let (plant, model) = match (&agents.fuel_tank, &agents.moving_mass) {
+        (Some(t), None) => {
+            let tank = FuelTank::try_new(
+                Matrix3::from_diagonal(&Vector3::from(t.dry_inertia)),
+                t.initial_mass,
+                Vector3::from(t.tank_position),
+                FuelTank::<f64, 1>::spherical_shape(t.tank_radius),
+                [t.depletion],
+            )
+            .map_err(|e| rejected("agents.fuel_tank", e))?;
+            (Plant::FuelTank(tank), tank.model())
+        }
+        (None, Some(m)) => {
+            let body = MovingMass {
+                mass: m.mass,
+                direction: Vector3::from(m.direction),
+            };
+            let model = InertiaModel {
+                parameters: PerTerm {
+                    rigid: Matrix3::from_diagonal(&Vector3::from(m.rigid_inertia)),
+                    terms: [body.parameter()],
+                },
+            };
+            (Plant::MovingMass(m.clone()), model)
+        }
+        _ => {
+            return Err(rejected(
+                "agents",
+                "exactly one of fuel_tank and moving_mass is needed",
+            ));
+        }
+    };
     let weight = weight_of(spec)?;
     let per = |a: [f64; 2]| PerTerm {
         rigid: a[0],
@@ -363,8 +416,8 @@ pub fn build(scenario: &Scenario, spec: &TrackingSpec) -> Result<Arc<dyn Attitud
     .map_err(|e| rejected("law", e))?;
     Ok(Arc::new(TrackingLaw {
         gains,
-        model: tank.model(),
-        tank,
+        model,
+        plant,
         clamp,
         reference: Arc::new(ReferenceTable::new(
             reference,
@@ -375,7 +428,7 @@ pub fn build(scenario: &Scenario, spec: &TrackingSpec) -> Result<Arc<dyn Attitud
 }
 
 /// The initial words of agent `k`: `Î₀(0) = diag(initial_estimate)`, `Î₁(0) = 0`,
-/// `ψ₁(0)` of the tank.
+/// `ψ₁(0)` of the tank, or `ρ(0)²` of the moving mass.
 pub fn initial_words(scenario: &Scenario, spec: &TrackingSpec) -> Vec<f64> {
     let mut v = vec![0.0; WORDS];
     write_matrix(
@@ -384,7 +437,11 @@ pub fn initial_words(scenario: &Scenario, spec: &TrackingSpec) -> Vec<f64> {
         0,
     );
     if let AgentsSpec::TimeVaryingInertia(a) = &scenario.agents {
-        v[PSI] = a.fuel_tank.initial_psi;
+        if let Some(t) = &a.fuel_tank {
+            v[PSI] = t.initial_psi;
+        } else if let Some(m) = &a.moving_mass {
+            v[PSI] = MovingMass::signal(m.position(0.0).0, 0.0).0;
+        }
     }
     v
 }

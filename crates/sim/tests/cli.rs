@@ -400,3 +400,11 @@ fn tracking_run_plots_its_tracking_errors_under_their_own_names() {
     );
     assert!(!text.contains("Ω_d"), "sync wording");
 }
+
+#[test]
+fn bad_moving_mass_is_one_line_naming_key_and_value_and_exit_2() {
+    let text = formation_sim::scenario::bundled("tracking_moving_mass")
+        .unwrap()
+        .replace("mass = 5.0", "mass = -5.0");
+    assert_bad(&text, &["agents.moving_mass.mass", "-5", "positive mass"]);
+}

@@ -343,7 +343,7 @@ fn tracking_run(
     let formation_sim::scenario::AgentsSpec::TimeVaryingInertia(agents) = &sc.agents else {
         panic!("not a time-varying inertia scenario");
     };
-    let t = &agents.fuel_tank;
+    let t = agents.fuel_tank.as_ref().unwrap();
     let tank = formation_so3::tracking::FuelTank::<f64, 1>::try_new(
         Matrix3::from_diagonal(&Vector3::from(t.dry_inertia)),
         t.initial_mass,
@@ -471,4 +471,58 @@ fn tracking_3_108_with_switching_sigma_pulls_the_estimate_into_its_ball() {
     );
     let g_last = tracking_estimates(gradient.log.agents[0].last().unwrap()).0;
     assert!(g_last.norm() > m0[0], "‖Î₀‖_F = {}", g_last.norm());
+}
+
+#[test]
+fn tracking_3_108_with_a_moving_mass_converges_while_the_inertia_varies() {
+    // GIVEN the tracking law (3.108) on a spacecraft with a mass sliding on a line (3.93)
+    let sc = Scenario::from_toml(bundled("tracking_moving_mass").unwrap()).unwrap();
+    let formation_sim::scenario::AgentsSpec::TimeVaryingInertia(agents) = &sc.agents else {
+        panic!("not a time-varying inertia scenario");
+    };
+    let m = agents.moving_mass.clone().unwrap();
+    assert!(agents.fuel_tank.is_none());
+    let formation_sim::scenario::LawSpec::GeometricTracking(spec) = &sc.law else {
+        panic!("not a tracking law");
+    };
+    let runner = Runner::new(sc.clone()).unwrap();
+    let run = runner.run(&mut NoHooks).unwrap();
+    let s = Summary::new(&sc, runner.law_name(), runner.graph().edge_count(), &run);
+    // the plant's ψ̇₁ = 2ρρ̇ does not depend on the moment: (3.108) without (3.161)
+    assert_eq!(s.law, "(3.108)");
+    // THEN e_R, e_ω → 0 and V (3.106) never increases
+    assert_tracks(&s);
+    // AND the measured signal is ψ₁ = ρ(t)², which swept most of [0.25, 2.25] m²: the
+    // inertia really varied, by ψ₁ m (dᵀd I − d dᵀ)
+    let series = &run.log.agents[0];
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for x in series {
+        let rho = m.position(x.time).0;
+        let psi = x.estimates[18];
+        assert!((psi - rho * rho).abs() < 1e-8, "t = {}: ψ₁ = {psi}", x.time);
+        (lo, hi) = (lo.min(psi), hi.max(psi));
+    }
+    assert!(lo < 0.3 && hi > 2.2, "ψ₁ in [{lo}, {hi}]");
+    assert_eq!(
+        sc.inertia(0),
+        Matrix3::from_diagonal(&Vector3::from(m.rigid_inertia))
+            + formation_so3::tracking::MovingMass {
+                mass: m.mass,
+                direction: Vector3::from(m.direction),
+            }
+            .parameter()
+                * (m.offset * m.offset)
+    );
+    // AND the estimates stay in ‖Îᵢ − Iᵢ‖²_F ≤ 2kᵢV(0) around the truth
+    let i0 = Matrix3::from_diagonal(&Vector3::from(m.rigid_inertia));
+    let i1 = formation_so3::tracking::MovingMass {
+        mass: m.mass,
+        direction: Vector3::from(m.direction),
+    }
+    .parameter();
+    for x in series {
+        let (e0, e1) = tracking_estimates(x);
+        assert!((e0 - i0).norm_squared() <= 2.0 * spec.k[0] * s.initial.lyapunov);
+        assert!((e1 - i1).norm_squared() <= 2.0 * spec.k[1] * s.initial.lyapunov);
+    }
 }
