@@ -9,6 +9,7 @@
 //! [`AgentRunner::step`], so they give bit-identical logs.
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error};
 use formation_so3::law::RigidBodyState;
@@ -469,8 +470,21 @@ impl Runner {
     /// # Errors
     /// [`SimError`] from the agents or the transport, [`SimError::AgentThread`] if an
     /// agent thread panicked.
-    #[allow(clippy::too_many_lines)] // the thread body and the assembly read best together
     pub fn run_threaded(&self, threads: usize) -> Result<Run, SimError> {
+        self.run_threaded_until(threads, &AtomicBool::new(false))
+    }
+
+    /// [`Runner::run_threaded`], stopping between steps once `cancel` is set (Ctrl-C):
+    /// the threads agree on a last step that none has passed (without a barrier per step),
+    /// every agent completes exactly that many, and the run ends as
+    /// [`Runner::run`] ends when its hooks cancel — final samples taken, the log
+    /// consistent, [`Run::interrupted`] set. The log is then the one of the
+    /// sequential run stopped after the same step, bit for bit.
+    ///
+    /// # Errors
+    /// As [`Runner::run_threaded`].
+    #[allow(clippy::too_many_lines)] // the thread body and the assembly read best together
+    pub fn run_threaded_until(&self, threads: usize, cancel: &AtomicBool) -> Result<Run, SimError> {
         let n = self.scenario.agent_count() as usize;
         let total = self.scenario.steps();
         let every = self.scenario.record.every.max(1);
@@ -481,6 +495,8 @@ impl Runner {
             groups[k % threads].push(a);
         }
         let scenario = &self.scenario;
+        let stop = StopAgreement::new(cancel, threads);
+        let stop = &stop;
         let per_agent: Vec<PerAgent> = std::thread::scope(|scope| {
             let handles: Vec<_> = groups
                 .into_iter()
@@ -493,7 +509,10 @@ impl Runner {
                         for a in &mut group {
                             a.start()?;
                         }
-                        for _ in 0..total {
+                        for k in 1..=total {
+                            if !stop.allows(t, k) {
+                                break;
+                            }
                             for (((a, o), l), live) in group
                                 .iter_mut()
                                 .zip(out.iter_mut())
@@ -579,12 +598,87 @@ impl Runner {
             .collect();
         log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
         let missed_messages = per_agent.iter().map(|(_, _, m, _)| m).sum();
+        let steps = stop.last().map_or(total, |last| last.min(total));
         Ok(Run {
             log,
-            steps: total,
+            steps,
             missed_messages,
-            interrupted: false,
+            interrupted: steps < total,
         })
+    }
+}
+
+/// How the agent threads of [`Runner::run_threaded_until`] agree on the last step of a
+/// cancelled run without a barrier per step.
+///
+/// In lockstep a thread that stops early leaves its neighbours waiting for its next
+/// exchange, so every thread must stop after the same step `P`, one that none has
+/// passed yet. Before step `k` a thread records `k` in its own slot and then reads
+/// `frozen`; the first thread to see `cancel` sets `frozen`, then reads every slot and
+/// publishes their maximum as `P`. With sequentially consistent operations either a
+/// thread read `frozen` before it was set — then its slot was written before it was
+/// read, so `k ≤ P` — or it saw `frozen` and waits for `P`: no thread goes beyond
+/// `P`, and every thread carries out all steps up to `P`, whose exchanges its
+/// neighbours therefore publish.
+struct StopAgreement<'a> {
+    cancel: &'a AtomicBool,
+    frozen: AtomicBool,
+    /// `P`, `u64::MAX` until decided.
+    last: AtomicU64,
+    /// The step each thread started last.
+    started: Vec<Slot>,
+}
+
+/// One thread's counter, alone on its cache line.
+#[repr(align(128))]
+struct Slot(AtomicU64);
+
+impl<'a> StopAgreement<'a> {
+    fn new(cancel: &'a AtomicBool, threads: usize) -> Self {
+        Self {
+            cancel,
+            frozen: AtomicBool::new(false),
+            last: AtomicU64::new(u64::MAX),
+            started: (0..threads).map(|_| Slot(AtomicU64::new(0))).collect(),
+        }
+    }
+
+    /// Whether thread `thread` may carry out step `k`.
+    fn allows(&self, thread: usize, k: u64) -> bool {
+        if let Some(slot) = self.started.get(thread) {
+            slot.0.store(k, Ordering::SeqCst);
+        }
+        if !self.frozen.load(Ordering::SeqCst) {
+            if !self.cancel.load(Ordering::Relaxed) {
+                return true;
+            }
+            if self
+                .frozen
+                .compare_exchange(false, true, Ordering::SeqCst, Ordering::SeqCst)
+                .is_ok()
+            {
+                let p = self
+                    .started
+                    .iter()
+                    .map(|s| s.0.load(Ordering::SeqCst))
+                    .max()
+                    .unwrap_or(k);
+                self.last.store(p, Ordering::SeqCst);
+            }
+        }
+        loop {
+            let last = self.last.load(Ordering::SeqCst);
+            if last != u64::MAX {
+                return k <= last;
+            }
+            std::thread::yield_now();
+        }
+    }
+
+    /// `P`, if the run was cancelled.
+    fn last(&self) -> Option<u64> {
+        let last = self.last.load(Ordering::SeqCst);
+        (last != u64::MAX).then_some(last)
     }
 }
 

@@ -306,6 +306,71 @@ fn sigint_mid_run_exits_130_with_a_readable_recording_and_quiet_stderr() {
     assert!(log.agents.iter().all(|a| a.len() == n));
 }
 
+#[cfg(unix)]
+#[test]
+fn sigint_mid_threaded_run_exits_130_with_a_finished_recording() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "long.toml", LONG);
+    let rec = dir.path().join("long.mcap");
+    let sum = dir.path().join("long.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_formation"))
+        .args(["run", &path, "--threads", "2", "--record"])
+        .arg(&rec)
+        .arg("--summary")
+        .arg(&sum)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // GIVEN a run on two agent threads under way (the recording, created after the
+    // handler is installed, exists; its samples are written after the run)
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while !rec.exists() {
+        assert!(child.try_wait().unwrap().is_none(), "run ended early");
+        assert!(Instant::now() < deadline, "the recording was never created");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(child.try_wait().unwrap().is_none(), "run ended early");
+    // WHEN it receives SIGINT (once: a second one would exit at once)
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            child.kill().unwrap();
+            panic!("the threaded run did not stop on SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    // THEN it stops between steps and exits 130, saying so
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err:?}");
+    // AND the summary says it was interrupted, after some but not all steps
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&sum).unwrap()).unwrap();
+    assert_eq!(v["interrupted"], true);
+    let steps = v["counts"]["steps"].as_u64().unwrap();
+    assert!((1..1_000_000).contains(&steps), "{steps} steps");
+    // AND the recording is finished and indexed: it opens and holds a prefix of the
+    // run, every agent stopped after the same step
+    let log = formation_sim::record::read(&rec).unwrap();
+    assert_eq!(log.agents.len(), 4);
+    let n = log.network.len();
+    assert!(n > 1 && n < 100_001, "{n} samples");
+    assert!(log.agents.iter().all(|a| a.len() == n));
+    assert_eq!(v["counts"]["samples"].as_u64().unwrap(), n as u64);
+}
+
 #[test]
 fn threads_give_the_same_summary_as_one_thread() {
     let dir = tempfile::tempdir().unwrap();

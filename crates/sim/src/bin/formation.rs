@@ -66,8 +66,8 @@ enum Command {
         #[arg(long, default_value = "formation_")]
         domain: String,
         /// Agent threads (agents dealt round-robin; the same result, bit for bit, as
-        /// one thread). With more than one, the recording is written after the run and
-        /// Ctrl-C stops the process at once (exit 130) rather than between steps.
+        /// one thread). With more than one, the recording is written after the run;
+        /// Ctrl-C still stops the run between steps (exit 130, the recording finished).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
         threads: u32,
     },
@@ -378,6 +378,7 @@ struct Outputs<'a> {
 
 /// Runs on `threads` agent threads; with more than one, replays the log into the
 /// recorder afterwards (in the order the sequential run records: agents, then network).
+/// Ctrl-C stops either between steps.
 fn execute(
     runner: &Runner,
     hooks: &mut CliHooks,
@@ -386,7 +387,8 @@ fn execute(
     if threads <= 1 {
         return Ok(runner.run(hooks)?);
     }
-    let result = runner.run_threaded(usize::try_from(threads).unwrap_or(usize::MAX))?;
+    let result =
+        runner.run_threaded_until(usize::try_from(threads).unwrap_or(usize::MAX), &hooks.stop)?;
     let log = &result.log;
     for (i, net) in log.network.iter().enumerate() {
         let agents: Vec<AgentSample> = log
