@@ -13,7 +13,8 @@ use crate::tracking::TrackingReference;
 pub struct Metrics {
     /// Time \[s\].
     pub time: f64,
-    /// Disagreement (the observer's function).
+    /// Disagreement (the observer's function); for a tracking law the attitude
+    /// tracking error `Ψ = ½ tr(K_p(I − R_rᵀR))` (3.101).
     pub disagreement: f64,
     /// Lyapunov value of the law.
     pub lyapunov: f64,

@@ -431,39 +431,48 @@ fn tracking_law_on_rigid_body_agents_is_one_line_naming_both_keys_and_exit_2() {
 }
 
 #[test]
-fn tracking_run_plots_its_tracking_errors_under_their_own_names() {
-    // GIVEN the bundled tracking scenario (3.108)
+fn tracking_runs_plot_their_tracking_errors_under_their_own_names() {
     let dir = tempfile::tempdir().unwrap();
-    let svg = dir.path().join("tracking.svg");
-    let png = dir.path().join("tracking.png");
-    for path in [&svg, &png] {
-        // WHEN it is run with a plot
-        let o = Command::new(env!("CARGO_BIN_EXE_formation"))
-            .args(["run", "tracking_fuel_depletion", "--plot"])
-            .arg(path)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", stderr(&o));
-        // THEN the figure is written
-        assert!(std::fs::metadata(path).unwrap().len() > 1000);
-    }
-    // AND its panels are titled with what they show: Ψ (3.101), ‖e_ω‖ (3.100), V (3.106)
-    let text = std::fs::read_to_string(&svg).unwrap();
-    for title in [
-        "Attitude tracking error Ψ (3.101)",
-        "Angular velocity tracking error ‖e_ω‖ (3.100)",
-        "Lyapunov function V (3.106)",
-        "Body rate ω₁",
+    // GIVEN each bundled scenario of the tracking law (3.108)
+    for name in [
         "tracking_fuel_depletion",
+        "tracking_fuel_depletion_gradient",
+        "tracking_fuel_depletion_sigma",
+        "tracking_moving_mass",
     ] {
-        assert!(text.contains(title), "no {title:?} in the figure");
+        let svg = dir.path().join(format!("{name}.svg"));
+        let png = dir.path().join(format!("{name}.png"));
+        let paths: &[&Path] = if name == "tracking_fuel_depletion" {
+            &[&svg, &png]
+        } else {
+            &[&svg]
+        };
+        for path in paths {
+            // WHEN it is run with a plot
+            let o = Command::new(env!("CARGO_BIN_EXE_formation"))
+                .args(["run", name, "--plot"])
+                .arg(path)
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{name}: {}", stderr(&o));
+            // THEN the figure is written
+            assert!(std::fs::metadata(path).unwrap().len() > 1000, "{name}");
+        }
+        // AND its panels are titled with what they show: Ψ (3.101), ‖e_ω‖ (3.100), V (3.106)
+        let text = std::fs::read_to_string(&svg).unwrap();
+        for title in [
+            "Attitude tracking error Ψ (3.101)",
+            "Angular velocity tracking error ‖e_ω‖ (3.100)",
+            "Lyapunov function V (3.106)",
+            "Body rate ω₁",
+            name,
+        ] {
+            assert!(text.contains(title), "{name}: no {title:?} in the figure");
+        }
+        // AND no synchronization wording is left
+        assert!(!text.to_lowercase().contains("disagreement"), "{name}");
+        assert!(!text.contains("Ω_d"), "{name}");
     }
-    // AND no synchronization wording is left
-    assert!(
-        !text.to_lowercase().contains("disagreement"),
-        "sync wording"
-    );
-    assert!(!text.contains("Ω_d"), "sync wording");
 }
 
 #[test]
