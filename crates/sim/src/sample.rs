@@ -25,11 +25,12 @@ pub struct AgentSample {
 pub struct NetworkSample {
     /// Simulation time \[s\].
     pub time: f64,
-    /// Attitude disagreement of the network (the law's potential, e.g. (3.46) or (3.177)).
+    /// Attitude disagreement of the network (the law's potential, e.g. (3.46) or
+    /// (3.177)); for a tracking law the attitude tracking error `Ψ` (3.101).
     pub disagreement: f64,
     /// Value of the law's Lyapunov function.
     pub lyapunov: f64,
-    /// Largest `‖Ω_k − Ω_d‖` over the agents \[rad/s\].
+    /// Largest `‖Ω_k − Ω_d‖` over the agents (tracking: `‖e_ω‖` (3.100)) \[rad/s\].
     pub rate_error: f64,
 }
 

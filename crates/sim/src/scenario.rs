@@ -803,10 +803,11 @@ fn default_dis_tol() -> f64 {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SummarySpec {
-    /// Rate error `max_k ‖Ω_k − Ω_d‖` counted as converged \[rad/s\].
+    /// Rate error `max_k ‖Ω_k − Ω_d‖` (tracking: `‖e_ω‖` (3.100)) counted as
+    /// converged \[rad/s\].
     #[serde(default = "default_rate_tol")]
     pub rate_tolerance: f64,
-    /// Disagreement counted as converged.
+    /// Disagreement (tracking: `Ψ` (3.101)) counted as converged.
     #[serde(default = "default_dis_tol")]
     pub disagreement_tolerance: f64,
     /// Start of the "tail" window whose worst values the summary reports \[s\]
