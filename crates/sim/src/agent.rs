@@ -288,14 +288,16 @@ pub struct AgentRunner<T: Transport> {
     config: AgentConfig,
     inertia_inv: Matrix3<f64>,
     n_est: usize,
-    state: BodyState,
+    /// The state at the start of the last step (`states[1 - current]`) and the
+    /// current one (`states[current]`): a step writes the other slot and flips, so the
+    /// sampled state is never copied.
+    states: [BodyState; 2],
+    current: usize,
     transport: T,
     neighbors: Vec<Neighbor<f64>>,
     step: u64,
-    /// State, time and torque at the start of the last step (what a sample shows).
-    sample_state: BodyState,
+    /// Torque at the start of the last step (what a sample shows).
     sample_torque: Vector3<f64>,
-    sample_step: u64,
     missed: u64,
 }
 
@@ -332,17 +334,21 @@ impl<T: Transport> AgentRunner<T> {
             omega: config.omega,
             estimates,
         };
-        let neighbors = Vec::with_capacity(config.neighbors.len());
+        let most = config
+            .switches
+            .iter()
+            .map(|(_, l)| l.len())
+            .fold(config.neighbors.len(), usize::max);
+        let neighbors = Vec::with_capacity(most);
         Ok(Self {
             inertia_inv,
             n_est,
-            state,
+            states: [state, state],
+            current: 0,
             transport,
             neighbors,
             step: 0,
-            sample_state: state,
             sample_torque: Vector3::zeros(),
-            sample_step: 0,
             missed: 0,
             config,
         })
@@ -370,7 +376,21 @@ impl<T: Transport> AgentRunner<T> {
 
     /// The current state (at `t = step · h`).
     pub fn state(&self) -> &BodyState {
-        &self.state
+        &self.states[self.current & 1]
+    }
+
+    /// The state at the start of the last step (the current one before any step).
+    fn sampled(&self) -> &BodyState {
+        if self.step == 0 {
+            self.state()
+        } else {
+            &self.states[(self.current + 1) & 1]
+        }
+    }
+
+    /// The exchange index of [`Self::sampled`].
+    fn sample_step(&self) -> u64 {
+        self.step.saturating_sub(1)
     }
 
     /// Steps done.
@@ -385,9 +405,10 @@ impl<T: Transport> AgentRunner<T> {
 
     /// The message of the current state for exchange `step`.
     fn message(&self) -> StateMessage {
-        let q = self.state.attitude.quaternion();
-        let mut payload = [0.0; formation_wire::PAYLOAD_LEN];
-        payload[..self.n_est].copy_from_slice(&self.state.estimates[..self.n_est]);
+        let state = self.state();
+        let q = state.attitude.quaternion();
+        // The estimate words beyond `n_est` are zero in the state, so the whole array
+        // is the payload.
         StateMessage {
             agent: self.config.index,
             payload_len: u32::try_from(self.n_est).unwrap_or(0),
@@ -395,8 +416,8 @@ impl<T: Transport> AgentRunner<T> {
             sequence: 0,
             time: self.time_of(self.step),
             attitude: [q.w, q.i, q.j, q.k],
-            omega: [self.state.omega.x, self.state.omega.y, self.state.omega.z],
-            payload,
+            omega: [state.omega.x, state.omega.y, state.omega.z],
+            payload: state.estimates,
         }
     }
 
@@ -420,10 +441,14 @@ impl<T: Transport> AgentRunner<T> {
         let k = self.step;
         self.transport.barrier(k)?;
         self.neighbors.clear();
-        for link in self.config.neighbors_at(k) {
-            match self.transport.receive(link.agent, k)? {
-                Some(m) => self.neighbors.push(neighbor_from_message(&m, link.weight)),
-                None => self.missed += 1,
+        let links = self.config.neighbors_at(k);
+        for link in links {
+            let out = &mut self.neighbors;
+            let got = self.transport.receive_with(link.agent, k, &mut |m| {
+                out.push(neighbor_from_message(m, link.weight));
+            })?;
+            if !got {
+                self.missed += 1;
             }
         }
         Ok(())
@@ -482,8 +507,8 @@ impl<T: Transport> AgentRunner<T> {
         let t0 = self.time_of(self.step);
         let held = self.config.disturbance.for_step(t0);
         let dist = |t: f64| self.config.disturbance.at(&held, t);
-        let s0 = self.state;
-        let (r0, w0, e0) = (s0.attitude, s0.omega, &s0.estimates);
+        let s0 = self.state();
+        let (r0, w0, e0) = (s0.attitude, s0.omega, &s0.estimates.clone());
         let (mut r1, mut r2, mut r3, mut r4) = (
             [0.0; MAX_ESTIMATES],
             [0.0; MAX_ESTIMATES],
@@ -523,28 +548,29 @@ impl<T: Transport> AgentRunner<T> {
 
         let sixth = h / 6.0;
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * sixth;
-        let mut est = s0.estimates;
-        for (i, e) in est.iter_mut().enumerate().take(self.n_est) {
+        let omega = w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth;
+        let attitude = r0 * SO3::exp(&theta);
+        let n = self.n_est;
+        let next = (self.current + 1) & 1;
+        let new = &mut self.states[next];
+        new.attitude = attitude;
+        new.omega = omega;
+        new.estimates.clone_from(e0);
+        for (i, e) in new.estimates.iter_mut().enumerate().take(n) {
             *e += sixth * (r1[i] + 2.0 * (r2[i] + r3[i]) + r4[i]);
         }
-        self.config.law.after_step(&mut est[..self.n_est]);
-        self.state = BodyState {
-            attitude: r0 * SO3::exp(&theta),
-            omega: w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth,
-            estimates: est,
-        };
-        let finite = self.state.omega.iter().all(|x| x.is_finite())
-            && self.state.attitude.matrix().iter().all(|x| x.is_finite())
-            && self.state.estimates.iter().all(|x| x.is_finite());
+        self.config.law.after_step(&mut new.estimates[..n]);
+        let finite = omega.iter().all(|x| x.is_finite())
+            && attitude.matrix().iter().all(|x| x.is_finite())
+            && new.estimates[..n].iter().all(|x| x.is_finite());
         if !finite {
             return Err(SimError::Diverged {
                 agent: self.config.index,
                 time: self.time_of(self.step + 1),
             });
         }
-        self.sample_state = s0;
+        self.current = next;
         self.sample_torque = u1;
-        self.sample_step = self.step;
         self.step += 1;
         self.transport.publish(&self.message())?;
         Ok(())
@@ -555,8 +581,8 @@ impl<T: Transport> AgentRunner<T> {
     pub fn last_sample(&self) -> AgentSample {
         make_sample(
             self.config.index,
-            self.time_of(self.sample_step),
-            &self.sample_state,
+            self.time_of(self.sample_step()),
+            self.sampled(),
             &self.sample_torque,
             self.n_est,
         )
@@ -570,7 +596,7 @@ impl<T: Transport> AgentRunner<T> {
     pub fn final_sample(&mut self) -> Result<AgentSample, SimError> {
         self.gather()?;
         let t = self.time_of(self.step);
-        let s = self.state;
+        let s = *self.state();
         let mut rate = [0.0; MAX_ESTIMATES];
         let (_, torque) = self.deriv(
             t,
@@ -610,7 +636,7 @@ impl<T: Transport> AgentRunner<T> {
                 return Ok(true);
             }
             self.step()?;
-            if self.sample_step.is_multiple_of(every.max(1)) {
+            if self.sample_step().is_multiple_of(every.max(1)) {
                 on_sample(self.last_sample());
             }
         }

@@ -41,14 +41,22 @@ pub struct SyncLaw {
     policy: AntipodalPolicy,
 }
 
+/// `m` into its first 9 words, row by row.
+#[inline]
 fn flat(m: &Matrix3<f64>, out: &mut [f64]) {
-    for (k, o) in out.iter_mut().enumerate().take(9) {
-        *o = m[(k / 3, k % 3)];
+    if let Some(out) = out.get_mut(..9) {
+        // The storage is column-major: the transpose's columns are `m`'s rows.
+        out.copy_from_slice(m.transpose().as_slice());
     }
 }
 
+/// The matrix of the first 9 words, row by row (zero for fewer words).
+#[inline]
 fn matrix(words: &[f64]) -> Matrix3<f64> {
-    Matrix3::from_fn(|r, c| words.get(3 * r + c).copied().unwrap_or(0.0))
+    match words.first_chunk::<9>() {
+        Some(&[a, b, c, d, e, f, g, h, i]) => Matrix3::new(a, b, c, d, e, f, g, h, i),
+        None => Matrix3::zeros(),
+    }
 }
 
 impl AttitudeLaw for SyncLaw {

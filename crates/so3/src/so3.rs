@@ -214,8 +214,9 @@ impl<T: Real> SO3<T> {
     /// The exponential map `exp(hat(ω))` (Rodrigues' formula), accurate for every angle.
     ///
     /// `‖ω‖` is the rotation angle \[rad\] and `ω/‖ω‖` its axis. Below an angle of
-    /// `ε^{1/4}` the coefficients use their Taylor series, so `exp` is exact to
-    /// rounding at `θ = 0`, `1e-8` and every angle above. Every finite `ω` gives a
+    /// 0.1 rad the coefficients use their Taylor series to `θ⁸` (truncation below the
+    /// type's rounding), so `exp` is exact to rounding at `θ = 0`, `1e-8` and every
+    /// angle above, and an integrator's small steps need no trigonometric call. Every finite `ω` gives a
     /// finite rotation (also `‖ω‖` beyond `√max`); NaN or infinite entries give a NaN
     /// matrix — use [`SO3::try_exp`] to have them rejected.
     ///
@@ -229,11 +230,23 @@ impl<T: Real> SO3<T> {
     pub fn exp(omega: &Vector3<T>) -> Self {
         let one = T::one();
         let theta2 = omega.norm_squared();
-        if theta2 < T::eps().sqrt() {
-            // θ < ε^{1/4}: a = sin θ / θ, b = (1 − cos θ) / θ², Taylor to θ⁴
-            // (truncation θ⁶/5040 is below ε·θ² there).
-            let a = one - theta2 / T::lit(6.0) + theta2 * theta2 / T::lit(120.0);
-            let b = T::lit(0.5) - theta2 / T::lit(24.0) + theta2 * theta2 / T::lit(720.0);
+        if theta2 < T::lit(0.01) {
+            // θ < 0.1 (every step of an integrator at a sane rate): a = sin θ / θ and
+            // b = (1 − cos θ) / θ² by their Taylor series to θ⁸, in Horner form. The
+            // first omitted terms, θ¹⁰/11! < 2.6e-18 and θ¹⁰/12! < 2.1e-19, are below
+            // the rounding of either type, so no sine, square root or division is needed.
+            let t = theta2;
+            let a = one
+                - t * T::lit(1.0 / 6.0)
+                    * (one
+                        - t * T::lit(1.0 / 20.0)
+                            * (one - t * T::lit(1.0 / 42.0) * (one - t * T::lit(1.0 / 72.0))));
+            let b = T::lit(0.5)
+                * (one
+                    - t * T::lit(1.0 / 12.0)
+                        * (one
+                            - t * T::lit(1.0 / 30.0)
+                                * (one - t * T::lit(1.0 / 56.0) * (one - t * T::lit(1.0 / 90.0)))));
             return Self {
                 matrix: rodrigues(omega, a, b),
             };

@@ -174,6 +174,18 @@ impl<T: Transport> Transport for LinkFaults<T> {
         self.latest(neighbor)
     }
 
+    fn receive_with(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+        read: &mut dyn FnMut(&StateMessage),
+    ) -> Result<bool, TransportError> {
+        if self.clean {
+            return self.inner.receive_with(neighbor, step, read);
+        }
+        Ok(self.receive(neighbor, step)?.map(|m| read(&m)).is_some())
+    }
+
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
         self.inner.barrier(step)?;
         if self.clean {

@@ -43,6 +43,9 @@ pub struct InprocBus {
     wake: Mutex<u64>,
     cond: Condvar,
     waiters: AtomicUsize,
+    /// Deaths announced so far (at least the number of dead agents): a barrier looks
+    /// for dead neighbours only once there is one.
+    deaths: AtomicUsize,
     timeout: Duration,
 }
 
@@ -59,6 +62,7 @@ impl InprocBus {
             wake: Mutex::new(0),
             cond: Condvar::new(),
             waiters: AtomicUsize::new(0),
+            deaths: AtomicUsize::new(0),
             timeout,
         })
     }
@@ -104,6 +108,8 @@ impl InprocEndpoint {
     /// death does not depend on thread timing.
     pub fn die(&self) {
         if let Ok(mailbox) = self.bus.mailbox(self.agent) {
+            // Counted before the flag is raised, so whoever sees the flag sees a count.
+            self.bus.deaths.fetch_add(1, Ordering::SeqCst);
             mailbox.dead.store(true, Ordering::SeqCst);
         }
         if self.bus.waiters.load(Ordering::SeqCst) > 0 {
@@ -114,6 +120,9 @@ impl InprocEndpoint {
     }
 
     fn note_deaths(&mut self) {
+        if self.bus.deaths.load(Ordering::SeqCst) == 0 {
+            return;
+        }
         for &n in &self.neighbors {
             let Some(mailbox) = self.bus.boxes.get(n as usize) else {
                 continue;
@@ -167,13 +176,12 @@ impl Transport for InprocEndpoint {
     fn publish(&mut self, msg: &StateMessage) -> Result<(), TransportError> {
         let mailbox = self.bus.mailbox(self.agent)?;
         self.sequence += 1;
-        let mut stamped = *msg;
-        stamped.agent = self.agent;
-        stamped.sequence = self.sequence;
         {
             let mut slots = mailbox.slots.lock().unwrap_or_else(PoisonError::into_inner);
             if let Some(slot) = slots.get_mut(parity(msg.step)) {
-                *slot = Some(stamped);
+                let stamped = slot.insert(*msg);
+                stamped.agent = self.agent;
+                stamped.sequence = self.sequence;
             }
         }
         mailbox.published.store(msg.step + 1, Ordering::SeqCst);
@@ -203,11 +211,27 @@ impl Transport for InprocEndpoint {
     ) -> Result<Option<StateMessage>, TransportError> {
         let mailbox = self.bus.mailbox(neighbor)?;
         let slots = mailbox.slots.lock().unwrap_or_else(PoisonError::into_inner);
-        Ok(slots
-            .get(parity(step))
-            .copied()
-            .flatten()
-            .filter(|m| m.step == step))
+        Ok(match slots.get(parity(step)) {
+            Some(Some(m)) if m.step == step => Some(*m),
+            _ => None,
+        })
+    }
+
+    fn receive_with(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+        read: &mut dyn FnMut(&StateMessage),
+    ) -> Result<bool, TransportError> {
+        let mailbox = self.bus.mailbox(neighbor)?;
+        let slots = mailbox.slots.lock().unwrap_or_else(PoisonError::into_inner);
+        Ok(match slots.get(parity(step)) {
+            Some(Some(m)) if m.step == step => {
+                read(m);
+                true
+            }
+            _ => false,
+        })
     }
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {

@@ -90,6 +90,22 @@ pub trait Transport: Send {
         self.latest(neighbor)
     }
 
+    /// [`Transport::receive`], handing the message to `read` in place instead of
+    /// returning a copy; returns whether there was one. The default calls `receive`;
+    /// an implementation that holds its messages in memory overrides it to save the
+    /// copies (a law reads a few words of each message, several times a step).
+    ///
+    /// # Errors
+    /// As [`Transport::receive`].
+    fn receive_with(
+        &mut self,
+        neighbor: u32,
+        step: u64,
+        read: &mut dyn FnMut(&StateMessage),
+    ) -> Result<bool, TransportError> {
+        Ok(self.receive(neighbor, step)?.map(|m| read(&m)).is_some())
+    }
+
     /// Lockstep: returns once every live neighbour has published exchange `step`.
     ///
     /// # Errors

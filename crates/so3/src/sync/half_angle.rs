@@ -67,12 +67,7 @@ impl<T: Real> HalfAngleKnownInertia<T> {
         own: &RigidBodyState<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, ()> {
-        let c = half_angle_coupling(
-            own,
-            neighbours.iter().copied(),
-            self.sync.alpha(),
-            self.policy,
-        );
+        let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         let s = sliding(own, &c, &self.sync);
         let u = backstepping(self.inertia.matrix(), &own.omega, &c, &s, self.sync.mu());
         Output {
@@ -115,12 +110,7 @@ impl<T: Real> HalfAngleAdaptive<T> {
         j_hat: &Matrix3<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
-        let c = half_angle_coupling(
-            own,
-            neighbours.iter().copied(),
-            self.sync.alpha(),
-            self.policy,
-        );
+        let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, true, |_| {
             Vector3::zeros()
         })
@@ -159,12 +149,7 @@ impl<T: Real> HalfAngleRobustSign<T> {
         j_hat: &Matrix3<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
-        let c = half_angle_coupling(
-            own,
-            neighbours.iter().copied(),
-            self.sync.alpha(),
-            self.policy,
-        );
+        let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
             self.sign.term(s)
         })
@@ -200,12 +185,7 @@ impl<T: Real> HalfAngleRobustSmooth<T> {
         own: &RigidBodyState<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, ()> {
-        let c = half_angle_coupling(
-            own,
-            neighbours.iter().copied(),
-            self.sync.alpha(),
-            self.policy,
-        );
+        let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         let s = sliding(own, &c, &self.sync);
         let u = backstepping(self.inertia.matrix(), &own.omega, &c, &s, self.sync.mu())
             + self.robust.term(&s);

@@ -85,6 +85,8 @@ pub use lyapunov::{
 pub use trace::{TraceAdaptive, TraceRobustSign, TraceRobustSmooth};
 pub use trace_known::TraceKnownInertia;
 
+use core::borrow::Borrow;
+
 use nalgebra::{Matrix3, Vector3};
 
 use crate::Real;
@@ -100,7 +102,7 @@ pub(crate) struct Coupling<T: Real> {
 
 /// `F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨ = 2α Σ a e` and `Ḟ` with `e` the trace error vector.
 #[inline]
-pub(crate) fn trace_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
+pub(crate) fn trace_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterator<Item = B>>(
     own: &RigidBodyState<T>,
     neighbours: I,
     alpha: T,
@@ -109,6 +111,7 @@ pub(crate) fn trace_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
     let mut rate = Vector3::zeros();
     let half = T::lit(0.5);
     for n in neighbours {
+        let n = n.borrow();
         // The vector and rate of `trace_error`, term for term (so bit-identical), without
         // the potential's value, which the laws do not need.
         let q = own.attitude.matrix().tr_mul(n.attitude.matrix());
@@ -131,7 +134,7 @@ pub(crate) fn trace_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
 
 /// `G = α Σ a v` (half-angle error vectors) and `N` (their analytic rates).
 #[inline]
-pub(crate) fn half_angle_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
+pub(crate) fn half_angle_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterator<Item = B>>(
     own: &RigidBodyState<T>,
     neighbours: I,
     alpha: T,
@@ -140,7 +143,8 @@ pub(crate) fn half_angle_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
     let mut value = Vector3::zeros();
     let mut rate = Vector3::zeros();
     for n in neighbours {
-        let (v, r) = half_angle_vector_rate(own, &n, policy);
+        let n = n.borrow();
+        let (v, r) = half_angle_vector_rate(own, n, policy);
         value += v * n.weight;
         rate += r * n.weight;
     }
@@ -153,10 +157,16 @@ pub(crate) fn half_angle_coupling<T: Real, I: IntoIterator<Item = Neighbor<T>>>(
 /// The half-angle error vector `v` and its rate `v̇` of
 /// [`half_angle_error`](crate::attitude_error::half_angle_error), with a fast path.
 ///
-/// When `tr Q` is at least every diagonal entry, `w` is the largest quaternion
-/// component (`w ≥ ½`, `θ ≤ 2π/3`) and Shepperd's first branch is exact without the
-/// final normalization: `4w = 2√(1 + tr Q)`, `v = (Q − Qᵀ)^∨ / (4w)` (one square root,
-/// one division). Elsewhere, including near and at `θ = π`, the general function
+/// When `1 + tr Q ≥ ¼` (`w ≥ ¼`, `θ ≤ 151°`), Shepperd's `w` row is accurate without
+/// pivoting or the final normalization: `4w = 2√(1 + tr Q)`, `v = (Q − Qᵀ)^∨ / (4w)`
+/// (one square root, one division; the rounding of `(Q − Qᵀ)^∨` is divided by
+/// `4w ≥ 1`). Only `tr Q` and `(Q − Qᵀ)^∨` of `Q = RₖᵀRⱼ` are needed, not the whole
+/// product: with `αᵢ`, `βᵢ` the rows of `Rₖ`, `Rⱼ`,
+/// `tr Q = Σᵢ αᵢ·βᵢ` and `(Q − Qᵀ)^∨ = Σᵢ βᵢ × αᵢ`. The rate follows from the
+/// quaternion kinematics of `q = q̄ₖ ⊗ qⱼ`, `q̇ = ½(q ⊗ Ωⱼ − Ωₖ ⊗ q)`:
+/// `v̇ = ½[w(Ωⱼ − Ωₖ) + v × (Ωₖ + Ωⱼ)]`, equal for a unit `(w, v)` to the
+/// `½(w ω + v × ω)`, `ω = Ωⱼ − QᵀΩₖ`, of the general function (the rotation `QᵀΩₖ`
+/// drops out). Elsewhere, including near and at `θ = π`, the general function
 /// decides. The two agree to a few ulps (tested).
 #[inline]
 pub(crate) fn half_angle_vector_rate<T: Real>(
@@ -164,15 +174,26 @@ pub(crate) fn half_angle_vector_rate<T: Real>(
     n: &Neighbor<T>,
     policy: AntipodalPolicy,
 ) -> (Vector3<T>, Vector3<T>) {
-    let q = own.attitude.matrix().tr_mul(n.attitude.matrix());
-    let tr = q.m11 + q.m22 + q.m33;
-    if tr >= q.m11 && tr >= q.m22 && tr >= q.m33 {
-        let four_w = (T::one() + tr).sqrt() * T::lit(2.0);
+    let (a, b) = (own.attitude.matrix(), n.attitude.matrix());
+    let tr = a.dot(b);
+    let one_tr = T::one() + tr;
+    if one_tr >= T::lit(0.25) {
+        // Σᵢ βᵢ × αᵢ over the rows i.
+        let x = (b.m12 * a.m13 - b.m13 * a.m12)
+            + (b.m22 * a.m23 - b.m23 * a.m22)
+            + (b.m32 * a.m33 - b.m33 * a.m32);
+        let y = (b.m13 * a.m11 - b.m11 * a.m13)
+            + (b.m23 * a.m21 - b.m21 * a.m23)
+            + (b.m33 * a.m31 - b.m31 * a.m33);
+        let z = (b.m11 * a.m12 - b.m12 * a.m11)
+            + (b.m21 * a.m22 - b.m22 * a.m21)
+            + (b.m31 * a.m32 - b.m32 * a.m31);
+        let four_w = one_tr.sqrt() * T::lit(2.0);
         let inv = T::one() / four_w;
-        let v = Vector3::new(q.m32 - q.m23, q.m13 - q.m31, q.m21 - q.m12) * inv;
+        let v = Vector3::new(x, y, z) * inv;
         let w = four_w * T::lit(0.25);
-        let om = n.omega - q.tr_mul(&own.omega);
-        (v, (om * w + v.cross(&om)) * T::lit(0.5))
+        let rate = ((n.omega - own.omega) * w + v.cross(&(own.omega + n.omega))) * T::lit(0.5);
+        (v, rate)
     } else {
         let e = half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, policy);
         (e.vector, e.rate)
@@ -242,13 +263,47 @@ pub(crate) fn adaptation_rate<T: Real>(
     l: T,
     symmetric: bool,
 ) -> Matrix3<T> {
-    let g = s * rho.transpose() + s.cross(omega) * omega.transpose();
-    let g = if symmetric {
-        (g + g.transpose()) * T::lit(0.5)
+    let c = s.cross(omega);
+    let k = -(a.d() * l);
+    let ds = a.d() * a.sigma();
+    let j = j_hat;
+    // g = s ρᵀ + c Ωᵀ, entry (r, q) = s_r ρ_q + c_r Ω_q.
+    let (s1, s2, s3) = (s.x, s.y, s.z);
+    let (r1, r2, r3) = (rho.x, rho.y, rho.z);
+    let (c1, c2, c3) = (c.x, c.y, c.z);
+    let (w1, w2, w3) = (omega.x, omega.y, omega.z);
+    let (g11, g22, g33) = (s1 * r1 + c1 * w1, s2 * r2 + c2 * w2, s3 * r3 + c3 * w3);
+    let (g12, g13, g23) = (s1 * r2 + c1 * w2, s1 * r3 + c1 * w3, s2 * r3 + c2 * w3);
+    let (g21, g31, g32) = (s2 * r1 + c2 * w1, s3 * r1 + c3 * w1, s3 * r2 + c3 * w2);
+    if symmetric {
+        // k (g + gᵀ)/2: six distinct entries, the ½ folded into the gain.
+        let h = k * T::lit(0.5);
+        let (d1, d2, d3) = (k * g11, k * g22, k * g33);
+        let (o12, o13, o23) = (h * (g12 + g21), h * (g13 + g31), h * (g23 + g32));
+        Matrix3::new(
+            d1 - j.m11 * ds,
+            o12 - j.m12 * ds,
+            o13 - j.m13 * ds,
+            o12 - j.m21 * ds,
+            d2 - j.m22 * ds,
+            o23 - j.m23 * ds,
+            o13 - j.m31 * ds,
+            o23 - j.m32 * ds,
+            d3 - j.m33 * ds,
+        )
     } else {
-        g
-    };
-    -(g * (a.d() * l)) - j_hat * (a.d() * a.sigma())
+        Matrix3::new(
+            k * g11 - j.m11 * ds,
+            k * g12 - j.m12 * ds,
+            k * g13 - j.m13 * ds,
+            k * g21 - j.m21 * ds,
+            k * g22 - j.m22 * ds,
+            k * g23 - j.m23 * ds,
+            k * g31 - j.m31 * ds,
+            k * g32 - j.m32 * ds,
+            k * g33 - j.m33 * ds,
+        )
+    }
 }
 
 #[cfg(test)]

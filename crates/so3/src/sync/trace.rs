@@ -55,7 +55,7 @@ impl<T: Real> TraceAdaptive<T> {
         j_hat: &Matrix3<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
-        let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
+        let c = trace_coupling(own, neighbours, self.sync.alpha());
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |_| {
             Vector3::zeros()
         })
@@ -94,7 +94,7 @@ impl<T: Real> TraceRobustSmooth<T> {
         j_hat: &Matrix3<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
-        let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
+        let c = trace_coupling(own, neighbours, self.sync.alpha());
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
             self.robust.term(s)
         })
@@ -131,7 +131,7 @@ impl<T: Real> TraceRobustSign<T> {
         j_hat: &Matrix3<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
-        let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
+        let c = trace_coupling(own, neighbours, self.sync.alpha());
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
             self.sign.term(s)
         })

@@ -54,7 +54,7 @@ impl<T: Real> TraceKnownInertia<T> {
         own: &RigidBodyState<T>,
         neighbours: &[Neighbor<T>],
     ) -> Output<Vector3<T>, ()> {
-        let c = trace_coupling(own, neighbours.iter().copied(), self.sync.alpha());
+        let c = trace_coupling(own, neighbours, self.sync.alpha());
         let s = sliding(own, &c, &self.sync);
         let u = backstepping(self.inertia.matrix(), &own.omega, &c, &s, self.sync.mu());
         Output {
