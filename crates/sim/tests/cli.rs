@@ -306,6 +306,71 @@ fn sigint_mid_run_exits_130_with_a_readable_recording_and_quiet_stderr() {
     assert!(log.agents.iter().all(|a| a.len() == n));
 }
 
+#[cfg(unix)]
+#[test]
+fn sigint_mid_threaded_run_exits_130_with_a_finished_recording() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "long.toml", LONG);
+    let rec = dir.path().join("long.mcap");
+    let sum = dir.path().join("long.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_formation"))
+        .args(["run", &path, "--threads", "2", "--record"])
+        .arg(&rec)
+        .arg("--summary")
+        .arg(&sum)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // GIVEN a run on two agent threads under way (the recording, created after the
+    // handler is installed, exists; its samples are written after the run)
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while !rec.exists() {
+        assert!(child.try_wait().unwrap().is_none(), "run ended early");
+        assert!(Instant::now() < deadline, "the recording was never created");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(child.try_wait().unwrap().is_none(), "run ended early");
+    // WHEN it receives SIGINT (once: a second one would exit at once)
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            child.kill().unwrap();
+            panic!("the threaded run did not stop on SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    // THEN it stops between steps and exits 130, saying so
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err:?}");
+    // AND the summary says it was interrupted, after some but not all steps
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&sum).unwrap()).unwrap();
+    assert_eq!(v["interrupted"], true);
+    let steps = v["counts"]["steps"].as_u64().unwrap();
+    assert!((1..1_000_000).contains(&steps), "{steps} steps");
+    // AND the recording is finished and indexed: it opens and holds a prefix of the
+    // run, every agent stopped after the same step
+    let log = formation_sim::record::read(&rec).unwrap();
+    assert_eq!(log.agents.len(), 4);
+    let n = log.network.len();
+    assert!(n > 1 && n < 100_001, "{n} samples");
+    assert!(log.agents.iter().all(|a| a.len() == n));
+    assert_eq!(v["counts"]["samples"].as_u64().unwrap(), n as u64);
+}
+
 #[test]
 fn threads_give_the_same_summary_as_one_thread() {
     let dir = tempfile::tempdir().unwrap();
@@ -388,4 +453,57 @@ fn iceoryx2_transport_without_the_feature_is_one_line_and_exit_2() {
     // The in-process transport works as usual.
     let o = formation(&["run", scenario.as_str()]);
     assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn tracking_runs_plot_their_tracking_errors_under_their_own_names() {
+    let dir = tempfile::tempdir().unwrap();
+    // GIVEN each bundled scenario of the tracking law (3.108)
+    for name in [
+        "tracking_fuel_depletion",
+        "tracking_fuel_depletion_gradient",
+        "tracking_fuel_depletion_sigma",
+        "tracking_moving_mass",
+    ] {
+        let svg = dir.path().join(format!("{name}.svg"));
+        let png = dir.path().join(format!("{name}.png"));
+        let paths: &[&Path] = if name == "tracking_fuel_depletion" {
+            &[&svg, &png]
+        } else {
+            &[&svg]
+        };
+        for path in paths {
+            // WHEN it is run with a plot
+            let o = Command::new(env!("CARGO_BIN_EXE_formation"))
+                .args(["run", name, "--plot"])
+                .arg(path)
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{name}: {}", stderr(&o));
+            // THEN the figure is written
+            assert!(std::fs::metadata(path).unwrap().len() > 1000, "{name}");
+        }
+        // AND its panels are titled with what they show: Ψ (3.101), ‖e_ω‖ (3.100), V (3.106)
+        let text = std::fs::read_to_string(&svg).unwrap();
+        for title in [
+            "Attitude tracking error Ψ (3.101)",
+            "Angular velocity tracking error ‖e_ω‖ (3.100)",
+            "Lyapunov function V (3.106)",
+            "Body rate ω₁",
+            name,
+        ] {
+            assert!(text.contains(title), "{name}: no {title:?} in the figure");
+        }
+        // AND no synchronization wording is left
+        assert!(!text.to_lowercase().contains("disagreement"), "{name}");
+        assert!(!text.contains("Ω_d"), "{name}");
+    }
+}
+
+#[test]
+fn bad_moving_mass_is_one_line_naming_key_and_value_and_exit_2() {
+    let text = formation_sim::scenario::bundled("tracking_moving_mass")
+        .unwrap()
+        .replace("mass = 5.0", "mass = -5.0");
+    assert_bad(&text, &["agents.moving_mass.mass", "-5", "positive mass"]);
 }

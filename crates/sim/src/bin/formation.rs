@@ -68,8 +68,8 @@ enum Command {
         #[arg(long, default_value = "formation_")]
         domain: String,
         /// Agent threads (agents dealt round-robin; the same result, bit for bit, as
-        /// one thread). With more than one, the recording is written after the run and
-        /// Ctrl-C stops the process at once (exit 130) rather than between steps.
+        /// one thread). With more than one, the recording is written after the run;
+        /// Ctrl-C still stops the run between steps (exit 130, the recording finished).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
         threads: u32,
     },
@@ -350,6 +350,17 @@ fn agent_process(
     Err(fail(2, NO_IPC))
 }
 
+/// Whether this build has `transport` (checked before any output file is created).
+#[cfg_attr(feature = "iceoryx2", allow(clippy::unnecessary_wraps))] // always Ok then
+fn available(transport: TransportKind) -> Result<(), Failure> {
+    #[cfg(not(feature = "iceoryx2"))]
+    if matches!(transport, TransportKind::Iceoryx2) {
+        return Err(fail(2, NO_IPC));
+    }
+    let _ = transport;
+    Ok(())
+}
+
 /// Without the `iceoryx2` feature: always an error.
 #[cfg(not(feature = "iceoryx2"))]
 fn run_ipc(_source: &str, _runner: &Runner, _exchange: &Exchange) -> Result<Run, Failure> {
@@ -409,6 +420,7 @@ struct Outputs<'a> {
 
 /// Runs on `threads` agent threads; with more than one, replays the log into the
 /// recorder afterwards (in the order the sequential run records: agents, then network).
+/// Ctrl-C stops either between steps.
 fn execute(
     runner: &Runner,
     hooks: &mut CliHooks,
@@ -417,7 +429,8 @@ fn execute(
     if threads <= 1 {
         return Ok(runner.run(hooks)?);
     }
-    let result = runner.run_threaded(usize::try_from(threads).unwrap_or(usize::MAX))?;
+    let result =
+        runner.run_threaded_until(usize::try_from(threads).unwrap_or(usize::MAX), &hooks.stop)?;
     let log = &result.log;
     for (i, net) in log.network.iter().enumerate() {
         let agents: Vec<AgentSample> = log
@@ -432,11 +445,7 @@ fn execute(
 
 fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failure> {
     let (record, plot, summary) = (out.record, out.plot, out.summary);
-    #[cfg(not(feature = "iceoryx2"))]
-    if matches!(exchange.transport, TransportKind::Iceoryx2) {
-        // Before any output file is created.
-        return Err(fail(2, NO_IPC));
-    }
+    available(exchange.transport)?;
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
     // Ctrl-C stops the run between steps; the recording is then finished and indexed.
@@ -495,8 +504,13 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failu
         s.agent_count(),
         elapsed.as_secs_f64()
     );
+    let (attitude, rate) = if formation_sim::tracking::spec_of(s).is_some() {
+        ("tracking error Ψ", "‖e_ω‖")
+    } else {
+        ("disagreement", "rate error")
+    };
     println!(
-        "{}: disagreement {:.6e} → {:.6e}, rate error {:.6e} → {:.6e} rad/s, settled (rate ≤ {}) at {}",
+        "{}: {attitude} {:.6e} → {:.6e}, {rate} {:.6e} → {:.6e} rad/s, settled (rate ≤ {}) at {}",
         s.name,
         sum.initial.disagreement,
         sum.last.disagreement,
@@ -522,7 +536,7 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failu
     if let Some(path) = plot {
         let options = PlotOptions {
             title: Some(format!("{} — {}", s.name, runner.law_name())),
-            ..PlotOptions::default()
+            ..PlotOptions::for_scenario(s)
         };
         plot::render(&result.log, path, &options).map_err(|e| fail(1, e.to_string()))?;
         eprintln!("{}: plot written", path.display());
