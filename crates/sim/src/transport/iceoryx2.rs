@@ -335,7 +335,8 @@ pub struct IpcOptions {
     pub deadline: Duration,
     /// While a barrier waits, node liveness is checked this often.
     pub liveness_poll: Duration,
-    /// Busy-poll this long before blocking on the wake event (0: block at once).
+    /// Busy-poll this long before the yield phase (0: no spinning; only worth it when
+    /// every agent has a core of its own).
     pub spin: Duration,
     /// After the spin, yield the processor (poll, `sched_yield`, poll, …) this long
     /// before blocking on the wake event (0: block right after the spin).
