@@ -22,7 +22,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use formation_sim::sample::AgentSample;
 use formation_sim::supervisor::{AgentLog, Supervisor, merge_agent_logs, run_agent_loop};
 use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links};
-use ipc_common::{ConsensusAgent, Shared, disagreement, neighbour_lists, ring, tree13};
+use ipc_common::{ConsensusAgent, Shared, TestDomain, disagreement, neighbour_lists, ring, tree13};
 
 const ENV: &str = "FORMATION_IPC_TEST_AGENT";
 const SEED: u64 = 0x5eed;
@@ -188,7 +188,7 @@ fn assert_identical(a: &[Vec<AgentSample>], b: &[Vec<AgentSample>]) {
 fn tree13_as_processes_is_bit_identical_to_in_process_and_threads() {
     let steps = 300;
     let dir = tempfile::tempdir().unwrap();
-    let domain = Domain::unique("fmt_ptree").unwrap();
+    let domain = TestDomain::unique("fmt_ptree");
     let run = launch(&domain, "ptree", "tree13", steps, dir.path());
     let exits = run.supervisor.wait(Duration::from_secs(120)).unwrap();
     assert!(
@@ -206,13 +206,13 @@ fn tree13_as_processes_is_bit_identical_to_in_process_and_threads() {
     let (n, edges) = graph("tree13");
     let links = Links::undirected(n, &edges).unwrap();
     let lists = neighbour_lists(n, &edges);
-    let threads_domain = Domain::unique("fmt_ttree").unwrap();
+    let threads_domain = TestDomain::unique("fmt_ttree");
     let threads: Vec<Vec<AgentSample>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..n as u32)
             .map(|k| {
                 let (links, lists, d) = (&links, &lists, &threads_domain);
                 scope.spawn(move || {
-                    let mut o = IpcOptions::lockstep(d.clone(), "ttree");
+                    let mut o = IpcOptions::lockstep(Domain::clone(d), "ttree");
                     o.deadline = Duration::from_secs(5);
                     let mut t = IceoryxTransport::connect(o, links, k).unwrap();
                     let mut agent = ConsensusAgent::new(k, SEED);
@@ -242,7 +242,7 @@ fn killing_one_agent_of_a_ring_leaves_the_survivors_synchronizing() {
     let steps = 6000;
     let victim = 3u32;
     let dir = tempfile::tempdir().unwrap();
-    let domain = Domain::unique("fmt_kill").unwrap();
+    let domain = TestDomain::unique("fmt_kill");
     let mut run = launch(&domain, "kill", "ring6", steps, dir.path());
 
     // Kill mid-run: once the victim has recorded some steps.
@@ -334,7 +334,7 @@ fn a_hung_agent_is_declared_dead_by_the_deadline_watchdog() {
     let steps = 6000;
     let victim = 1u32;
     let dir = tempfile::tempdir().unwrap();
-    let domain = Domain::unique("fmt_hang").unwrap();
+    let domain = TestDomain::unique("fmt_hang");
     let mut run = launch_with_deadline(&domain, "hang", "ring6", steps, dir.path(), 300);
     let started = Instant::now();
     while count_lines(&run.logs[victim as usize]) < 300 {
@@ -409,7 +409,7 @@ fn node_holder_entry() {
 
 #[test]
 fn stale_resources_of_a_killed_process_are_cleaned_at_the_next_start() {
-    let domain = Domain::unique("fmt_stale").unwrap();
+    let domain = TestDomain::unique("fmt_stale");
     let dir = tempfile::tempdir().unwrap();
     let ready = dir.path().join("ready");
     let exe = std::env::current_exe().unwrap();

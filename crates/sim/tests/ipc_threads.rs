@@ -20,7 +20,7 @@ use formation_sim::transport::Transport;
 use formation_sim::transport::iceoryx2::faults::{FaultPlan, LinkFault, LinkFaults};
 use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links, SyncMode};
 use formation_wire::StateMessage;
-use ipc_common::{ConsensusAgent, Shared, disagreement, neighbour_lists, ring, tree13};
+use ipc_common::{ConsensusAgent, Shared, TestDomain, disagreement, neighbour_lists, ring, tree13};
 
 const SEED: u64 = 0x5eed;
 
@@ -122,7 +122,7 @@ fn options(domain: &Domain, run: &str) -> IpcOptions {
 
 #[test]
 fn two_nodes_exchange_state_messages() {
-    let domain = Domain::unique("fmt_two").unwrap();
+    let domain = TestDomain::unique("fmt_two");
     let links = Links::undirected(2, &[(0, 1)]).unwrap();
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..2u32)
@@ -165,7 +165,7 @@ fn tree13_over_iceoryx2_threads_is_bit_identical_to_in_process() {
     let shared = Shared::new(13);
     let reference = run_threads(13, &edges, steps, |k| (shared.endpoint(k), None));
 
-    let domain = Domain::unique("fmt_tree").unwrap();
+    let domain = TestDomain::unique("fmt_tree");
     let links = Links::undirected(13, &edges).unwrap();
     let ipc = run_threads(13, &edges, steps, |k| {
         (
@@ -192,7 +192,7 @@ fn twenty_percent_drop_on_every_link_still_converges() {
         },
         links: vec![],
     };
-    let domain = Domain::unique("fmt_drop").unwrap();
+    let domain = TestDomain::unique("fmt_drop");
     let links = Links::undirected(6, &edges).unwrap();
     let lists = neighbour_lists(6, &edges);
     let run = |plan: FaultPlan| {
@@ -240,7 +240,7 @@ fn delayed_links_match_the_reference_transport() {
         },
         links: vec![],
     };
-    let domain = Domain::unique("fmt_delay").unwrap();
+    let domain = TestDomain::unique("fmt_delay");
     let links = Links::undirected(4, &edges).unwrap();
     let lists = neighbour_lists(4, &edges);
     let ipc = run_threads(4, &edges, steps, |k| {
@@ -265,7 +265,7 @@ fn a_garbage_publishing_agent_is_rejected_and_the_rest_synchronizes() {
     let edges = ring(6);
     let steps = 2500;
     let bad = 2u64;
-    let domain = Domain::unique("fmt_garbage").unwrap();
+    let domain = TestDomain::unique("fmt_garbage");
     let links = Links::undirected(6, &edges).unwrap();
     let run = run_threads(6, &edges, steps, |k| {
         (
@@ -303,8 +303,8 @@ fn parallel_runs_in_separate_domains_do_not_interfere() {
     let links = Links::undirected(3, &edges).unwrap();
     // Same run name, different domains, running at the same time with different seeds
     // of the initial state: each must equal its own reference.
-    let a = Domain::unique("fmt_par").unwrap();
-    let b = Domain::unique("fmt_par").unwrap();
+    let a = TestDomain::unique("fmt_par");
+    let b = TestDomain::unique("fmt_par");
     let (ra, rb) = std::thread::scope(|scope| {
         let ha = scope.spawn(|| {
             run_threads(3, &edges, 200, |k| {
@@ -336,7 +336,7 @@ fn parallel_runs_in_separate_domains_do_not_interfere() {
 fn free_running_agents_use_the_latest_sample_and_synchronize() {
     let edges = ring(3);
     let steps = 600;
-    let domain = Domain::unique("fmt_free").unwrap();
+    let domain = TestDomain::unique("fmt_free");
     let links = Links::undirected(3, &edges).unwrap();
     let run = run_threads(3, &edges, steps, |k| {
         let mut o = options(&domain, "free");
@@ -359,7 +359,7 @@ fn free_running_agents_use_the_latest_sample_and_synchronize() {
 
 #[test]
 fn a_domain_in_use_keeps_its_management_segment_and_a_released_one_leaves_nothing() {
-    let domain = Domain::unique("fmt_rel").unwrap();
+    let domain = TestDomain::unique("fmt_rel");
     let leftovers = || {
         iceoryx2_bb_posix::shared_memory::SharedMemory::list()
             .iter()

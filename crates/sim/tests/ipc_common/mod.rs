@@ -6,6 +6,7 @@ use std::sync::{Arc, Barrier, Mutex};
 
 use formation_sim::sample::AgentSample;
 use formation_sim::supervisor::StepAgent;
+use formation_sim::transport::iceoryx2::Domain;
 use formation_sim::transport::{Transport, TransportError};
 use formation_so3::SO3;
 use formation_so3::nalgebra::{Quaternion, Vector3};
@@ -215,5 +216,29 @@ impl Transport for InProc {
 
     fn is_alive(&self, _neighbor: u32) -> bool {
         true
+    }
+}
+
+/// A fresh iceoryx2 domain that is released when the test ends (its dead nodes' and
+/// management segment's shared memory removed), so tests leave nothing behind.
+pub struct TestDomain(Domain);
+
+impl TestDomain {
+    /// A unique domain starting with `stem`.
+    pub fn unique(stem: &str) -> Self {
+        Self(Domain::unique(stem).unwrap())
+    }
+}
+
+impl std::ops::Deref for TestDomain {
+    type Target = Domain;
+    fn deref(&self) -> &Domain {
+        &self.0
+    }
+}
+
+impl Drop for TestDomain {
+    fn drop(&mut self) {
+        let _ = self.0.release();
     }
 }
