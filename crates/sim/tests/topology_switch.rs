@@ -14,18 +14,23 @@ const A: &str = "{ kind = \"edges\", edges = [[0, 1], [2, 3], [4, 5]] }";
 const B: &str = "{ kind = \"edges\", edges = [[1, 2], [3, 4], [5, 0]] }";
 
 fn text(switches: bool) -> String {
-    let mut t = String::from(
+    with(switches, "{ kind = \"random_angle\", max_angle = 1.5 }", 20)
+}
+
+fn with(switches: bool, attitude: &str, seconds: u32) -> String {
+    let duration = f64::from(seconds);
+    let mut t = format!(
         r#"
 name = "ring6_switching"
 seed = 5
-duration = 20.0
+duration = {duration:?}
 step = 0.005
 
 [agents]
 kind = "rigid_body"
 count = 6
-inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
-attitude = { kind = "random_angle", max_angle = 1.5 }
+inertia = {{ kind = "principal", values = [1.0, 1.5, 2.0] }}
+attitude = {attitude}
 
 [graph]
 kind = "edges"
@@ -41,7 +46,7 @@ pairs = "all"
 "#,
     );
     if switches {
-        for k in 1..40 {
+        for k in 1..2 * seconds {
             let g = if k % 2 == 1 { B } else { A };
             let time = f64::from(k) * 0.5;
             write!(t, "\n[[topology]]\ntime = {time:?}\ngraph = {g}\n").unwrap();
@@ -88,4 +93,48 @@ fn jointly_connected_switching_graphs_synchronize() {
     let ipc = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_topo").unwrap())).unwrap();
     assert_eq!(ipc.log.agents, run.log.agents);
     assert_eq!(ipc.log.network, run.log.network);
+}
+
+/// Uniform attitudes on the same switching ring (its union graph is the 6-cycle) may
+/// settle instead in the 1-twisted equilibrium of the cycle: neighbours about 60°
+/// apart about one common inertial axis, once around the ring. Every agent's two
+/// couplings cancel there, so it lies in the set `V̇ = 0` of the LaSalle argument and
+/// the theorems do not exclude it: they guarantee synchronization only from their
+/// region of attraction (the test above starts within 1.5 rad). The all-pairs
+/// disagreement of the twisted state is `6·(2(2 − √3) + 2·1 + 2) = 27.215`.
+#[test]
+fn uniform_attitudes_on_the_switching_cycle_can_settle_in_the_twisted_equilibrium() {
+    let s = Scenario::from_toml(&with(true, "{ kind = \"uniform\" }", 40)).unwrap();
+    let run = Runner::new(s).unwrap().run(&mut NoHooks).unwrap();
+    let twisted = 6.0 * (2.0 * (2.0 - 3f64.sqrt()) + 2.0 + 2.0);
+    let end = run.log.network.last().unwrap().disagreement;
+    assert!((end - twisted).abs() < 0.05 * twisted, "{end} vs {twisted}");
+    let attitudes: Vec<_> = run
+        .log
+        .agents
+        .iter()
+        .map(|a| formation_sim::agent::attitude_of(a.last().unwrap()))
+        .collect();
+    let mut axes = Vec::new();
+    let mut total = 0.0;
+    for i in 0..6 {
+        let (a, b) = (&attitudes[i], &attitudes[(i + 1) % 6]);
+        let angle = a.angle_to(b).to_degrees();
+        assert!(
+            (angle - 60.0).abs() < 5.0,
+            "agents {i}, {}: {angle}°",
+            (i + 1) % 6
+        );
+        total += angle;
+        // the relative rotation's axis in the inertial frame
+        axes.push((*a * a.between(b).log()).normalize());
+    }
+    assert!((total - 360.0).abs() < 1.0, "once around: {total}°");
+    for ax in &axes {
+        assert!(
+            ax.dot(&axes[0]) > 0.99,
+            "one common axis: {ax} vs {}",
+            axes[0]
+        );
+    }
 }
