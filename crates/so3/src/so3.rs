@@ -214,9 +214,10 @@ impl<T: Real> SO3<T> {
     /// The exponential map `exp(hat(ω))` (Rodrigues' formula), accurate for every angle.
     ///
     /// `‖ω‖` is the rotation angle \[rad\] and `ω/‖ω‖` its axis. Below an angle of
-    /// 0.1 rad the coefficients use their Taylor series to `θ⁸` (truncation below the
-    /// type's rounding), so `exp` is exact to rounding at `θ = 0`, `1e-8` and every
-    /// angle above, and an integrator's small steps need no trigonometric call. Every finite `ω` gives a
+    /// 0.1 rad the coefficients use their Taylor series (to `θ⁴` below 0.005 rad, to
+    /// `θ⁸` above; truncation below the type's rounding), so `exp` is exact to rounding
+    /// at `θ = 0`, `1e-8` and every angle above, and an integrator's small steps need
+    /// no trigonometric call. Every finite `ω` gives a
     /// finite rotation (also `‖ω‖` beyond `√max`); NaN or infinite entries give a NaN
     /// matrix — use [`SO3::try_exp`] to have them rejected.
     ///
@@ -230,11 +231,21 @@ impl<T: Real> SO3<T> {
     pub fn exp(omega: &Vector3<T>) -> Self {
         let one = T::one();
         let theta2 = omega.norm_squared();
+        if theta2 < T::lit(2.5e-5) {
+            // θ < 0.005 (an integrator's step at any sane rate): a = sin θ / θ and
+            // b = (1 − cos θ) / θ² by their Taylor series to θ⁴; the first omitted
+            // terms, θ⁶/5040 < 3.2e-18 and θ⁶/40320 < 4e-19, are below the rounding of
+            // either type. Short dependency chains: no sine, square root or division.
+            let t = theta2;
+            let a = one - t * T::lit(1.0 / 6.0) + t * t * T::lit(1.0 / 120.0);
+            let b = T::lit(0.5) - t * T::lit(1.0 / 24.0) + t * t * T::lit(1.0 / 720.0);
+            return Self {
+                matrix: rodrigues(omega, a, b),
+            };
+        }
         if theta2 < T::lit(0.01) {
-            // θ < 0.1 (every step of an integrator at a sane rate): a = sin θ / θ and
-            // b = (1 − cos θ) / θ² by their Taylor series to θ⁸, in Horner form. The
-            // first omitted terms, θ¹⁰/11! < 2.6e-18 and θ¹⁰/12! < 2.1e-19, are below
-            // the rounding of either type, so no sine, square root or division is needed.
+            // θ < 0.1: the same series to θ⁸ in Horner form; the first omitted terms,
+            // θ¹⁰/11! < 2.6e-18 and θ¹⁰/12! < 2.1e-19, are below rounding.
             let t = theta2;
             let a = one
                 - t * T::lit(1.0 / 6.0)
