@@ -591,6 +591,38 @@ fn to_f64<T: Real>(x: T) -> f64 {
 mod tests {
     use super::*;
 
+    /// Rodrigues with the trigonometric coefficients, the reference for the series.
+    fn trig_exp(w: &Vector3<f64>) -> Matrix3<f64> {
+        let theta = w.norm();
+        let s = (theta * 0.5).sin();
+        rodrigues(&(w / theta), theta.sin(), 2.0 * s * s)
+    }
+
+    #[test]
+    fn taylor_branches_of_exp_agree_with_the_trigonometric_formula_across_their_bounds() {
+        let axis = Vector3::new(0.48, -0.6, 0.64);
+        // both sides of 0.005 and 0.1 rad, and the ranges between
+        let mut angles = vec![1e-6, 1e-4, 1e-3, 0.0049999, 0.005, 0.0050001, 0.03];
+        angles.extend([0.07, 0.0999999, 0.1, 0.1000001, 0.3]);
+        for theta in angles {
+            let w = axis * theta;
+            let series = SO3::exp(&w);
+            let reference = trig_exp(&w);
+            let err = (series.matrix() - reference).amax();
+            assert!(err <= 4.0 * f64::EPSILON, "θ = {theta}: {err:e}");
+            assert!(
+                series.orthogonality_error() <= 4.0 * f64::EPSILON,
+                "θ = {theta}"
+            );
+            let wf = w.cast::<f32>();
+            let e32 = (SO3::exp(&wf).matrix().cast::<f64>() - reference).amax();
+            assert!(
+                e32 <= 4.0 * f64::from(f32::EPSILON),
+                "f32 θ = {theta}: {e32:e}"
+            );
+        }
+    }
+
     #[test]
     fn shepperd_pivot_is_at_least_one_for_any_finite_matrix() {
         // A matrix with all-negative diagonal still yields a finite quaternion.
