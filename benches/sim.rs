@@ -2,7 +2,9 @@
 //! Fig. 3.10a and rings of 10², 10³, 10⁴ agents, single-threaded, RK4 (RKMK4), the
 //! adaptive optimal-norm law (3.67)+(3.73) in f64. Work per step is linear in agents +
 //! edges, so the rate should stay flat across the rings. Seeded scenarios; the observer
-//! samples twice per run (start and end) and skips the O(m²) Lyapunov function.
+//! samples twice per run (start and end) and skips the O(m²) Lyapunov function. Each
+//! run includes building its agents, so the large rings run enough steps (10⁶
+//! agent-steps) for the stepping to dominate.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
@@ -45,7 +47,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("sim_rk4_optimal_norm_adaptive_f64");
     g.sample_size(10)
         .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(4));
+        .measurement_time(Duration::from_secs(10));
 
     // The bundled tree scenario, shortened to 2000 steps.
     let mut tree =
@@ -61,11 +63,11 @@ fn bench(c: &mut Criterion) {
         ),
         (
             "ring_1000".to_owned(),
-            scenario("kind = \"ring\"", 1000, 100),
+            scenario("kind = \"ring\"", 1000, 1000),
         ),
         (
             "ring_10000".to_owned(),
-            scenario("kind = \"ring\"", 10_000, 10),
+            scenario("kind = \"ring\"", 10_000, 100),
         ),
     ];
     for (name, s) in cases {
