@@ -77,6 +77,38 @@ fn faulty_scenario_is_bit_identical_in_process_threaded_and_over_iceoryx2_thread
 }
 
 #[test]
+fn faulty_scenario_over_formation_run_processes_is_bit_identical_to_in_process() {
+    let faults = "[faults]\ndrop = 0.2\ndelay = 1\n\n[[faults.link]]\nfrom = 0\nto = 1\ndrop = 0.5\ndelay = 3\n";
+    let inproc = Runner::new(ring6(faults))
+        .unwrap()
+        .run(&mut NoHooks)
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ring6_faults.toml");
+    std::fs::write(&file, ring6_text(faults)).unwrap();
+    let rec = dir.path().join("run.mcap");
+    let domain = Domain::unique("fmt_fproc").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
+        .arg("run")
+        .arg(&file)
+        .args(["--transport", "iceoryx2", "--processes"])
+        .args(["--domain", domain.prefix()])
+        .arg("--record")
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let back = formation_sim::record::read(&rec).unwrap();
+    assert_eq!(back.agents, inproc.log.agents);
+    assert_eq!(back.network, inproc.log.network);
+    assert_eq!(drops(&back.events), drops(&inproc.log.events));
+}
+
+#[test]
 fn bad_faults_are_rejected_with_their_key_path() {
     for (faults, path) in [
         ("[faults]\ndrop = 1.5\n", "faults.drop"),
