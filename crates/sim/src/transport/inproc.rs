@@ -2,8 +2,9 @@
 //! process, one lock per sender.
 //!
 //! Endpoints from one [`InprocBus`] may be driven from one thread in turn (the
-//! sequential runner) or from one thread each (the threaded runner); the barrier
-//! blocks on a condition variable, so waiting agents do not spin.
+//! sequential runner) or from one thread each (the threaded runner); a waiting barrier
+//! yields the processor for up to 1 ms, then blocks on a condition variable, so
+//! waiting agents never spin on a core another agent needs.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
@@ -164,6 +165,9 @@ impl Drop for Leave<'_> {
     }
 }
 
+/// How long a barrier yields the processor before it blocks on the condition variable.
+const YIELD_FOR: Duration = Duration::from_millis(1);
+
 fn parity(step: u64) -> usize {
     usize::from(step % 2 == 1)
 }
@@ -243,6 +247,17 @@ impl Transport for InprocEndpoint {
         if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
             self.note_deaths();
             return Ok(());
+        }
+        // Yield the processor for a while before sleeping: a neighbour one exchange
+        // behind usually publishes within microseconds, and a kernel wake-up per
+        // exchange costs more than that (the iceoryx2 transport waits the same way).
+        let yield_until = Instant::now() + YIELD_FOR;
+        while Instant::now() < yield_until {
+            std::thread::yield_now();
+            if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
+                self.note_deaths();
+                return Ok(());
+            }
         }
         let shared = Arc::clone(&self.bus);
         let bus = &*shared;
