@@ -38,6 +38,32 @@ alpha = 1.0
     )
 }
 
+/// The ring with `faults` through the real `formation run --transport iceoryx2
+/// --processes --record` in a fresh domain `prefix`: the recording read back, and the
+/// domain (to inspect what it left in shared memory).
+fn run_processes_cli(faults: &str, prefix: &str) -> (formation_sim::sample::RunLog, Domain) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ring6.toml");
+    std::fs::write(&file, ring6_text(faults)).unwrap();
+    let rec = dir.path().join("run.mcap");
+    let domain = Domain::unique(prefix).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
+        .arg("run")
+        .arg(&file)
+        .args(["--transport", "iceoryx2", "--processes"])
+        .args(["--domain", domain.prefix()])
+        .arg("--record")
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (formation_sim::record::read(&rec).unwrap(), domain)
+}
+
 fn final_disagreement(run: &formation_sim::runner::Run) -> f64 {
     run.log.network.last().unwrap().disagreement
 }
@@ -83,26 +109,7 @@ fn faulty_scenario_over_formation_run_processes_is_bit_identical_to_in_process()
         .unwrap()
         .run(&mut NoHooks)
         .unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("ring6_faults.toml");
-    std::fs::write(&file, ring6_text(faults)).unwrap();
-    let rec = dir.path().join("run.mcap");
-    let domain = Domain::unique("fmt_fproc").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
-        .arg("run")
-        .arg(&file)
-        .args(["--transport", "iceoryx2", "--processes"])
-        .args(["--domain", domain.prefix()])
-        .arg("--record")
-        .arg(&rec)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let back = formation_sim::record::read(&rec).unwrap();
+    let (back, _) = run_processes_cli(faults, "fmt_fproc");
     assert_eq!(back.agents, inproc.log.agents);
     assert_eq!(back.network, inproc.log.network);
     assert_eq!(drops(&back.events), drops(&inproc.log.events));
@@ -237,26 +244,7 @@ fn a_scenario_kill_over_iceoryx2_threads_is_detected_and_the_survivors_synchroni
 
 #[test]
 fn a_scenario_kill_under_formation_run_processes_is_recorded_and_survivors_synchronize() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("ring6_kill.toml");
-    std::fs::write(&file, ring6_text(KILL)).unwrap();
-    let rec = dir.path().join("run.mcap");
-    let domain = Domain::unique("fmt_kproc").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
-        .arg("run")
-        .arg(&file)
-        .args(["--transport", "iceoryx2", "--processes"])
-        .args(["--domain", domain.prefix()])
-        .arg("--record")
-        .arg(&rec)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let back = formation_sim::record::read(&rec).unwrap();
+    let (back, domain) = run_processes_cli(KILL, "fmt_kproc");
     assert_eq!(kinds(&back.events, "agent_killed"), vec![2]);
     assert_eq!(kinds(&back.events, "agent_dead"), vec![2, 2]);
     assert!(!kinds(&back.events, "message_dropped").is_empty());
@@ -292,25 +280,6 @@ fn message_drops_are_recorded_alike_in_process_over_iceoryx2_threads_and_process
     let threads = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_dthr").unwrap())).unwrap();
     assert_eq!(drops(&threads.log.events), inproc);
 
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("ring6_drop.toml");
-    std::fs::write(&file, ring6_text(faults)).unwrap();
-    let rec = dir.path().join("run.mcap");
-    let domain = Domain::unique("fmt_dproc").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
-        .arg("run")
-        .arg(&file)
-        .args(["--transport", "iceoryx2", "--processes"])
-        .args(["--domain", domain.prefix()])
-        .arg("--record")
-        .arg(&rec)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let back = formation_sim::record::read(&rec).unwrap();
+    let (back, _) = run_processes_cli(faults, "fmt_dproc");
     assert_eq!(drops(&back.events), inproc);
 }
