@@ -16,6 +16,27 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Sends SIGINT to a running `formation` once and waits (at most 2 min) for it to exit.
+fn interrupt(mut child: std::process::Child) -> std::process::Output {
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            panic!("the run did not stop on SIGINT");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
 const GOOD: &str = r#"name = "small"
 seed = 5
 duration = 1.0
@@ -272,23 +293,7 @@ fn sigint_mid_run_exits_130_with_a_readable_recording_and_quiet_stderr() {
         std::thread::sleep(Duration::from_millis(20));
     }
     // WHEN it receives SIGINT
-    let pid = child.id().to_string();
-    assert!(
-        Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    let deadline = Instant::now() + Duration::from_secs(120);
-    while child.try_wait().unwrap().is_none() {
-        if Instant::now() > deadline {
-            child.kill().unwrap();
-            panic!("the run did not stop on SIGINT");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt(child);
     let err = stderr(&o);
     // THEN it exits 130, says so in one line, and draws no progress bar on a pipe
     assert_eq!(o.status.code(), Some(130), "{err}");
@@ -335,23 +340,7 @@ fn sigint_mid_threaded_run_exits_130_with_a_finished_recording() {
     std::thread::sleep(Duration::from_millis(500));
     assert!(child.try_wait().unwrap().is_none(), "run ended early");
     // WHEN it receives SIGINT (once: a second one would exit at once)
-    let pid = child.id().to_string();
-    assert!(
-        Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    let deadline = Instant::now() + Duration::from_secs(120);
-    while child.try_wait().unwrap().is_none() {
-        if Instant::now() > deadline {
-            child.kill().unwrap();
-            panic!("the threaded run did not stop on SIGINT");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt(child);
     let err = stderr(&o);
     // THEN it stops between steps and exits 130, saying so
     assert_eq!(o.status.code(), Some(130), "{err}");
