@@ -249,25 +249,7 @@ fn a_diverging_run_is_an_error_not_a_summary_of_nan() {
 }
 
 /// A run of 4 agents long enough (10⁶ steps) to be interrupted well before it ends.
-const LONG: &str = r#"name = "long"
-seed = 9
-duration = 1000.0
-step = 0.001
-
-[agents]
-kind = "rigid_body"
-count = 4
-inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
-attitude = { kind = "uniform" }
-
-[graph]
-kind = "ring"
-
-[law]
-kind = "optimal_norm_adaptive"
-mu = 5.0
-alpha = 1.0
-"#;
+const LONG: &str = include_str!("data/long_ring4.toml");
 
 #[cfg(unix)]
 #[test]

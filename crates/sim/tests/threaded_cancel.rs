@@ -9,25 +9,7 @@ use formation_sim::runner::RunHooks;
 use formation_sim::{Runner, Scenario};
 
 /// 4 agents on a ring for 10⁶ steps: far longer than any test waits.
-const LONG: &str = r#"name = "long"
-seed = 9
-duration = 1000.0
-step = 0.001
-
-[agents]
-kind = "rigid_body"
-count = 4
-inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
-attitude = { kind = "uniform" }
-
-[graph]
-kind = "ring"
-
-[law]
-kind = "optimal_norm_adaptive"
-mu = 5.0
-alpha = 1.0
-"#;
+const LONG: &str = include_str!("data/long_ring4.toml");
 
 /// Cancels the sequential run once `after` steps are done.
 struct StopAfter {
