@@ -87,7 +87,11 @@ fn agent_process_entry() {
                         .append(true)
                         .open(death_path)
                         .unwrap();
-                    writeln!(f, "{} {}", e.agent, unix_nanos()).unwrap();
+                    // One write of the whole line: both neighbours append to the
+                    // file at about the same time, and a formatted write would be
+                    // several system calls that interleave.
+                    let line = format!("{} {}\n", e.agent, unix_nanos());
+                    f.write_all(line.as_bytes()).unwrap();
                 }
             }
             log.flush().unwrap();
