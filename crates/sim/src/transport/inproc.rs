@@ -244,20 +244,21 @@ impl Transport for InprocEndpoint {
                 m.published.load(Ordering::SeqCst) > step || m.dead.load(Ordering::SeqCst)
             })
         };
-        if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
-            self.note_deaths();
-            return Ok(());
-        }
-        // Yield the processor for a while before sleeping: a neighbour one exchange
-        // behind usually publishes within microseconds, and a kernel wake-up per
-        // exchange costs more than that (the iceoryx2 transport waits the same way).
-        let yield_until = Instant::now() + YIELD_FOR;
-        while Instant::now() < yield_until {
-            std::thread::yield_now();
+        // Ready at once in the sequential runner; otherwise yield the processor for a
+        // while before sleeping: a neighbour one exchange behind usually publishes
+        // within microseconds, and a kernel wake-up per exchange costs more than that
+        // (the iceoryx2 transport waits the same way).
+        let mut yield_until = None;
+        loop {
             if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
                 self.note_deaths();
                 return Ok(());
             }
+            let now = Instant::now();
+            if now >= *yield_until.get_or_insert(now + YIELD_FOR) {
+                break;
+            }
+            std::thread::yield_now();
         }
         let shared = Arc::clone(&self.bus);
         let bus = &*shared;
