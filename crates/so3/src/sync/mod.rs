@@ -160,14 +160,15 @@ pub(crate) fn half_angle_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterat
 /// When `1 + tr Q ≥ ¼` (`w ≥ ¼`, `θ ≤ 151°`), Shepperd's `w` row is accurate without
 /// pivoting or the final normalization: `4w = 2√(1 + tr Q)`, `v = (Q − Qᵀ)^∨ / (4w)`
 /// (one square root, one division; the rounding of `(Q − Qᵀ)^∨` is divided by
-/// `4w ≥ 1`). Only `tr Q` and `(Q − Qᵀ)^∨` of `Q = RₖᵀRⱼ` are needed, not the whole
-/// product: with `αᵢ`, `βᵢ` the rows of `Rₖ`, `Rⱼ`,
-/// `tr Q = Σᵢ αᵢ·βᵢ` and `(Q − Qᵀ)^∨ = Σᵢ βᵢ × αᵢ`. The rate follows from the
+/// `4w ≥ 1`, and that of `1 + tr Q ≈ ¼` enters `w`: within 4e-15 of the exact `v` in
+/// `f64` over the whole range, against 2.5e-16 for the general function). Only
+/// `tr Q` and `(Q − Qᵀ)^∨` of `Q = RₖᵀRⱼ` are needed, not the whole product: with
+/// `αᵢ`, `βᵢ` the rows of `Rₖ`, `Rⱼ`, `tr Q = Σᵢ αᵢ·βᵢ` and `(Q − Qᵀ)^∨ = Σᵢ βᵢ × αᵢ`. The rate follows from the
 /// quaternion kinematics of `q = q̄ₖ ⊗ qⱼ`, `q̇ = ½(q ⊗ Ωⱼ − Ωₖ ⊗ q)`:
 /// `v̇ = ½[w(Ωⱼ − Ωₖ) + v × (Ωₖ + Ωⱼ)]`, equal for a unit `(w, v)` to the
 /// `½(w ω + v × ω)`, `ω = Ωⱼ − QᵀΩₖ`, of the general function (the rotation `QᵀΩₖ`
 /// drops out). Elsewhere, including near and at `θ = π`, the general function
-/// decides. The two agree to a few ulps (tested).
+/// decides (tested against each other and against the exact `sin(θ/2)` axis).
 #[inline]
 pub(crate) fn half_angle_vector_rate<T: Real>(
     own: &RigidBodyState<T>,
@@ -378,5 +379,43 @@ mod tests {
             }
         }
         assert!(fast > 200, "the fast path must be exercised ({fast})");
+    }
+
+    #[test]
+    fn fast_half_angle_path_is_accurate_up_to_its_bound_and_past_it() {
+        // 1 + tr Q ≥ ¼ ⇔ cos(θ/2) ≥ ¼ ⇔ θ ≤ 2 acos(¼) ≈ 151.04°: sweep the band between
+        // Shepperd's own w-pivot bound (120°) and past the fast path's bound. Against
+        // the exact v = sin(θ/2) a of (3.43): the general function is within 2.5e-16
+        // there, the fast path within 3.2e-15 (the rounding of 1 + tr Q ≈ ¼ enters w).
+        let own = RigidBodyState {
+            attitude: SO3::exp(&Vector3::new(0.3, -0.2, 0.1)),
+            omega: Vector3::new(0.1, 0.2, 1.0),
+        };
+        let axis = Vector3::new(0.36, 0.48, 0.8);
+        let bound = 2.0 * 0.25_f64.acos();
+        for i in 0..=400 {
+            let theta = 2.0 + f64::from(i) * (bound + 0.05 - 2.0) / 400.0;
+            let n = Neighbor {
+                weight: 1.0,
+                attitude: own.attitude * SO3::exp(&(axis * theta)),
+                omega: Vector3::new(-0.3, 0.4, 0.9),
+            };
+            let (v, r) = half_angle_vector_rate(&own, &n, AntipodalPolicy::Printed);
+            let e = half_angle_error(
+                &own.attitude,
+                &n.attitude,
+                &own.omega,
+                &n.omega,
+                AntipodalPolicy::Printed,
+            );
+            let exact = axis * (theta / 2.0).sin();
+            assert!((v - exact).norm() <= 4e-15, "θ = {theta}: {v} vs {exact}");
+            assert!((e.vector - exact).norm() <= 1e-15, "θ = {theta}");
+            assert!(
+                (r - e.rate).norm() <= 4e-15,
+                "θ = {theta}: {r} vs {}",
+                e.rate
+            );
+        }
     }
 }
