@@ -129,6 +129,35 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         inertia_inv * ((inertia * omega).cross(omega) + torque)
     }
 
+    /// `(Ω̇, u)` at one integration stage: [`AttitudeLaw::torque`], then
+    /// [`AttitudeLaw::body_acceleration`] under it plus the disturbance `delta`
+    /// \[N·m\]. The runner calls this one method per stage (the default, compiled per
+    /// law, lets both calls inline); a law has no reason to override it.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn stage(
+        &self,
+        time: f64,
+        own: &RigidBodyState<f64>,
+        estimates: &[f64],
+        neighbors: &[Neighbor<f64>],
+        delta: &Vector3<f64>,
+        inertia: &Matrix3<f64>,
+        inertia_inv: &Matrix3<f64>,
+        estimate_rate: &mut [f64],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let torque = self.torque(time, own, estimates, neighbors, estimate_rate);
+        let omega_dot = self.body_acceleration(
+            inertia,
+            inertia_inv,
+            &own.omega,
+            &(torque + delta),
+            estimates,
+            estimate_rate,
+        );
+        (omega_dot, torque)
+    }
+
     /// Called on the estimate words after each integration step (for example to put
     /// a projected estimate back on its set after the step's truncation error).
     fn after_step(&self, estimates: &mut [f64]) {
@@ -295,6 +324,8 @@ pub struct AgentRunner<T: Transport> {
     current: usize,
     transport: T,
     neighbors: Vec<Neighbor<f64>>,
+    /// The estimates' stage rates `r₁…r₄` and the stage estimates of a step.
+    rates: [[f64; MAX_ESTIMATES]; 5],
     step: u64,
     /// Torque at the start of the last step (what a sample shows).
     sample_torque: Vector3<f64>,
@@ -347,6 +378,7 @@ impl<T: Transport> AgentRunner<T> {
             current: 0,
             transport,
             neighbors,
+            rates: [[0.0; MAX_ESTIMATES]; 5],
             step: 0,
             sample_torque: Vector3::zeros(),
             missed: 0,
@@ -464,35 +496,19 @@ impl<T: Transport> AgentRunner<T> {
         delta: &Vector3<f64>,
         rate: &mut [f64],
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let own = RigidBodyState {
-            attitude: *attitude,
-            omega: *omega,
-        };
-        let n = self.n_est;
-        let torque = self.config.law.torque(
-            t,
-            &own,
-            est.get(..n).unwrap_or(&[]),
-            &self.neighbors,
-            rate.get_mut(..n).unwrap_or(&mut []),
-        );
-        // (3.4) J Ω̇ = (JΩ)×Ω + u + δ, unless the law's plant says otherwise
-        let omega_dot = self.config.law.body_acceleration(
-            &self.config.inertia,
+        stage(
+            &self.config,
             &self.inertia_inv,
-            omega,
-            &(torque + delta),
-            est.get(..n).unwrap_or(&[]),
-            rate.get(..n).unwrap_or(&[]),
-        );
-        (omega_dot, torque)
-    }
-
-    /// `e + h r` on the first `n_est` words into `out`.
-    fn axpy(&self, e: &[f64], h: f64, r: &[f64], out: &mut [f64]) {
-        for ((o, e), r) in out.iter_mut().zip(e).zip(r).take(self.n_est) {
-            *o = e + h * r;
-        }
+            &self.neighbors,
+            t,
+            &RigidBodyState {
+                attitude: *attitude,
+                omega: *omega,
+            },
+            est.get(..self.n_est).unwrap_or(&[]),
+            delta,
+            rate.get_mut(..self.n_est).unwrap_or(&mut []),
+        )
     }
 
     /// One step: barrier on and read exchange `k − 1`, evaluate the law, integrate the
@@ -503,73 +519,96 @@ impl<T: Transport> AgentRunner<T> {
     /// the new state is not finite (a step too large for the gains, for example).
     pub fn step(&mut self) -> Result<(), SimError> {
         self.gather()?;
-        let h = self.config.step;
-        let t0 = self.time_of(self.step);
-        let held = self.config.disturbance.for_step(t0);
-        let dist = |t: f64| self.config.disturbance.at(&held, t);
-        let s0 = self.state();
-        let (r0, w0, e0) = (s0.attitude, s0.omega, &s0.estimates.clone());
-        let (mut r1, mut r2, mut r3, mut r4) = (
-            [0.0; MAX_ESTIMATES],
-            [0.0; MAX_ESTIMATES],
-            [0.0; MAX_ESTIMATES],
-            [0.0; MAX_ESTIMATES],
-        );
-        let mut se = [0.0; MAX_ESTIMATES];
+        let Self {
+            config,
+            inertia_inv,
+            n_est,
+            states,
+            current,
+            neighbors,
+            rates,
+            ..
+        } = self;
+        let n = *n_est;
+        let h = config.step;
+        #[allow(clippy::cast_precision_loss)]
+        let t0 = self.step as f64 * h;
+        let held = config.disturbance.for_step(t0);
+        let config = &*config;
+        let dist = |t: f64| config.disturbance.at(&held, t);
+        // The current state is read in place; the step writes the other slot.
+        let [first, second] = states;
+        let (s0, new) = if *current & 1 == 0 {
+            (&*first, second)
+        } else {
+            (&*second, first)
+        };
+        let (r0, w0) = (s0.attitude, s0.omega);
+        let e0 = s0.estimates.get(..n).unwrap_or(&[]);
+        // Stage rates of the estimates, and the estimates at the next stage (`se`), on
+        // the stack (hot in cache, unlike a buffer per agent of a large network).
+        let [r1, r2, r3, r4, se] = rates;
+        let [r1, r2, r3, r4, se] = [r1, r2, r3, r4, se].map(|r| r.get_mut(..n).unwrap_or(&mut []));
+        let axpy = |h: f64, r: &[f64], out: &mut [f64]| {
+            for ((o, e), r) in out.iter_mut().zip(e0).zip(r) {
+                *o = e + h * r;
+            }
+        };
+        let deriv =
+            |t: f64, attitude: SO3<f64>, omega: Vector3<f64>, est: &[f64], rate: &mut [f64]| {
+                let own = RigidBodyState { attitude, omega };
+                stage(config, inertia_inv, neighbors, t, &own, est, &dist(t), rate)
+            };
         let (half, th) = (0.5 * h, t0 + 0.5 * h);
         // stage 1 at (R, Ω, E)
-        let (a1, u1) = self.deriv(t0, &r0, &w0, e0, &dist(t0), &mut r1);
+        let (a1, u1) = deriv(t0, r0, w0, e0, r1);
         let k1 = w0;
         // stage 2 at R exp(h/2 K1)
         let th2 = k1 * half;
         let w2 = w0 + a1 * half;
-        self.axpy(e0, half, &r1, &mut se);
-        let (a2, _) = self.deriv(th, &(r0 * SO3::exp(&th2)), &w2, &se, &dist(th), &mut r2);
+        axpy(half, r1, se);
+        let (a2, _) = deriv(th, r0 * SO3::exp(&th2), w2, se, r2);
         let k2 = dexpinv(&th2, &w2);
         // stage 3 at R exp(h/2 K2)
         let th3 = k2 * half;
         let w3 = w0 + a2 * half;
-        self.axpy(e0, half, &r2, &mut se);
-        let (a3, _) = self.deriv(th, &(r0 * SO3::exp(&th3)), &w3, &se, &dist(th), &mut r3);
+        axpy(half, r2, se);
+        let (a3, _) = deriv(th, r0 * SO3::exp(&th3), w3, se, r3);
         let k3 = dexpinv(&th3, &w3);
         // stage 4 at R exp(h K3)
         let th4 = k3 * h;
         let w4 = w0 + a3 * h;
-        self.axpy(e0, h, &r3, &mut se);
-        let (a4, _) = self.deriv(
-            t0 + h,
-            &(r0 * SO3::exp(&th4)),
-            &w4,
-            &se,
-            &dist(t0 + h),
-            &mut r4,
-        );
+        axpy(h, r3, se);
+        let (a4, _) = deriv(t0 + h, r0 * SO3::exp(&th4), w4, se, r4);
         let k4 = dexpinv(&th4, &w4);
 
         let sixth = h / 6.0;
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * sixth;
         let omega = w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth;
-        let attitude = r0 * SO3::exp(&theta);
-        let n = self.n_est;
-        let next = (self.current + 1) & 1;
-        let new = &mut self.states[next];
-        new.attitude = attitude;
+        new.attitude = r0 * SO3::exp(&theta);
         new.omega = omega;
-        new.estimates.clone_from(e0);
-        for (i, e) in new.estimates.iter_mut().enumerate().take(n) {
-            *e += sixth * (r1[i] + 2.0 * (r2[i] + r3[i]) + r4[i]);
+        let estimates = new.estimates.get_mut(..n).unwrap_or(&mut []);
+        for ((((e, e0), r1), (r2, r3)), r4) in estimates
+            .iter_mut()
+            .zip(e0)
+            .zip(&*r1)
+            .zip(r2.iter().zip(&*r3))
+            .zip(&*r4)
+        {
+            *e = e0 + sixth * (r1 + 2.0 * (r2 + r3) + r4);
         }
-        self.config.law.after_step(&mut new.estimates[..n]);
-        let finite = omega.iter().all(|x| x.is_finite())
-            && attitude.matrix().iter().all(|x| x.is_finite())
-            && new.estimates[..n].iter().all(|x| x.is_finite());
+        config.law.after_step(estimates);
+        // The attitude is finite when its rotation vector is (the factors are on the
+        // group).
+        let finite3 = |v: &Vector3<f64>| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
+        let finite = finite3(&omega) && finite3(&theta) && estimates.iter().all(|x| x.is_finite());
         if !finite {
             return Err(SimError::Diverged {
-                agent: self.config.index,
+                agent: config.index,
                 time: self.time_of(self.step + 1),
             });
         }
-        self.current = next;
+        *current = (*current + 1) & 1;
         self.sample_torque = u1;
         self.step += 1;
         self.transport.publish(&self.message())?;
@@ -643,6 +682,33 @@ impl<T: Transport> AgentRunner<T> {
         on_sample(self.final_sample()?);
         Ok(false)
     }
+}
+
+/// `(Ω̇, u)` of one agent at one RK stage: the law's torque (and the estimate rates into
+/// `rate`), then the plant's acceleration under it plus the disturbance `delta`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn stage(
+    config: &AgentConfig,
+    inertia_inv: &Matrix3<f64>,
+    neighbors: &[Neighbor<f64>],
+    t: f64,
+    own: &RigidBodyState<f64>,
+    est: &[f64],
+    delta: &Vector3<f64>,
+    rate: &mut [f64],
+) -> (Vector3<f64>, Vector3<f64>) {
+    // (3.4) J Ω̇ = (JΩ)×Ω + u + δ, unless the law's plant says otherwise
+    config.law.stage(
+        t,
+        own,
+        est,
+        neighbors,
+        delta,
+        &config.inertia,
+        inertia_inv,
+        rate,
+    )
 }
 
 fn make_sample(

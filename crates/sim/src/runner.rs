@@ -395,7 +395,7 @@ impl Runner {
         let total = self.scenario.steps();
         let every = self.scenario.record.every.max(1);
         let observer = self.observer();
-        let bus = InprocBus::new(n);
+        let bus = InprocBus::sequential(n);
         let mut agents = self.agents(&bus)?;
         let mut log = RunLog {
             agents: vec![Vec::new(); n],

@@ -228,6 +228,7 @@ impl<T: Real> SO3<T> {
     /// let r = SO3::exp(&Vector3::new(1e-8_f64, 0.0, 0.0));
     /// assert!((r.log() - Vector3::new(1e-8, 0.0, 0.0)).norm() < 1e-22);
     /// ```
+    #[inline]
     pub fn exp(omega: &Vector3<T>) -> Self {
         let one = T::one();
         let theta2 = omega.norm_squared();
@@ -236,6 +237,7 @@ impl<T: Real> SO3<T> {
             // b = (1 − cos θ) / θ² by their Taylor series to θ⁴; the first omitted
             // terms, θ⁶/5040 < 3.2e-18 and θ⁶/40320 < 4e-19, are below the rounding of
             // either type. Short dependency chains: no sine, square root or division.
+            // Inlined into the caller (an integrator's stage); larger angles are not.
             let t = theta2;
             let a = one - t * T::lit(1.0 / 6.0) + t * t * T::lit(1.0 / 120.0);
             let b = T::lit(0.5) - t * T::lit(1.0 / 24.0) + t * t * T::lit(1.0 / 720.0);
@@ -243,6 +245,13 @@ impl<T: Real> SO3<T> {
                 matrix: rodrigues(omega, a, b),
             };
         }
+        Self::exp_wide(omega, theta2)
+    }
+
+    /// [`SO3::exp`] from `θ = 0.005` on, given `θ² = ‖ω‖²`.
+    #[inline(never)]
+    fn exp_wide(omega: &Vector3<T>, theta2: T) -> Self {
+        let one = T::one();
         if theta2 < T::lit(0.01) {
             // θ < 0.1: the same series to θ⁸ in Horner form; the first omitted terms,
             // θ¹⁰/11! < 2.6e-18 and θ¹⁰/12! < 2.1e-19, are below rounding.

@@ -1,24 +1,151 @@
-//! The in-process transport: every agent's last two exchanges in shared memory of the
-//! process, one lock per sender.
+//! The in-process transport: every agent's last two exchanges in memory shared by the
+//! process, without locks.
 //!
 //! Endpoints from one [`InprocBus`] may be driven from one thread in turn (the
 //! sequential runner) or from one thread each (the threaded runner); a waiting barrier
 //! yields the processor for up to 1 ms, then blocks on a condition variable, so
 //! waiting agents never spin on a core another agent needs.
+//!
+//! Each sender's two slots (by step parity) are sequence locks over atomic words: the
+//! sender marks a slot as being written, writes its words and marks it written; a
+//! reader takes a copy and keeps it only if the mark was the same, and even, before
+//! and after. In lockstep a slot is never rewritten while it is read (a sender two
+//! exchanges ahead would have passed a barrier that waits for the reader), so a read
+//! takes no retry there; [`Transport::latest`] from a free-running reader may retry.
+//! No mutex and no read-modify-write on the path of a step: one sequentially
+//! consistent store per publish, for the barrier's wake-up protocol.
 
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering, fence};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
-use formation_wire::StateMessage;
+use formation_wire::{PAYLOAD_LEN, StateMessage};
 
 use super::{Transport, TransportError};
 use crate::sample::Event;
 
+/// Words of a slot: agent and payload length, step, sequence, time, attitude (4),
+/// rate (3), payload.
+const HEADER: usize = 11;
+const WORDS: usize = HEADER + PAYLOAD_LEN;
+
+/// One message in atomic words under a sequence lock: `seq` is 0 before the first
+/// write, odd while a write is under way, even once it is done.
+#[derive(Debug)]
+struct Slot {
+    seq: AtomicU64,
+    words: [AtomicU64; WORDS],
+}
+
+impl Default for Slot {
+    fn default() -> Self {
+        Self {
+            seq: AtomicU64::new(0),
+            words: std::array::from_fn(|_| AtomicU64::new(0)),
+        }
+    }
+}
+
+impl Slot {
+    /// Writes `msg`, stamped with `agent` and `sequence` (only its `payload_len` payload
+    /// words; a reader sees zeros after them).
+    fn write(&self, msg: &StateMessage, agent: u32, sequence: u64) {
+        let seq = self.seq.load(Ordering::Relaxed);
+        self.seq.store(seq.wrapping_add(1), Ordering::Relaxed);
+        fence(Ordering::Release);
+        let head = [
+            u64::from(agent) | u64::from(msg.payload_len) << 32,
+            msg.step,
+            sequence,
+            msg.time.to_bits(),
+            msg.attitude[0].to_bits(),
+            msg.attitude[1].to_bits(),
+            msg.attitude[2].to_bits(),
+            msg.attitude[3].to_bits(),
+            msg.omega[0].to_bits(),
+            msg.omega[1].to_bits(),
+            msg.omega[2].to_bits(),
+        ];
+        let (head_words, payload_words) = self.words.split_at(HEADER);
+        for (word, value) in head_words.iter().zip(head) {
+            word.store(value, Ordering::Relaxed);
+        }
+        let payload = msg.payload.get(..payload_len(msg)).unwrap_or(&[]);
+        for (word, x) in payload_words.iter().zip(payload) {
+            word.store(x.to_bits(), Ordering::Relaxed);
+        }
+        self.seq.store(seq.wrapping_add(2), Ordering::Release);
+    }
+
+    /// A consistent copy of the slot's message into `out` (whose payload words past
+    /// the new `payload_len` end up zero); `false`, with `out` unspecified, if the
+    /// slot was never written.
+    fn read_into(&self, out: &mut StateMessage) -> bool {
+        loop {
+            let before = self.seq.load(Ordering::Acquire);
+            if before == 0 {
+                return false;
+            }
+            if before.is_multiple_of(2) {
+                self.decode_into(out);
+                fence(Ordering::Acquire);
+                if self.seq.load(Ordering::Relaxed) == before {
+                    return true;
+                }
+            }
+            std::hint::spin_loop();
+        }
+    }
+
+    /// A consistent copy of the slot's message, `None` if it was never written.
+    fn read(&self) -> Option<StateMessage> {
+        let mut msg = StateMessage::default();
+        self.read_into(&mut msg).then_some(msg)
+    }
+
+    fn word(&self, i: usize) -> u64 {
+        self.words.get(i).map_or(0, |w| w.load(Ordering::Relaxed))
+    }
+
+    fn real(&self, i: usize) -> f64 {
+        f64::from_bits(self.word(i))
+    }
+
+    fn decode_into(&self, msg: &mut StateMessage) {
+        let first = self.word(0);
+        #[allow(clippy::cast_possible_truncation)] // the two halves of one word
+        let (agent, payload_len) = (first as u32, (first >> 32) as u32);
+        let (old, len) = (payload_len_of(msg.payload_len), payload_len_of(payload_len));
+        msg.agent = agent;
+        msg.payload_len = payload_len;
+        msg.step = self.word(1);
+        msg.sequence = self.word(2);
+        msg.time = self.real(3);
+        msg.attitude = [self.real(4), self.real(5), self.real(6), self.real(7)];
+        msg.omega = [self.real(8), self.real(9), self.real(10)];
+        let words = self.words.get(HEADER..HEADER + len).unwrap_or(&[]);
+        for (x, w) in msg.payload.iter_mut().zip(words) {
+            *x = f64::from_bits(w.load(Ordering::Relaxed));
+        }
+        if let Some(stale) = msg.payload.get_mut(len..old) {
+            stale.fill(0.0);
+        }
+    }
+}
+
+/// The payload words of a message that are copied (its `payload_len`, at most the array).
+fn payload_len(msg: &StateMessage) -> usize {
+    payload_len_of(msg.payload_len)
+}
+
+fn payload_len_of(len: u32) -> usize {
+    usize::try_from(len).map_or(PAYLOAD_LEN, |n| n.min(PAYLOAD_LEN))
+}
+
 /// One sender's mailbox: its messages of the last two exchanges, by step parity.
 #[derive(Debug, Default)]
 struct Mailbox {
-    slots: Mutex<[Option<StateMessage>; 2]>,
+    slots: [Slot; 2],
     /// `1 + ` the last exchange published, `0` before the first.
     published: AtomicU64,
     /// Set (after its last publish) when the agent is killed.
@@ -48,6 +175,8 @@ pub struct InprocBus {
     /// for dead neighbours only once there is one.
     deaths: AtomicUsize,
     timeout: Duration,
+    /// Driven in turn from one thread: nobody ever waits (see [`InprocBus::sequential`]).
+    sequential: bool,
 }
 
 impl InprocBus {
@@ -58,6 +187,20 @@ impl InprocBus {
 
     /// A bus whose barrier gives up after `timeout` with [`TransportError::BarrierTimeout`].
     pub fn with_timeout(agents: usize, timeout: Duration) -> Arc<Self> {
+        Self::build(agents, timeout, false)
+    }
+
+    /// A bus whose endpoints are all driven in turn from one thread, each agent's
+    /// step after its neighbours' previous one (the sequential runner): there is never
+    /// a barrier to wait on, so a publish does not look for waiters (no sequentially
+    /// consistent store, which on x86 is a full fence per publish), and a barrier that
+    /// is not complete fails at once with [`TransportError::BarrierTimeout`] instead of
+    /// waiting for a publish that could only come from this same thread.
+    pub fn sequential(agents: usize) -> Arc<Self> {
+        Self::build(agents, Duration::ZERO, true)
+    }
+
+    fn build(agents: usize, timeout: Duration, sequential: bool) -> Arc<Self> {
         Arc::new(Self {
             boxes: (0..agents).map(|_| Mailbox::default()).collect(),
             wake: Mutex::new(0),
@@ -65,6 +208,7 @@ impl InprocBus {
             waiters: AtomicUsize::new(0),
             deaths: AtomicUsize::new(0),
             timeout,
+            sequential,
         })
     }
 
@@ -77,6 +221,7 @@ impl InprocBus {
             sequence: 0,
             reported: Vec::new(),
             events: Vec::new(),
+            scratch: Box::default(),
         }
     }
 
@@ -100,6 +245,8 @@ pub struct InprocEndpoint {
     /// Dead neighbours already reported.
     reported: Vec<u32>,
     events: Vec<Event>,
+    /// The message a read decodes into (so a read copies only the words it must).
+    scratch: Box<StateMessage>,
 }
 
 impl InprocEndpoint {
@@ -133,14 +280,10 @@ impl InprocEndpoint {
                 let last = mailbox.published.load(Ordering::SeqCst);
                 let time = mailbox
                     .slots
-                    .lock()
-                    .unwrap_or_else(PoisonError::into_inner)
                     .iter()
-                    .flatten()
-                    .filter(|m| m.step + 1 == last)
-                    .map(|m| m.time)
-                    .next()
-                    .unwrap_or(0.0);
+                    .filter_map(Slot::read)
+                    .find(|m| m.step + 1 == last)
+                    .map_or(0.0, |m| m.time);
                 self.events.push(Event {
                     time,
                     agent: n,
@@ -180,13 +323,12 @@ impl Transport for InprocEndpoint {
     fn publish(&mut self, msg: &StateMessage) -> Result<(), TransportError> {
         let mailbox = self.bus.mailbox(self.agent)?;
         self.sequence += 1;
-        {
-            let mut slots = mailbox.slots.lock().unwrap_or_else(PoisonError::into_inner);
-            if let Some(slot) = slots.get_mut(parity(msg.step)) {
-                let stamped = slot.insert(*msg);
-                stamped.agent = self.agent;
-                stamped.sequence = self.sequence;
-            }
+        if let Some(slot) = mailbox.slots.get(parity(msg.step)) {
+            slot.write(msg, self.agent, self.sequence);
+        }
+        if self.bus.sequential {
+            mailbox.published.store(msg.step + 1, Ordering::Release);
+            return Ok(());
         }
         mailbox.published.store(msg.step + 1, Ordering::SeqCst);
         // Wake barrier waiters only if there are any (SeqCst on both sides: either the
@@ -214,11 +356,11 @@ impl Transport for InprocEndpoint {
         step: u64,
     ) -> Result<Option<StateMessage>, TransportError> {
         let mailbox = self.bus.mailbox(neighbor)?;
-        let slots = mailbox.slots.lock().unwrap_or_else(PoisonError::into_inner);
-        Ok(match slots.get(parity(step)) {
-            Some(Some(m)) if m.step == step => Some(*m),
-            _ => None,
-        })
+        Ok(mailbox
+            .slots
+            .get(parity(step))
+            .and_then(Slot::read)
+            .filter(|m| m.step == step))
     }
 
     fn receive_with(
@@ -228,14 +370,16 @@ impl Transport for InprocEndpoint {
         read: &mut dyn FnMut(&StateMessage),
     ) -> Result<bool, TransportError> {
         let mailbox = self.bus.mailbox(neighbor)?;
-        let slots = mailbox.slots.lock().unwrap_or_else(PoisonError::into_inner);
-        Ok(match slots.get(parity(step)) {
-            Some(Some(m)) if m.step == step => {
-                read(m);
-                true
-            }
-            _ => false,
-        })
+        let msg = &mut *self.scratch;
+        let got = mailbox
+            .slots
+            .get(parity(step))
+            .is_some_and(|slot| slot.read_into(msg))
+            && msg.step == step;
+        if got {
+            read(msg);
+        }
+        Ok(got)
     }
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
@@ -253,6 +397,15 @@ impl Transport for InprocEndpoint {
             if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
                 self.note_deaths();
                 return Ok(());
+            }
+            if self.bus.sequential {
+                let missing = self
+                    .neighbors
+                    .iter()
+                    .copied()
+                    .filter(|n| !ready(&self.bus, n))
+                    .collect();
+                return Err(TransportError::BarrierTimeout { step, missing });
             }
             let now = Instant::now();
             if now >= *yield_until.get_or_insert(now + YIELD_FOR) {
@@ -344,6 +497,26 @@ mod tests {
             }
             other => panic!("expected a timeout, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn a_sequential_bus_fails_an_incomplete_barrier_at_once() {
+        let bus = InprocBus::sequential(3);
+        let mut a = bus.endpoint(0, vec![1, 2]);
+        let mut b = bus.endpoint(1, vec![0]);
+        b.publish(&msg(1, 0)).unwrap();
+        let start = Instant::now();
+        match a.barrier(0) {
+            Err(TransportError::BarrierTimeout { step: 0, missing }) => {
+                assert_eq!(missing, vec![2]);
+            }
+            other => panic!("expected an incomplete barrier, got {other:?}"),
+        }
+        assert!(start.elapsed() < Duration::from_secs(1), "it must not wait");
+        let mut c = bus.endpoint(2, vec![0]);
+        c.publish(&msg(2, 0)).unwrap();
+        a.barrier(0).unwrap();
+        assert_eq!(a.receive(2, 0).unwrap().map(|m| m.agent), Some(2));
     }
 
     #[test]
