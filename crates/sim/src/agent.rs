@@ -303,8 +303,10 @@ impl AgentConfig {
 /// The state one agent integrates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyState {
-    /// Attitude `R`.
+    /// Attitude `R`, the rotation of [`BodyState::quaternion`].
     pub attitude: SO3<f64>,
+    /// The attitude as the unit quaternion the integrator carries (`w ≥ 0`).
+    pub quaternion: Quaternion<f64>,
     /// Body rate `Ω` \[rad/s\].
     pub omega: Vector3<f64>,
     /// Estimates, the first `estimate_len` words meaningful.
@@ -360,8 +362,10 @@ impl<T: Transport> AgentRunner<T> {
         }
         let mut estimates = [0.0; MAX_ESTIMATES];
         estimates[..n_est].copy_from_slice(&config.estimates);
+        let quaternion = config.attitude.quaternion();
         let state = BodyState {
-            attitude: config.attitude,
+            attitude: SO3::from_unit_quaternion_unchecked(&quaternion),
+            quaternion,
             omega: config.omega,
             estimates,
         };
@@ -438,7 +442,7 @@ impl<T: Transport> AgentRunner<T> {
     /// The message of the current state for exchange `step`.
     fn message(&self) -> StateMessage {
         let state = self.state();
-        let q = state.attitude.quaternion();
+        let q = state.quaternion;
         // The estimate words beyond `n_est` are zero in the state, so the whole array
         // is the payload.
         StateMessage {
@@ -543,7 +547,11 @@ impl<T: Transport> AgentRunner<T> {
         } else {
             (&*second, first)
         };
-        let (r0, w0) = (s0.attitude, s0.omega);
+        let (r0, q0, w0) = (s0.attitude, s0.quaternion, s0.omega);
+        // The attitude of a stage, R exp(Θ), through the quaternions.
+        let turn = |theta: &Vector3<f64>| {
+            SO3::from_unit_quaternion_unchecked(&(q0 * SO3::exp_quaternion(theta)))
+        };
         let e0 = s0.estimates.get(..n).unwrap_or(&[]);
         // Stage rates of the estimates, and the estimates at the next stage (`se`), on
         // the stack (hot in cache, unlike a buffer per agent of a large network).
@@ -567,25 +575,31 @@ impl<T: Transport> AgentRunner<T> {
         let th2 = k1 * half;
         let w2 = w0 + a1 * half;
         axpy(half, r1, se);
-        let (a2, _) = deriv(th, r0 * SO3::exp(&th2), w2, se, r2);
+        let (a2, _) = deriv(th, turn(&th2), w2, se, r2);
         let k2 = dexpinv(&th2, &w2);
         // stage 3 at R exp(h/2 K2)
         let th3 = k2 * half;
         let w3 = w0 + a2 * half;
         axpy(half, r2, se);
-        let (a3, _) = deriv(th, r0 * SO3::exp(&th3), w3, se, r3);
+        let (a3, _) = deriv(th, turn(&th3), w3, se, r3);
         let k3 = dexpinv(&th3, &w3);
         // stage 4 at R exp(h K3)
         let th4 = k3 * h;
         let w4 = w0 + a3 * h;
         axpy(h, r3, se);
-        let (a4, _) = deriv(t0 + h, r0 * SO3::exp(&th4), w4, se, r4);
+        let (a4, _) = deriv(t0 + h, turn(&th4), w4, se, r4);
         let k4 = dexpinv(&th4, &w4);
 
         let sixth = h / 6.0;
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * sixth;
         let omega = w0 + (a1 + (a2 + a3) * 2.0 + a4) * sixth;
-        new.attitude = r0 * SO3::exp(&theta);
+        // q ⊗ exp(Θ), back on the unit sphere by one Newton step for 1/‖q‖ (the norm
+        // is off by rounding only, so that is exact to rounding), with w ≥ 0.
+        let q = q0 * SO3::exp_quaternion(&theta);
+        let q = q * ((3.0 - q.norm_squared()) * 0.5);
+        let q = if q.w < 0.0 { -q } else { q };
+        new.attitude = SO3::from_unit_quaternion_unchecked(&q);
+        new.quaternion = q;
         new.omega = omega;
         let estimates = new.estimates.get_mut(..n).unwrap_or(&mut []);
         for ((((e, e0), r1), (r2, r3)), r4) in estimates
@@ -718,7 +732,7 @@ fn make_sample(
     torque: &Vector3<f64>,
     n_est: usize,
 ) -> AgentSample {
-    let q = s.attitude.quaternion();
+    let q = s.quaternion;
     AgentSample {
         agent,
         time,

@@ -286,6 +286,66 @@ impl<T: Real> SO3<T> {
         }
     }
 
+    /// The unit quaternion `(cos(θ/2), sin(θ/2) ω/θ)`, `θ = ‖ω‖`, of [`SO3::exp`]`(ω)`
+    /// (Hamilton convention, `w, x, y, z`): for an integrator that carries the attitude
+    /// as a quaternion, `q ⊗ exp_quaternion(Θ)` is the quaternion of `R exp(Θ)`.
+    ///
+    /// Below 0.1 rad by the Taylor series of both coefficients in `θ²` (to `θ⁴` below
+    /// 0.005 rad, to `θ⁸` above; truncation below the rounding of `f32` and `f64`): no
+    /// sine, square root or division. `w < 0` for `θ > π` (the same rotation as the
+    /// opposite quaternion). NaN or infinite entries give NaN.
+    ///
+    /// # Examples
+    /// ```
+    /// use formation_so3::SO3;
+    /// use nalgebra::Vector3;
+    /// let w = Vector3::new(0.3, -0.2, 0.1_f64);
+    /// let q = SO3::exp_quaternion(&w);
+    /// assert!((q.norm() - 1.0).abs() < 1e-15);
+    /// assert!((SO3::from_unit_quaternion_unchecked(&q).matrix() - SO3::exp(&w).matrix()).amax() < 1e-15);
+    /// ```
+    #[inline]
+    pub fn exp_quaternion(omega: &Vector3<T>) -> Quaternion<T> {
+        let one = T::one();
+        let t = omega.norm_squared();
+        // cos(θ/2) = Σ (−t/4)ᵏ/(2k)!, sin(θ/2)/θ = ½ Σ (−t/4)ᵏ/(2k+1)!.
+        let (w, s) = if t < T::lit(2.5e-5) {
+            // θ < 0.005: first omitted terms t³/46080 < 3.4e-19, t³/645120 < 2.5e-20.
+            (
+                one - t * T::lit(1.0 / 8.0) + t * t * T::lit(1.0 / 384.0),
+                T::lit(0.5) - t * T::lit(1.0 / 48.0) + t * t * T::lit(1.0 / 3840.0),
+            )
+        } else if t < T::lit(0.01) {
+            // θ < 0.1, Horner form: first omitted terms t⁵/3.7e9 < 2.7e-20 and smaller.
+            let u = t * T::lit(0.25);
+            (
+                one - u
+                    * T::lit(1.0 / 2.0)
+                    * (one
+                        - u * T::lit(1.0 / 12.0)
+                            * (one - u * T::lit(1.0 / 30.0) * (one - u * T::lit(1.0 / 56.0)))),
+                T::lit(0.5)
+                    * (one
+                        - u * T::lit(1.0 / 6.0)
+                            * (one
+                                - u * T::lit(1.0 / 20.0)
+                                    * (one
+                                        - u * T::lit(1.0 / 42.0)
+                                            * (one - u * T::lit(1.0 / 72.0))))),
+            )
+        } else {
+            let theta = if t.is_finite() {
+                t.sqrt()
+            } else {
+                let m = omega.amax();
+                (omega / m).norm() * m
+            };
+            let half = theta * T::lit(0.5);
+            (half.cos(), half.sin() / theta)
+        };
+        Quaternion::new(w, omega.x * s, omega.y * s, omega.z * s)
+    }
+
     /// [`SO3::exp`] for input that may be corrupt.
     ///
     /// # Errors
@@ -464,7 +524,8 @@ pub(crate) fn shepperd<T: Real>(m: &Matrix3<T>) -> Quaternion<T> {
     let p = shepperd_row(m);
     let n = p.norm();
     let mut q = if n.is_finite() {
-        p / n
+        // One division, four products (within an ulp of four divisions).
+        p * (T::one() / n)
     } else {
         // Entries beyond √max (unchecked input only): rescale by the pivot first.
         let pivot = p.coords.amax();
@@ -630,6 +691,40 @@ mod tests {
                 "f32 θ = {theta}: {e32:e}"
             );
         }
+    }
+
+    #[test]
+    fn quaternion_exponential_is_the_quaternion_of_exp_across_its_bounds() {
+        let axis = Vector3::new(0.48, -0.6, 0.64);
+        let mut angles = vec![0.0, 1e-6, 1e-4, 1e-3, 0.0049999, 0.005, 0.0050001, 0.03];
+        angles.extend([0.07, 0.0999999, 0.1, 0.1000001, 0.3, 2.0, 3.1]);
+        for theta in angles {
+            let w = axis * theta;
+            let half: f64 = theta / 2.0;
+            let exact = Quaternion::new(half.cos(), 0.0, 0.0, 0.0)
+                + Quaternion::from_imag(axis * half.sin());
+            let q = SO3::exp_quaternion(&w);
+            let err = (q - exact).coords.amax();
+            assert!(err <= 2.0 * f64::EPSILON, "θ = {theta}: {err:e}");
+            let r = SO3::from_unit_quaternion_unchecked(&q);
+            let e = (r.matrix() - SO3::exp(&w).matrix()).amax();
+            assert!(e <= 4.0 * f64::EPSILON, "θ = {theta}: {e:e}");
+            let q32 = SO3::exp_quaternion(&w.cast::<f32>()).cast::<f64>();
+            let e32 = (q32 - exact).coords.amax();
+            assert!(
+                e32 <= 2.0 * f64::from(f32::EPSILON),
+                "f32 θ = {theta}: {e32:e}"
+            );
+        }
+        // past π the quaternion turns negative but is the same rotation
+        let w = axis * 4.0;
+        let r = SO3::from_unit_quaternion_unchecked(&SO3::exp_quaternion(&w));
+        assert!((r.matrix() - SO3::exp(&w).matrix()).amax() <= 4.0 * f64::EPSILON);
+        assert!(
+            SO3::exp_quaternion(&Vector3::new(f64::NAN, 0.0, 0.0))
+                .w
+                .is_nan()
+        );
     }
 
     #[test]

@@ -122,13 +122,13 @@ pub(crate) fn trace_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterator<It
             (q.m21 - q.m12) * half,
         );
         let r = (Matrix3::identity() * q.trace() - q.transpose()) * om * half;
-        value += v * n.weight;
-        rate += r * n.weight;
+        add_weighted(&mut value, &v, n.weight);
+        add_weighted(&mut rate, &r, n.weight);
     }
     let k = alpha * T::lit(2.0);
     Coupling {
-        value: value * k,
-        rate: rate * k,
+        value: scaled(value, k),
+        rate: scaled(rate, k),
     }
 }
 
@@ -145,13 +145,30 @@ pub(crate) fn half_angle_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterat
     for n in neighbours {
         let n = n.borrow();
         let (v, r) = half_angle_vector_rate(own, n, policy);
-        value += v * n.weight;
-        rate += r * n.weight;
+        add_weighted(&mut value, &v, n.weight);
+        add_weighted(&mut rate, &r, n.weight);
     }
     Coupling {
-        value: value * alpha,
-        rate: rate * alpha,
+        value: scaled(value, alpha),
+        rate: scaled(rate, alpha),
     }
+}
+
+/// `acc += a x`; the product is skipped for the usual unit weight (`x · 1 = x` exactly,
+/// so the result is the same bits).
+#[inline]
+fn add_weighted<T: Real>(acc: &mut Vector3<T>, x: &Vector3<T>, a: T) {
+    if a == T::one() {
+        *acc += x;
+    } else {
+        *acc += x * a;
+    }
+}
+
+/// `a x`, with the product skipped for `a = 1` (the same bits).
+#[inline]
+fn scaled<T: Real>(x: Vector3<T>, a: T) -> Vector3<T> {
+    if a == T::one() { x } else { x * a }
 }
 
 /// The half-angle error vector `v` and its rate `v̇` of
@@ -295,34 +312,30 @@ pub(crate) fn adaptation_rate<T: Real>(
     let (g11, g22, g33) = (s1 * r1 + c1 * w1, s2 * r2 + c2 * w2, s3 * r3 + c3 * w3);
     let (g12, g13, g23) = (s1 * r2 + c1 * w2, s1 * r3 + c1 * w3, s2 * r3 + c2 * w3);
     let (g21, g31, g32) = (s2 * r1 + c2 * w1, s3 * r1 + c3 * w1, s3 * r2 + c3 * w2);
-    if symmetric {
+    let gradient = if symmetric {
         // k (g + gᵀ)/2: six distinct entries, the ½ folded into the gain.
         let h = k * T::lit(0.5);
         let (d1, d2, d3) = (k * g11, k * g22, k * g33);
         let (o12, o13, o23) = (h * (g12 + g21), h * (g13 + g31), h * (g23 + g32));
-        Matrix3::new(
-            d1 - j.m11 * ds,
-            o12 - j.m12 * ds,
-            o13 - j.m13 * ds,
-            o12 - j.m21 * ds,
-            d2 - j.m22 * ds,
-            o23 - j.m23 * ds,
-            o13 - j.m31 * ds,
-            o23 - j.m32 * ds,
-            d3 - j.m33 * ds,
-        )
+        Matrix3::new(d1, o12, o13, o12, d2, o23, o13, o23, d3)
     } else {
         Matrix3::new(
-            k * g11 - j.m11 * ds,
-            k * g12 - j.m12 * ds,
-            k * g13 - j.m13 * ds,
-            k * g21 - j.m21 * ds,
-            k * g22 - j.m22 * ds,
-            k * g23 - j.m23 * ds,
-            k * g31 - j.m31 * ds,
-            k * g32 - j.m32 * ds,
-            k * g33 - j.m33 * ds,
+            k * g11,
+            k * g12,
+            k * g13,
+            k * g21,
+            k * g22,
+            k * g23,
+            k * g31,
+            k * g32,
+            k * g33,
         )
+    };
+    // The σ-modification; without it (σ = 0) the update is the gradient alone.
+    if ds == T::zero() {
+        gradient
+    } else {
+        gradient - j * ds
     }
 }
 
