@@ -56,8 +56,9 @@
 use std::sync::Arc;
 
 use formation_so3::SO3;
+use formation_so3::law::Attitude;
 use formation_so3::law::{Neighbor, RigidBodyState};
-use formation_so3::nalgebra::{Matrix3, Quaternion, Vector3};
+use formation_so3::nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use formation_wire::StateMessage;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -92,6 +93,28 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         neighbors: &[Neighbor<f64>],
         estimate_rate: &mut [f64],
     ) -> Vector3<f64>;
+
+    /// Whether the law reads attitudes as unit quaternions: then the runner hands it
+    /// the quaternions it integrates and receives through
+    /// [`AttitudeLaw::torque_quaternion`] (no conversion to matrices), else the
+    /// matrices through [`AttitudeLaw::torque`]. The default is `false`.
+    fn reads_quaternions(&self) -> bool {
+        false
+    }
+
+    /// [`AttitudeLaw::torque`] with the attitudes as unit quaternions, for a law whose
+    /// [`AttitudeLaw::reads_quaternions`] is `true`. The default converts them to
+    /// matrices (collecting the neighbours into a new list) and calls `torque`.
+    fn torque_quaternion(
+        &self,
+        time: f64,
+        own: &RigidBodyState<f64, UnitQuaternion<f64>>,
+        estimates: &[f64],
+        neighbors: &[QuaternionNeighbor],
+        estimate_rate: &mut [f64],
+    ) -> Vector3<f64> {
+        torque_through_matrices(self, time, own, estimates, neighbors, estimate_rate)
+    }
 
     /// The law's Lyapunov function of the whole network, evaluated by the observer with
     /// the global view (true inertias known to it, not to the law): `states`,
@@ -158,6 +181,32 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         (omega_dot, torque)
     }
 
+    /// [`AttitudeLaw::stage`] through [`AttitudeLaw::torque_quaternion`].
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn stage_quaternion(
+        &self,
+        time: f64,
+        own: &RigidBodyState<f64, UnitQuaternion<f64>>,
+        estimates: &[f64],
+        neighbors: &[QuaternionNeighbor],
+        delta: &Vector3<f64>,
+        inertia: &Matrix3<f64>,
+        inertia_inv: &Matrix3<f64>,
+        estimate_rate: &mut [f64],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let torque = self.torque_quaternion(time, own, estimates, neighbors, estimate_rate);
+        let omega_dot = self.body_acceleration(
+            inertia,
+            inertia_inv,
+            &own.omega,
+            &(torque + delta),
+            estimates,
+            estimate_rate,
+        );
+        (omega_dot, torque)
+    }
+
     /// Called on the estimate words after each integration step (for example to put
     /// a projected estimate back on its set after the step's truncation error).
     fn after_step(&self, estimates: &mut [f64]) {
@@ -171,6 +220,40 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         let _ = samples;
         None
     }
+}
+
+/// A neighbour's message as a law that reads quaternions sees it.
+pub type QuaternionNeighbor = Neighbor<f64, UnitQuaternion<f64>>;
+
+/// [`AttitudeLaw::torque`] of `law` for quaternion inputs, through rotation matrices.
+pub fn torque_through_matrices<L: AttitudeLaw + ?Sized>(
+    law: &L,
+    time: f64,
+    own: &RigidBodyState<f64, UnitQuaternion<f64>>,
+    estimates: &[f64],
+    neighbors: &[QuaternionNeighbor],
+    estimate_rate: &mut [f64],
+) -> Vector3<f64> {
+    let own = RigidBodyState {
+        attitude: own.attitude.to_so3(),
+        omega: own.omega,
+    };
+    let neighbors: Vec<_> = neighbors
+        .iter()
+        .map(|n| Neighbor {
+            weight: n.weight,
+            attitude: n.attitude.to_so3(),
+            omega: n.omega,
+        })
+        .collect();
+    law.torque(time, &own, estimates, &neighbors, estimate_rate)
+}
+
+/// The neighbours' messages of a step, in the form the agent's law reads.
+#[derive(Debug)]
+enum Heard {
+    Matrices(Vec<Neighbor<f64>>),
+    Quaternions(Vec<QuaternionNeighbor>),
 }
 
 /// An external torque `δ(t)` \[N·m\] on one agent, added to the control torque.
@@ -325,7 +408,7 @@ pub struct AgentRunner<T: Transport> {
     states: [BodyState; 2],
     current: usize,
     transport: T,
-    neighbors: Vec<Neighbor<f64>>,
+    neighbors: Heard,
     /// The estimates' stage rates `r₁…r₄` and the stage estimates of a step.
     rates: [[f64; MAX_ESTIMATES]; 5],
     step: u64,
@@ -374,7 +457,11 @@ impl<T: Transport> AgentRunner<T> {
             .iter()
             .map(|(_, l)| l.len())
             .fold(config.neighbors.len(), usize::max);
-        let neighbors = Vec::with_capacity(most);
+        let neighbors = if config.law.reads_quaternions() {
+            Heard::Quaternions(Vec::with_capacity(most))
+        } else {
+            Heard::Matrices(Vec::with_capacity(most))
+        };
         Ok(Self {
             inertia_inv,
             n_est,
@@ -476,17 +563,31 @@ impl<T: Transport> AgentRunner<T> {
     fn gather(&mut self) -> Result<(), SimError> {
         let k = self.step;
         self.transport.barrier(k)?;
-        self.neighbors.clear();
         let links = self.config.neighbors_at(k);
-        for link in links {
-            let out = &mut self.neighbors;
-            let got = self.transport.receive_with(link.agent, k, &mut |m| {
-                out.push(neighbor_from_message(m, link.weight));
-            })?;
-            if !got {
-                self.missed += 1;
+        let transport = &mut self.transport;
+        let got = match &mut self.neighbors {
+            Heard::Matrices(out) => {
+                out.clear();
+                let mut got = 0;
+                for link in links {
+                    got += u64::from(transport.receive_with(link.agent, k, &mut |m| {
+                        out.push(neighbor_from_message(m, link.weight));
+                    })?);
+                }
+                got
             }
-        }
+            Heard::Quaternions(out) => {
+                out.clear();
+                let mut got = 0;
+                for link in links {
+                    got += u64::from(transport.receive_with(link.agent, k, &mut |m| {
+                        out.push(quaternion_neighbor_from_message(m, link.weight));
+                    })?);
+                }
+                got
+            }
+        };
+        self.missed += links.len() as u64 - got;
         Ok(())
     }
 
@@ -494,7 +595,7 @@ impl<T: Transport> AgentRunner<T> {
     fn deriv(
         &self,
         t: f64,
-        attitude: &SO3<f64>,
+        attitude: &Quaternion<f64>,
         omega: &Vector3<f64>,
         est: &[f64],
         delta: &Vector3<f64>,
@@ -505,10 +606,8 @@ impl<T: Transport> AgentRunner<T> {
             &self.inertia_inv,
             &self.neighbors,
             t,
-            &RigidBodyState {
-                attitude: *attitude,
-                omega: *omega,
-            },
+            attitude,
+            omega,
             est.get(..self.n_est).unwrap_or(&[]),
             delta,
             rate.get_mut(..self.n_est).unwrap_or(&mut []),
@@ -547,14 +646,11 @@ impl<T: Transport> AgentRunner<T> {
         } else {
             (&*second, first)
         };
-        let (r0, q0, w0) = (s0.attitude, s0.quaternion, s0.omega);
-        // The attitude of a stage, R exp(Θ), through the quaternions.
-        let turn = |theta: &Vector3<f64>| {
-            SO3::from_unit_quaternion_unchecked(&(q0 * SO3::exp_quaternion(theta)))
-        };
+        let (q0, w0) = (s0.quaternion, s0.omega);
+        // The attitude of a stage, R exp(Θ), as the quaternion q ⊗ exp(Θ).
+        let turn = |theta: &Vector3<f64>| q0 * SO3::exp_quaternion(theta);
         let e0 = s0.estimates.get(..n).unwrap_or(&[]);
-        // Stage rates of the estimates, and the estimates at the next stage (`se`), on
-        // the stack (hot in cache, unlike a buffer per agent of a large network).
+        // Stage rates of the estimates, and the estimates at the next stage (`se`).
         let [r1, r2, r3, r4, se] = rates;
         let [r1, r2, r3, r4, se] = [r1, r2, r3, r4, se].map(|r| r.get_mut(..n).unwrap_or(&mut []));
         let axpy = |h: f64, r: &[f64], out: &mut [f64]| {
@@ -563,13 +659,22 @@ impl<T: Transport> AgentRunner<T> {
             }
         };
         let deriv =
-            |t: f64, attitude: SO3<f64>, omega: Vector3<f64>, est: &[f64], rate: &mut [f64]| {
-                let own = RigidBodyState { attitude, omega };
-                stage(config, inertia_inv, neighbors, t, &own, est, &dist(t), rate)
+            |t: f64, q: Quaternion<f64>, omega: Vector3<f64>, est: &[f64], rate: &mut [f64]| {
+                stage(
+                    config,
+                    inertia_inv,
+                    neighbors,
+                    t,
+                    &q,
+                    &omega,
+                    est,
+                    &dist(t),
+                    rate,
+                )
             };
         let (half, th) = (0.5 * h, t0 + 0.5 * h);
         // stage 1 at (R, Ω, E)
-        let (a1, u1) = deriv(t0, r0, w0, e0, r1);
+        let (a1, u1) = deriv(t0, q0, w0, e0, r1);
         let k1 = w0;
         // stage 2 at R exp(h/2 K1)
         let th2 = k1 * half;
@@ -653,7 +758,7 @@ impl<T: Transport> AgentRunner<T> {
         let mut rate = [0.0; MAX_ESTIMATES];
         let (_, torque) = self.deriv(
             t,
-            &s.attitude,
+            &s.quaternion,
             &s.omega,
             &s.estimates,
             &Vector3::zeros(),
@@ -705,24 +810,32 @@ impl<T: Transport> AgentRunner<T> {
 fn stage(
     config: &AgentConfig,
     inertia_inv: &Matrix3<f64>,
-    neighbors: &[Neighbor<f64>],
+    neighbors: &Heard,
     t: f64,
-    own: &RigidBodyState<f64>,
+    attitude: &Quaternion<f64>,
+    omega: &Vector3<f64>,
     est: &[f64],
     delta: &Vector3<f64>,
     rate: &mut [f64],
 ) -> (Vector3<f64>, Vector3<f64>) {
+    let (law, inertia) = (&config.law, &config.inertia);
     // (3.4) J Ω̇ = (JΩ)×Ω + u + δ, unless the law's plant says otherwise
-    config.law.stage(
-        t,
-        own,
-        est,
-        neighbors,
-        delta,
-        &config.inertia,
-        inertia_inv,
-        rate,
-    )
+    match neighbors {
+        Heard::Matrices(n) => {
+            let own = RigidBodyState {
+                attitude: SO3::from_unit_quaternion_unchecked(attitude),
+                omega: *omega,
+            };
+            law.stage(t, &own, est, n, delta, inertia, inertia_inv, rate)
+        }
+        Heard::Quaternions(n) => {
+            let own = RigidBodyState {
+                attitude: UnitQuaternion::new_unchecked(*attitude),
+                omega: *omega,
+            };
+            law.stage_quaternion(t, &own, est, n, delta, inertia, inertia_inv, rate)
+        }
+    }
 }
 
 fn make_sample(
@@ -749,6 +862,16 @@ pub fn neighbor_from_message(m: &StateMessage, weight: f64) -> Neighbor<f64> {
     Neighbor {
         weight,
         attitude: SO3::from_unit_quaternion_unchecked(&Quaternion::new(w, x, y, z)),
+        omega: Vector3::new(m.omega[0], m.omega[1], m.omega[2]),
+    }
+}
+
+/// [`neighbor_from_message`] for a law that reads quaternions (no conversion).
+pub fn quaternion_neighbor_from_message(m: &StateMessage, weight: f64) -> QuaternionNeighbor {
+    let [w, x, y, z] = m.attitude;
+    Neighbor {
+        weight,
+        attitude: UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)),
         omega: Vector3::new(m.omega[0], m.omega[1], m.omega[2]),
     }
 }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use formation_so3::attitude_error::AntipodalPolicy;
 use formation_so3::law::{Neighbor, RigidBodyState};
-use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use formation_so3::sync::{
     Adaptation, GainError, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
     HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
@@ -15,7 +15,7 @@ use formation_so3::sync::{
     lyapunov_3_68,
 };
 
-use crate::agent::AttitudeLaw;
+use crate::agent::{AttitudeLaw, QuaternionNeighbor, torque_through_matrices};
 use crate::error::{ScenarioError, SimError};
 use crate::scenario::{Antipodal, LawSpec, Scenario};
 
@@ -112,6 +112,44 @@ impl AttitudeLaw for SyncLaw {
             Kind::TraceKnown(l) => l.torque(own, neighbors).command,
             Kind::HalfAngleKnown(l) => l.torque(own, neighbors).command,
             Kind::HalfAngleRobustSmooth(l) => l.torque(own, neighbors).command,
+        }
+    }
+
+    /// The half-angle laws read the quaternions as they come (no matrix per stage or
+    /// per neighbour); the trace laws read matrices.
+    fn reads_quaternions(&self) -> bool {
+        matches!(
+            self.kind,
+            Kind::HalfAngleKnown(_)
+                | Kind::HalfAngleAdaptive(_)
+                | Kind::HalfAngleRobustSign(_)
+                | Kind::HalfAngleRobustSmooth(_)
+        )
+    }
+
+    fn torque_quaternion(
+        &self,
+        time: f64,
+        own: &RigidBodyState<f64, UnitQuaternion<f64>>,
+        estimates: &[f64],
+        neighbors: &[QuaternionNeighbor],
+        estimate_rate: &mut [f64],
+    ) -> Vector3<f64> {
+        let adaptive = |out: formation_so3::law::Output<Vector3<f64>, Matrix3<f64>>,
+                        rate: &mut [f64]| {
+            flat(&out.estimate_rate, rate);
+            out.command
+        };
+        match &self.kind {
+            Kind::HalfAngleAdaptive(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::HalfAngleRobustSign(l) => {
+                adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
+            }
+            Kind::HalfAngleKnown(l) => l.torque(own, neighbors).command,
+            Kind::HalfAngleRobustSmooth(l) => l.torque(own, neighbors).command,
+            _ => torque_through_matrices(self, time, own, estimates, neighbors, estimate_rate),
         }
     }
 

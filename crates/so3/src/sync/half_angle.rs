@@ -10,7 +10,7 @@ use super::{
 };
 use crate::Real;
 use crate::attitude_error::AntipodalPolicy;
-use crate::law::{AgentLaw, Neighbor, Output, RigidBodyState};
+use crate::law::{AgentLaw, Attitude, Neighbor, Output, RigidBodyState};
 
 /// Attitude synchronization with the optimal norm and known inertia: control law
 /// (3.47), Theorem 3.1, Lyapunov function (3.48).
@@ -62,10 +62,10 @@ pub struct HalfAngleKnownInertia<T: Real> {
 impl<T: Real> HalfAngleKnownInertia<T> {
     /// Torque `u` \[N·m\].
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
-        neighbours: &[Neighbor<T>],
+        own: &RigidBodyState<T, A>,
+        neighbours: &[Neighbor<T, A>],
     ) -> Output<Vector3<T>, ()> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         let s = sliding(own, &c, &self.sync);
@@ -104,11 +104,11 @@ pub struct HalfAngleAdaptive<T: Real> {
 impl<T: Real> HalfAngleAdaptive<T> {
     /// Torque `u` \[N·m\] and the symmetric `Ĵ̇`.
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
+        own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T>],
+        neighbours: &[Neighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, true, |_| {
@@ -143,11 +143,11 @@ pub struct HalfAngleRobustSign<T: Real> {
 impl<T: Real> HalfAngleRobustSign<T> {
     /// Torque `u` \[N·m\] and `Ĵ̇`.
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
+        own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T>],
+        neighbours: &[Neighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
@@ -180,10 +180,10 @@ pub struct HalfAngleRobustSmooth<T: Real> {
 impl<T: Real> HalfAngleRobustSmooth<T> {
     /// Torque `u` \[N·m\].
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
-        neighbours: &[Neighbor<T>],
+        own: &RigidBodyState<T, A>,
+        neighbours: &[Neighbor<T, A>],
     ) -> Output<Vector3<T>, ()> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         let s = sliding(own, &c, &self.sync);

@@ -87,11 +87,11 @@ pub use trace_known::TraceKnownInertia;
 
 use core::borrow::Borrow;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::Real;
 use crate::attitude_error::{AntipodalPolicy, half_angle_error};
-use crate::law::{Neighbor, RigidBodyState};
+use crate::law::{Attitude, Neighbor, RigidBodyState};
+use crate::{Real, SO3};
 
 /// A virtual rate (`F` or `G`) and its analytic time derivative (`Ḟ` or `N`).
 #[derive(Clone, Copy, Debug)]
@@ -134,17 +134,25 @@ pub(crate) fn trace_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterator<It
 
 /// `G = α Σ a v` (half-angle error vectors) and `N` (their analytic rates).
 #[inline]
-pub(crate) fn half_angle_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterator<Item = B>>(
-    own: &RigidBodyState<T>,
+pub(crate) fn half_angle_coupling<T, A, B, I>(
+    own: &RigidBodyState<T, A>,
     neighbours: I,
     alpha: T,
     policy: AntipodalPolicy,
-) -> Coupling<T> {
+) -> Coupling<T>
+where
+    T: Real,
+    A: Attitude<T>,
+    B: Borrow<Neighbor<T, A>>,
+    I: IntoIterator<Item = B>,
+{
     let mut value = Vector3::zeros();
     let mut rate = Vector3::zeros();
     for n in neighbours {
         let n = n.borrow();
-        let (v, r) = half_angle_vector_rate(own, n, policy);
+        let (v, r) = own
+            .attitude
+            .half_angle_pair(&n.attitude, &own.omega, &n.omega, policy);
         add_weighted(&mut value, &v, n.weight);
         add_weighted(&mut rate, &r, n.weight);
     }
@@ -191,11 +199,13 @@ fn scaled<T: Real>(x: Vector3<T>, a: T) -> Vector3<T> {
 #[allow(clippy::inline_always)]
 #[inline(always)]
 pub(crate) fn half_angle_vector_rate<T: Real>(
-    own: &RigidBodyState<T>,
-    n: &Neighbor<T>,
+    own: &SO3<T>,
+    other: &SO3<T>,
+    own_omega: &Vector3<T>,
+    other_omega: &Vector3<T>,
     policy: AntipodalPolicy,
 ) -> (Vector3<T>, Vector3<T>) {
-    let (a, b) = (own.attitude.matrix(), n.attitude.matrix());
+    let (a, b) = (own.matrix(), other.matrix());
     // tr Q = Σᵢ αᵢ·βᵢ, summed as a tree (this sits on the critical path of a step).
     let tr = ((a.m11 * b.m11 + a.m12 * b.m12) + (a.m13 * b.m13 + a.m21 * b.m21))
         + ((a.m22 * b.m22 + a.m23 * b.m23) + (a.m31 * b.m31 + (a.m32 * b.m32 + a.m33 * b.m33)));
@@ -217,11 +227,51 @@ pub(crate) fn half_angle_vector_rate<T: Real>(
         let half = T::lit(0.5);
         let v = c * inv;
         // v̇ = ½[w(Ωⱼ − Ωₖ) + v × (Ωₖ + Ωⱼ)], with v × σ = (c × σ)/(4w).
-        let sum = own.omega + n.omega;
-        let rate = ((n.omega - own.omega) * (root * half) + c.cross(&sum) * inv) * half;
+        let sum = own_omega + other_omega;
+        let rate = ((other_omega - own_omega) * (root * half) + c.cross(&sum) * inv) * half;
         (v, rate)
     } else {
-        half_angle_general(own, n, policy)
+        half_angle_general(own, other, own_omega, other_omega, policy)
+    }
+}
+
+/// [`half_angle_vector_rate`] from unit quaternions `qₖ`, `qⱼ`: `(w, v) = q̄ₖ ⊗ qⱼ`
+/// (the quaternion of `RₖᵀRⱼ`; 16 products, no square root or division), its sign
+/// taken so that `w ≥ 0`, and the same rate `v̇ = ½[w(Ωⱼ − Ωₖ) + v × (Ωₖ + Ωⱼ)]`.
+/// For `w < ¼` (`θ > 151°`, near the half-turn where the sign and `policy` decide) the
+/// general function on the rotation matrices decides, as for matrices.
+#[allow(clippy::inline_always)]
+#[inline(always)] // as `half_angle_vector_rate`
+pub(crate) fn half_angle_quaternion_rate<T: Real>(
+    own: &UnitQuaternion<T>,
+    other: &UnitQuaternion<T>,
+    own_omega: &Vector3<T>,
+    other_omega: &Vector3<T>,
+    policy: AntipodalPolicy,
+) -> (Vector3<T>, Vector3<T>) {
+    let (a, b) = (own.quaternion(), other.quaternion());
+    // q̄ₖ ⊗ qⱼ, each component a tree of four products.
+    let w = (a.w * b.w + a.i * b.i) + (a.j * b.j + a.k * b.k);
+    let x = (a.w * b.i - a.i * b.w) - (a.j * b.k - a.k * b.j);
+    let y = (a.w * b.j - a.j * b.w) - (a.k * b.i - a.i * b.k);
+    let z = (a.w * b.k - a.k * b.w) - (a.i * b.j - a.j * b.i);
+    let (w, v) = if w < T::zero() {
+        (-w, Vector3::new(-x, -y, -z))
+    } else {
+        (w, Vector3::new(x, y, z))
+    };
+    if w >= T::lit(0.25) {
+        let half = T::lit(0.5);
+        let rate = ((other_omega - own_omega) * w + v.cross(&(own_omega + other_omega))) * half;
+        (v, rate)
+    } else {
+        half_angle_general(
+            &SO3::from_unit_quaternion_unchecked(a),
+            &SO3::from_unit_quaternion_unchecked(b),
+            own_omega,
+            other_omega,
+            policy,
+        )
     }
 }
 
@@ -229,18 +279,20 @@ pub(crate) fn half_angle_vector_rate<T: Real>(
 #[cold]
 #[inline(never)]
 fn half_angle_general<T: Real>(
-    own: &RigidBodyState<T>,
-    n: &Neighbor<T>,
+    own: &SO3<T>,
+    other: &SO3<T>,
+    own_omega: &Vector3<T>,
+    other_omega: &Vector3<T>,
     policy: AntipodalPolicy,
 ) -> (Vector3<T>, Vector3<T>) {
-    let e = half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, policy);
+    let e = half_angle_error(own, other, own_omega, other_omega, policy);
     (e.vector, e.rate)
 }
 
 /// `s = Ω − Ω_d − F`.
 #[inline]
-pub(crate) fn sliding<T: Real>(
-    own: &RigidBodyState<T>,
+pub(crate) fn sliding<T: Real, A>(
+    own: &RigidBodyState<T, A>,
     c: &Coupling<T>,
     sync: &SyncGains<T>,
 ) -> Vector3<T> {
@@ -262,8 +314,8 @@ pub(crate) fn backstepping<T: Real>(
 /// The adaptive laws' common step: sliding variable `s`, backstepping torque with the
 /// estimate `Ĵ` plus the law's robust term `robust(s)`, and the adaptation rate.
 #[inline]
-pub(crate) fn adaptive_output<T: Real>(
-    own: &RigidBodyState<T>,
+pub(crate) fn adaptive_output<T: Real, A>(
+    own: &RigidBodyState<T, A>,
     j_hat: &Matrix3<T>,
     c: &Coupling<T>,
     sync: &SyncGains<T>,
@@ -392,7 +444,13 @@ mod tests {
                 attitude: SO3::exp(&Vector3::new(next(), next(), next())),
                 omega: Vector3::new(next(), next(), next()),
             };
-            let (v, r) = half_angle_vector_rate(&own, &n, AntipodalPolicy::Printed);
+            let (v, r) = half_angle_vector_rate(
+                &own.attitude,
+                &n.attitude,
+                &own.omega,
+                &n.omega,
+                AntipodalPolicy::Printed,
+            );
             let e = half_angle_error(
                 &own.attitude,
                 &n.attitude,
@@ -414,6 +472,65 @@ mod tests {
     }
 
     #[test]
+    fn quaternion_pairs_give_the_matrix_pairs_error_vector_and_rate() {
+        use nalgebra::UnitQuaternion;
+        let q = |r: &SO3<f64>| UnitQuaternion::new_unchecked(r.quaternion());
+        let mut seed = 0x2545_F491_4F6C_DD1D_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            4.0 * u - 2.0
+        };
+        let mut general = 0;
+        for i in 0..3000 {
+            let a = SO3::exp(&Vector3::new(next(), next(), next()));
+            // every third pair near the half-turn (both sides of the fast path's bound)
+            let axis = Vector3::new(next(), next(), next()).normalize();
+            let theta = 2.6 + 0.27 * (next() + 2.0) / 4.0;
+            let near_half_turn = i % 3 == 0;
+            let b = if near_half_turn {
+                a * SO3::exp(&(axis * theta))
+            } else {
+                SO3::exp(&Vector3::new(next(), next(), next()))
+            };
+            let (wa, wb) = (
+                Vector3::new(next(), next(), next()),
+                Vector3::new(next(), next(), next()),
+            );
+            for policy in [AntipodalPolicy::Printed, AntipodalPolicy::Axis] {
+                let (v, r) = a.half_angle_pair(&b, &wa, &wb, policy);
+                let (vq, rq) = q(&a).half_angle_pair(&q(&b), &wa, &wb, policy);
+                // the matrices' fast path is within 4e-15 of the exact vector
+                assert!((v - vq).norm() <= 8e-15, "{v} vs {vq}");
+                if near_half_turn {
+                    let exact = axis * (theta / 2.0).sin();
+                    assert!((vq - exact).norm() <= 2e-15, "θ = {theta}: {vq} vs {exact}");
+                }
+                assert!((r - rq).norm() <= 1e-14 * (1.0 + r.norm()), "{r} vs {rq}");
+            }
+            if a.angle_to(&b) > 2.0 * 0.25_f64.acos() {
+                general += 1;
+            }
+        }
+        assert!(
+            general > 100,
+            "the general branch must be exercised ({general})"
+        );
+        // exactly antipodal: the policy decides, as for matrices
+        let a = SO3::exp(&Vector3::new(0.3, -0.2, 0.1));
+        let b = a * SO3::exp(&Vector3::new(0.0, core::f64::consts::PI, 0.0));
+        let z = Vector3::zeros();
+        for policy in [AntipodalPolicy::Printed, AntipodalPolicy::Axis] {
+            let (v, _) = a.half_angle_pair(&b, &z, &z, policy);
+            let (vq, _) = q(&a).half_angle_pair(&q(&b), &z, &z, policy);
+            assert!((v - vq).norm() <= 1e-15, "{policy:?}: {v} vs {vq}");
+        }
+    }
+
+    #[test]
     fn fast_half_angle_path_is_accurate_up_to_its_bound_and_past_it() {
         // 1 + tr Q ≥ ¼ ⇔ cos(θ/2) ≥ ¼ ⇔ θ ≤ 2 acos(¼) ≈ 151.04°: sweep the band between
         // Shepperd's own w-pivot bound (120°) and past the fast path's bound. Against
@@ -432,7 +549,13 @@ mod tests {
                 attitude: own.attitude * SO3::exp(&(axis * theta)),
                 omega: Vector3::new(-0.3, 0.4, 0.9),
             };
-            let (v, r) = half_angle_vector_rate(&own, &n, AntipodalPolicy::Printed);
+            let (v, r) = half_angle_vector_rate(
+                &own.attitude,
+                &n.attitude,
+                &own.omega,
+                &n.omega,
+                AntipodalPolicy::Printed,
+            );
             let e = half_angle_error(
                 &own.attitude,
                 &n.attitude,
