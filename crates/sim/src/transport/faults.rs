@@ -174,6 +174,7 @@ impl<T: Transport> Transport for LinkFaults<T> {
         self.latest(neighbor)
     }
 
+    #[inline]
     fn receive_with(
         &mut self,
         neighbor: u32,
@@ -186,6 +187,7 @@ impl<T: Transport> Transport for LinkFaults<T> {
         Ok(self.receive(neighbor, step)?.map(|m| read(&m)).is_some())
     }
 
+    #[inline]
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
         self.inner.barrier(step)?;
         if self.clean {

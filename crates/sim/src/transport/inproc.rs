@@ -80,6 +80,7 @@ impl Slot {
     /// A consistent copy of the slot's message into `out` (whose payload words past
     /// the new `payload_len` end up zero); `false`, with `out` unspecified, if the
     /// slot was never written.
+    #[inline]
     fn read_into(&self, out: &mut StateMessage) -> bool {
         loop {
             let before = self.seq.load(Ordering::Acquire);
@@ -103,14 +104,17 @@ impl Slot {
         self.read_into(&mut msg).then_some(msg)
     }
 
+    #[inline]
     fn word(&self, i: usize) -> u64 {
         self.words.get(i).map_or(0, |w| w.load(Ordering::Relaxed))
     }
 
+    #[inline]
     fn real(&self, i: usize) -> f64 {
         f64::from_bits(self.word(i))
     }
 
+    #[inline]
     fn decode_into(&self, msg: &mut StateMessage) {
         let first = self.word(0);
         #[allow(clippy::cast_possible_truncation)] // the two halves of one word
@@ -363,6 +367,7 @@ impl Transport for InprocEndpoint {
             .filter(|m| m.step == step))
     }
 
+    #[inline]
     fn receive_with(
         &mut self,
         neighbor: u32,
