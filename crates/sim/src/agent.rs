@@ -409,8 +409,6 @@ pub struct AgentRunner<T: Transport> {
     current: usize,
     transport: T,
     neighbors: Heard,
-    /// The estimates' stage rates `r₁…r₄` and the stage estimates of a step.
-    rates: [[f64; MAX_ESTIMATES]; 5],
     step: u64,
     /// Torque at the start of the last step (what a sample shows).
     sample_torque: Vector3<f64>,
@@ -469,7 +467,6 @@ impl<T: Transport> AgentRunner<T> {
             current: 0,
             transport,
             neighbors,
-            rates: [[0.0; MAX_ESTIMATES]; 5],
             step: 0,
             sample_torque: Vector3::zeros(),
             missed: 0,
@@ -629,7 +626,6 @@ impl<T: Transport> AgentRunner<T> {
             states,
             current,
             neighbors,
-            rates,
             ..
         } = self;
         let n = *n_est;
@@ -650,8 +646,10 @@ impl<T: Transport> AgentRunner<T> {
         // The attitude of a stage, R exp(Θ), as the quaternion q ⊗ exp(Θ).
         let turn = |theta: &Vector3<f64>| q0 * SO3::exp_quaternion(theta);
         let e0 = s0.estimates.get(..n).unwrap_or(&[]);
-        // Stage rates of the estimates, and the estimates at the next stage (`se`).
-        let [r1, r2, r3, r4, se] = rates;
+        // Stage rates of the estimates, and the estimates at the next stage (`se`), on
+        // the stack: hot in cache, where a buffer per agent of a large network is not.
+        let mut rates = [[0.0; MAX_ESTIMATES]; 5];
+        let [r1, r2, r3, r4, se] = &mut rates;
         let [r1, r2, r3, r4, se] = [r1, r2, r3, r4, se].map(|r| r.get_mut(..n).unwrap_or(&mut []));
         let axpy = |h: f64, r: &[f64], out: &mut [f64]| {
             for ((o, e), r) in out.iter_mut().zip(e0).zip(r) {

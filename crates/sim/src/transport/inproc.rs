@@ -225,7 +225,7 @@ impl InprocBus {
             sequence: 0,
             reported: Vec::new(),
             events: Vec::new(),
-            scratch: Box::default(),
+            scratch: StateMessage::default(),
         }
     }
 
@@ -250,7 +250,7 @@ pub struct InprocEndpoint {
     reported: Vec<u32>,
     events: Vec<Event>,
     /// The message a read decodes into (so a read copies only the words it must).
-    scratch: Box<StateMessage>,
+    scratch: StateMessage,
 }
 
 impl InprocEndpoint {
@@ -375,7 +375,7 @@ impl Transport for InprocEndpoint {
         read: &mut dyn FnMut(&StateMessage),
     ) -> Result<bool, TransportError> {
         let mailbox = self.bus.mailbox(neighbor)?;
-        let msg = &mut *self.scratch;
+        let msg = &mut self.scratch;
         let got = mailbox
             .slots
             .get(parity(step))

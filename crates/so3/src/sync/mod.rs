@@ -238,8 +238,10 @@ pub(crate) fn half_angle_vector_rate<T: Real>(
 /// [`half_angle_vector_rate`] from unit quaternions `qₖ`, `qⱼ`: `(w, v) = q̄ₖ ⊗ qⱼ`
 /// (the quaternion of `RₖᵀRⱼ`; 16 products, no square root or division), its sign
 /// taken so that `w ≥ 0`, and the same rate `v̇ = ½[w(Ωⱼ − Ωₖ) + v × (Ωₖ + Ωⱼ)]`.
-/// For `w < ¼` (`θ > 151°`, near the half-turn where the sign and `policy` decide) the
-/// general function on the rotation matrices decides, as for matrices.
+/// The product has no cancellation anywhere, so this holds up to the half-turn; at
+/// exactly `w = 0` (`θ = π`) the general function on the rotation matrices applies
+/// `policy`. Within rounding of the half-turn the two forms may take opposite signs
+/// (each is the vector of one of the two quaternions of `RₖᵀRⱼ`).
 #[allow(clippy::inline_always)]
 #[inline(always)] // as `half_angle_vector_rate`
 pub(crate) fn half_angle_quaternion_rate<T: Real>(
@@ -260,7 +262,7 @@ pub(crate) fn half_angle_quaternion_rate<T: Real>(
     } else {
         (w, Vector3::new(x, y, z))
     };
-    if w >= T::lit(0.25) {
+    if w > T::zero() {
         let half = T::lit(0.5);
         let rate = ((other_omega - own_omega) * w + v.cross(&(own_omega + other_omega))) * half;
         (v, rate)
@@ -487,9 +489,11 @@ mod tests {
         let mut general = 0;
         for i in 0..3000 {
             let a = SO3::exp(&Vector3::new(next(), next(), next()));
-            // every third pair near the half-turn (both sides of the fast path's bound)
+            // every third pair near the half-turn (both sides of the matrices' fast-path
+            // bound)
             let axis = Vector3::new(next(), next(), next()).normalize();
-            let theta = 2.6 + 0.27 * (next() + 2.0) / 4.0;
+            // up to within 1e-9 of the half-turn
+            let theta = 2.6 + (core::f64::consts::PI - 1e-9 - 2.6) * (next() + 2.0) / 4.0;
             let near_half_turn = i % 3 == 0;
             let b = if near_half_turn {
                 a * SO3::exp(&(axis * theta))
@@ -517,7 +521,7 @@ mod tests {
         }
         assert!(
             general > 100,
-            "the general branch must be exercised ({general})"
+            "pairs past 151° must be exercised ({general})"
         );
         // exactly antipodal: the policy decides, as for matrices
         let a = SO3::exp(&Vector3::new(0.3, -0.2, 0.1));
