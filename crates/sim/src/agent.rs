@@ -52,6 +52,11 @@
 //! `R exp(Θ)` with the stage increments `Θ` mapped through the inverse right Jacobian
 //! `dexp⁻¹(Θ, Ω) = Ω + ½ Θ×Ω + (1/12) Θ×(Θ×Ω)` (enough for order 4), the body rate
 //! `Ω` and the estimates with classical RK4, so `R` stays on the group to rounding.
+//! The attitude is carried as its unit quaternion `q` (`R exp(Θ)` is `q ⊗ exp(Θ)`,
+//! [`SO3::exp_quaternion`], renormalized each step), which is also what the message
+//! carries. A law that reads quaternions ([`AttitudeLaw::reads_quaternions`], the
+//! half-angle laws) gets the stage quaternions and its neighbours' as received; any
+//! other law gets rotation matrices.
 
 use std::sync::Arc;
 

@@ -1,6 +1,7 @@
-//! Link-time proof that the per-agent torque functions of `formation_so3::sync` and
-//! the tracking laws of `formation_so3::tracking` (`torque` under every `Adaptation`,
-//! and `torque_input_dependent`) contain no panic path, for `f32` and `f64`.
+//! Link-time proof that the per-agent torque functions of `formation_so3::sync` (the
+//! half-angle laws with attitudes as matrices and as unit quaternions) and the tracking
+//! laws of `formation_so3::tracking` (`torque` under every `Adaptation`, and
+//! `torque_input_dependent`) contain no panic path, for `f32` and `f64`.
 //!
 //! Every wrapper below carries `#[no_panic]`: if the optimizer cannot remove every
 //! path to a panic from the wrapped function, linking this binary fails. Build with
@@ -15,7 +16,7 @@ use formation_so3::sync::{
 use formation_so3::tracking::{
     self, Estimates, InertiaSignals, InputDependentOutput, MomentError, Reference, TrackingGains,
 };
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use no_panic::no_panic;
 
 macro_rules! tracking {
@@ -94,6 +95,136 @@ adaptive!(half_angle_robust_sign_f64, HalfAngleRobustSign, f64);
 adaptive!(half_angle_robust_sign_f32, HalfAngleRobustSign, f32);
 known!(half_angle_robust_smooth_f64, HalfAngleRobustSmooth, f64);
 known!(half_angle_robust_smooth_f32, HalfAngleRobustSmooth, f32);
+
+/// The half-angle laws with attitudes as unit quaternions.
+type Quat<T> = UnitQuaternion<T>;
+
+macro_rules! quaternion_laws {
+    ($t:ty, $adaptive:ident, $sign:ident, $known:ident, $smooth:ident) => {
+        #[no_panic]
+        #[inline(never)]
+        fn $adaptive(
+            law: &HalfAngleAdaptive<$t>,
+            own: &RigidBodyState<$t, Quat<$t>>,
+            j_hat: &Matrix3<$t>,
+            n: &[Neighbor<$t, Quat<$t>>],
+        ) -> Output<Vector3<$t>, Matrix3<$t>> {
+            law.torque(own, j_hat, n)
+        }
+
+        #[no_panic]
+        #[inline(never)]
+        fn $sign(
+            law: &HalfAngleRobustSign<$t>,
+            own: &RigidBodyState<$t, Quat<$t>>,
+            j_hat: &Matrix3<$t>,
+            n: &[Neighbor<$t, Quat<$t>>],
+        ) -> Output<Vector3<$t>, Matrix3<$t>> {
+            law.torque(own, j_hat, n)
+        }
+
+        #[no_panic]
+        #[inline(never)]
+        fn $known(
+            law: &HalfAngleKnownInertia<$t>,
+            own: &RigidBodyState<$t, Quat<$t>>,
+            n: &[Neighbor<$t, Quat<$t>>],
+        ) -> Output<Vector3<$t>, ()> {
+            law.torque(own, n)
+        }
+
+        #[no_panic]
+        #[inline(never)]
+        fn $smooth(
+            law: &HalfAngleRobustSmooth<$t>,
+            own: &RigidBodyState<$t, Quat<$t>>,
+            n: &[Neighbor<$t, Quat<$t>>],
+        ) -> Output<Vector3<$t>, ()> {
+            law.torque(own, n)
+        }
+    };
+}
+
+quaternion_laws!(
+    f64,
+    quat_adaptive_f64,
+    quat_sign_f64,
+    quat_known_f64,
+    quat_smooth_f64
+);
+quaternion_laws!(
+    f32,
+    quat_adaptive_f32,
+    quat_sign_f32,
+    quat_known_f32,
+    quat_smooth_f32
+);
+
+/// Runs the quaternion wrappers of one type on synchronized agents (zero torques).
+macro_rules! drive_quaternion {
+    ($t:ty, $adaptive:ident, $sign:ident, $known:ident, $smooth:ident,
+     $sync:expr, $adaptation:expr, $inertia:expr, $robust:expr, $signs:expr) => {{
+        use formation_so3::attitude_error::AntipodalPolicy::Printed;
+        let own: RigidBodyState<$t, Quat<$t>> = opaque(RigidBodyState {
+            attitude: Quat::identity(),
+            omega: Vector3::zeros(),
+        });
+        let msg = [Neighbor {
+            weight: 1.0,
+            attitude: own.attitude,
+            omega: own.omega,
+        }; 3];
+        let n: &[Neighbor<$t, Quat<$t>>] = opaque(&msg[..]);
+        let j: Matrix3<$t> = opaque(Matrix3::identity());
+        let (sync, adaptation, inertia, robust, sign) =
+            ($sync, $adaptation, $inertia, $robust, $signs);
+        $adaptive(
+            &opaque(HalfAngleAdaptive {
+                sync,
+                adaptation,
+                policy: Printed,
+            }),
+            &own,
+            &j,
+            n,
+        )
+        .command
+        .x + $sign(
+            &opaque(HalfAngleRobustSign {
+                sync,
+                adaptation,
+                sign,
+                policy: Printed,
+            }),
+            &own,
+            &j,
+            n,
+        )
+        .command
+        .x + $known(
+            &opaque(HalfAngleKnownInertia {
+                sync,
+                inertia,
+                policy: Printed,
+            }),
+            &own,
+            n,
+        )
+        .command
+        .x + $smooth(
+            &opaque(HalfAngleRobustSmooth {
+                sync,
+                inertia,
+                robust,
+                policy: Printed,
+            }),
+            &own,
+            n,
+        )
+        .command
+        .x
+    }};
+}
 
 #[cfg(feature = "deliberate-panic")]
 #[no_panic]
@@ -177,6 +308,28 @@ macro_rules! drive_tracking {
     }};
 }
 
+/// The f32 quaternion wrappers, driven.
+fn b_quaternion(
+    sync: formation_so3::sync::SyncGains<f32>,
+    adaptation: formation_so3::sync::Adaptation<f32>,
+    inertia: formation_so3::sync::Inertia<f32>,
+    robust: formation_so3::sync::SmoothRobust<f32>,
+    sign: formation_so3::sync::SignRobust<f32>,
+) -> f32 {
+    drive_quaternion!(
+        f32,
+        quat_adaptive_f32,
+        quat_sign_f32,
+        quat_known_f32,
+        quat_smooth_f32,
+        sync,
+        adaptation,
+        inertia,
+        robust,
+        sign
+    )
+}
+
 fn main() {
     use formation_so3::attitude_error::AntipodalPolicy::Printed;
     use formation_so3::sync::{Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains};
@@ -216,16 +369,30 @@ fn main() {
     )
     .command
     .x;
-    let (sync, adaptation, inertia, robust, sign) = laws!(f32);
-    let b = drive!(f32,
-        trace_adaptive_f32: TraceAdaptive { sync, adaptation },
-        trace_robust_smooth_f32: TraceRobustSmooth { sync, adaptation, robust },
-        trace_robust_sign_f32: TraceRobustSign { sync, adaptation, sign },
-        half_angle_adaptive_f32: HalfAngleAdaptive { sync, adaptation, policy: Printed },
-        half_angle_robust_sign_f32: HalfAngleRobustSign { sync, adaptation, sign, policy: Printed };
-        half_angle_known_f32: HalfAngleKnownInertia { sync, inertia, policy: Printed },
-        half_angle_robust_smooth_f32: HalfAngleRobustSmooth { sync, inertia, robust, policy: Printed }
+    let a = a + drive_quaternion!(
+        f64,
+        quat_adaptive_f64,
+        quat_sign_f64,
+        quat_known_f64,
+        quat_smooth_f64,
+        sync,
+        adaptation,
+        inertia,
+        robust,
+        sign
     );
+    let (sync, adaptation, inertia, robust, sign) = laws!(f32);
+    let b = b_quaternion(sync, adaptation, inertia, robust, sign);
+    let b = b
+        + drive!(f32,
+            trace_adaptive_f32: TraceAdaptive { sync, adaptation },
+            trace_robust_smooth_f32: TraceRobustSmooth { sync, adaptation, robust },
+            trace_robust_sign_f32: TraceRobustSign { sync, adaptation, sign },
+            half_angle_adaptive_f32: HalfAngleAdaptive { sync, adaptation, policy: Printed },
+            half_angle_robust_sign_f32: HalfAngleRobustSign { sync, adaptation, sign, policy: Printed };
+            half_angle_known_f32: HalfAngleKnownInertia { sync, inertia, policy: Printed },
+            half_angle_robust_smooth_f32: HalfAngleRobustSmooth { sync, inertia, robust, policy: Printed }
+        );
     let c = drive_tracking!(f64, 1, tracking_f64_1, tracking_input_f64_1)
         + drive_tracking!(f64, 2, tracking_f64_2, tracking_input_f64_2);
     let d = drive_tracking!(f32, 1, tracking_f32_1, tracking_input_f32_1)
