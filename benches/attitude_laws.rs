@@ -1,5 +1,6 @@
 //! Nanoseconds per torque evaluation of every Chapter 3 synchronization law, for an
-//! agent with 1, 3 and 12 neighbours, in `f32` and `f64`.
+//! agent with 1, 3 and 12 neighbours, in `f32` and `f64`; (3.67)+(3.73) also with the
+//! attitudes as unit quaternions (`…_quaternion`, what the simulator hands it).
 //!
 //! Run: `cargo bench -p formation-benches --bench attitude_laws`.
 #![allow(clippy::unwrap_used, missing_docs)]
@@ -10,7 +11,7 @@ use core::time::Duration;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use formation_so3::attitude_error::AntipodalPolicy;
 use formation_so3::law::{AgentLaw, Neighbor, RigidBodyState};
-use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use formation_so3::sync::{
     Adaptation, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
     HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
@@ -66,6 +67,39 @@ where
             b.iter(|| {
                 black_box(law).output(T::zero(), black_box(&own), black_box(&est), black_box(msgs))
             });
+        });
+    }
+    g.finish();
+}
+
+/// (3.67)+(3.73) on the same agent and messages as [`bench_law`], attitudes as unit
+/// quaternions.
+fn bench_quaternion<T: Real>(c: &mut Criterion, ty: &str, law: &HalfAngleAdaptive<T>) {
+    let mut g = c.benchmark_group(format!("half_angle_adaptive_3_67_quaternion/{ty}"));
+    g.warm_up_time(Duration::from_millis(200))
+        .measurement_time(Duration::from_millis(600))
+        .sample_size(20);
+    let q = |r: &SO3<T>| UnitQuaternion::new_unchecked(r.quaternion());
+    let own = RigidBodyState {
+        attitude: q(&SO3::exp(&Vector3::new(
+            T::lit(0.3),
+            T::lit(-0.2),
+            T::lit(0.1),
+        ))),
+        omega: Vector3::z(),
+    };
+    let j_hat = Matrix3::identity() * T::lit(0.7);
+    for n in [1usize, 3, 12] {
+        let msgs: Vec<Neighbor<T, UnitQuaternion<T>>> = messages::<T>(n, 7 + n as u64)
+            .iter()
+            .map(|m| Neighbor {
+                weight: m.weight,
+                attitude: q(&m.attitude),
+                omega: m.omega,
+            })
+            .collect();
+        g.bench_with_input(BenchmarkId::from_parameter(n), &msgs, |b, msgs| {
+            b.iter(|| black_box(law).torque(black_box(&own), black_box(&j_hat), black_box(msgs)));
         });
     }
     g.finish();
@@ -134,6 +168,15 @@ fn all<T: Real>(c: &mut Criterion, ty: &str) {
             policy,
         },
         j_hat,
+    );
+    bench_quaternion(
+        c,
+        ty,
+        &HalfAngleAdaptive {
+            sync,
+            adaptation,
+            policy,
+        },
     );
     bench_law(
         c,

@@ -175,15 +175,11 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         estimate_rate: &mut [f64],
     ) -> (Vector3<f64>, Vector3<f64>) {
         let torque = self.torque(time, own, estimates, neighbors, estimate_rate);
-        let omega_dot = self.body_acceleration(
-            inertia,
-            inertia_inv,
-            &own.omega,
-            &(torque + delta),
-            estimates,
-            estimate_rate,
-        );
-        (omega_dot, torque)
+        let plant = (inertia, inertia_inv, &own.omega);
+        (
+            accelerate(self, plant, &torque, delta, estimates, estimate_rate),
+            torque,
+        )
     }
 
     /// [`AttitudeLaw::stage`] through [`AttitudeLaw::torque_quaternion`].
@@ -201,15 +197,11 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         estimate_rate: &mut [f64],
     ) -> (Vector3<f64>, Vector3<f64>) {
         let torque = self.torque_quaternion(time, own, estimates, neighbors, estimate_rate);
-        let omega_dot = self.body_acceleration(
-            inertia,
-            inertia_inv,
-            &own.omega,
-            &(torque + delta),
-            estimates,
-            estimate_rate,
-        );
-        (omega_dot, torque)
+        let plant = (inertia, inertia_inv, &own.omega);
+        (
+            accelerate(self, plant, &torque, delta, estimates, estimate_rate),
+            torque,
+        )
     }
 
     /// Called on the estimate words after each integration step (for example to put
@@ -225,6 +217,27 @@ pub trait AttitudeLaw: Send + Sync + core::fmt::Debug {
         let _ = samples;
         None
     }
+}
+
+/// [`AttitudeLaw::body_acceleration`] of `law` under the control `torque` plus the
+/// disturbance `delta`, for the plant `(J, J⁻¹, Ω)`.
+#[inline]
+fn accelerate<L: AttitudeLaw + ?Sized>(
+    law: &L,
+    (inertia, inertia_inv, omega): (&Matrix3<f64>, &Matrix3<f64>, &Vector3<f64>),
+    torque: &Vector3<f64>,
+    delta: &Vector3<f64>,
+    estimates: &[f64],
+    estimate_rate: &[f64],
+) -> Vector3<f64> {
+    law.body_acceleration(
+        inertia,
+        inertia_inv,
+        omega,
+        &(torque + delta),
+        estimates,
+        estimate_rate,
+    )
 }
 
 /// A neighbour's message as a law that reads quaternions sees it.
@@ -568,27 +581,11 @@ impl<T: Transport> AgentRunner<T> {
         let links = self.config.neighbors_at(k);
         let transport = &mut self.transport;
         let got = match &mut self.neighbors {
-            Heard::Matrices(out) => {
-                out.clear();
-                let mut got = 0;
-                for link in links {
-                    got += u64::from(transport.receive_with(link.agent, k, &mut |m| {
-                        out.push(neighbor_from_message(m, link.weight));
-                    })?);
-                }
-                got
-            }
+            Heard::Matrices(out) => read_into(transport, links, k, out, neighbor_from_message),
             Heard::Quaternions(out) => {
-                out.clear();
-                let mut got = 0;
-                for link in links {
-                    got += u64::from(transport.receive_with(link.agent, k, &mut |m| {
-                        out.push(quaternion_neighbor_from_message(m, link.weight));
-                    })?);
-                }
-                got
+                read_into(transport, links, k, out, quaternion_neighbor_from_message)
             }
-        };
+        }?;
         self.missed += links.len() as u64 - got;
         Ok(())
     }
@@ -804,6 +801,26 @@ impl<T: Transport> AgentRunner<T> {
         on_sample(self.final_sample()?);
         Ok(false)
     }
+}
+
+/// Reads the messages of exchange `step` on `links` into `out` (cleared first), as
+/// `convert` makes them; returns how many arrived.
+#[inline]
+fn read_into<T: Transport, A>(
+    transport: &mut T,
+    links: &[Link],
+    step: u64,
+    out: &mut Vec<Neighbor<f64, A>>,
+    convert: fn(&StateMessage, f64) -> Neighbor<f64, A>,
+) -> Result<u64, SimError> {
+    out.clear();
+    let mut got = 0;
+    for link in links {
+        got += u64::from(transport.receive_with(link.agent, step, &mut |m| {
+            out.push(convert(m, link.weight));
+        })?);
+    }
+    Ok(got)
 }
 
 /// `(Ω̇, u)` of one agent at one RK stage: the law's torque (and the estimate rates into
