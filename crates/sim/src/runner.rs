@@ -409,6 +409,7 @@ impl Runner {
             .collect();
         let mut alive = vec![true; n];
         let mut samples = Vec::with_capacity(n);
+        let mut heard = Vec::new();
         let mut interrupted = false;
         let mut done = 0;
         for k in 1..=total {
@@ -426,10 +427,12 @@ impl Runner {
                     continue;
                 }
                 a.step()?;
+                // Collected while the agent is in cache (a second sweep over a large
+                // network costs a cache miss per agent), recorded after this step's
+                // kills as before.
+                heard.extend(a.transport_mut().take_events());
             }
-            for a in &mut agents {
-                log.events.extend(a.transport_mut().take_events());
-            }
+            log.events.append(&mut heard);
             done = k;
             if (k - 1).is_multiple_of(every) {
                 samples.clear();
