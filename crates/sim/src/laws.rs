@@ -232,6 +232,29 @@ fn needs(path: &str, kind: &str, value: Option<f64>) -> Result<f64, SimError> {
     })
 }
 
+/// The scenario's laws, one per agent: [`build`] for each, except that agents whose
+/// law does not depend on the agent (the adaptive and robust-adaptive laws, which know
+/// no inertia, and the tracking laws) share one instance, so a large network reads
+/// one set of gains rather than one per agent.
+///
+/// # Errors
+/// As [`build`].
+pub fn build_all(scenario: &Scenario) -> Result<Vec<Arc<dyn AttitudeLaw>>, SimError> {
+    let per_agent = matches!(
+        scenario.law,
+        LawSpec::Trace(_) | LawSpec::OptimalNorm(_) | LawSpec::OptimalNormRobust(_)
+    ) && crate::tracking::spec_of(scenario).is_none();
+    if per_agent {
+        return (0..scenario.agent_count())
+            .map(|k| build(scenario, k))
+            .collect();
+    }
+    let law = build(scenario, 0)?;
+    Ok((0..scenario.agent_count())
+        .map(|_| Arc::clone(&law))
+        .collect())
+}
+
 /// The law of agent `k` as the scenario names it (the same for every agent except for
 /// its own inertia in the known-inertia laws).
 ///

@@ -214,13 +214,15 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// Prepares a run with the laws the scenario names ([`crate::laws::build`]).
+    /// Prepares a run with the laws the scenario names ([`crate::laws::build_all`]).
     ///
     /// # Errors
     /// [`SimError::Scenario`] when a law cannot be built (gains rejected by the core's
-    /// `try_new`, or a law kind this build does not have).
+    /// `try_new`, or a law kind this build does not have), or [`SimError::Config`]
+    /// for a law that needs a connected graph on a disconnected one.
     pub fn new(scenario: Scenario) -> Result<Self, SimError> {
-        Self::with_laws(scenario, &crate::laws::build)
+        let laws = crate::laws::build_all(&scenario)?;
+        Self::with_built(scenario, laws)
     }
 
     /// Prepares a run with laws from `factory` (for laws defined outside this crate).
@@ -229,12 +231,16 @@ impl Runner {
     /// Whatever `factory` returns, or [`SimError::Config`] for a law that needs a
     /// connected graph on a disconnected one.
     pub fn with_laws(scenario: Scenario, factory: &LawFactory<'_>) -> Result<Self, SimError> {
-        let graph = scenario.graph()?;
-        let switches = scenario.topology_switches()?;
-        let union = scenario.union_graph()?;
         let laws = (0..scenario.agent_count())
             .map(|k| factory(&scenario, k))
             .collect::<Result<Vec<_>, _>>()?;
+        Self::with_built(scenario, laws)
+    }
+
+    fn with_built(scenario: Scenario, laws: Vec<Arc<dyn AttitudeLaw>>) -> Result<Self, SimError> {
+        let graph = scenario.graph()?;
+        let switches = scenario.topology_switches()?;
+        let union = scenario.union_graph()?;
         if laws.iter().any(|l| l.needs_connected_graph()) && !union.is_connected() {
             return Err(SimError::Config(format!(
                 "graph: law {} needs a connected graph",
