@@ -50,6 +50,16 @@ fn flat(m: &Matrix3<f64>, out: &mut [f64]) {
     }
 }
 
+/// The torque of an adaptive law's output, its `Ĵ̇` written row by row into `rate`.
+#[inline]
+fn adaptive(
+    out: formation_so3::law::Output<Vector3<f64>, Matrix3<f64>>,
+    rate: &mut [f64],
+) -> Vector3<f64> {
+    flat(&out.estimate_rate, rate);
+    out.command
+}
+
 /// The matrix of the first 9 words, row by row (zero for fewer words).
 #[inline]
 fn matrix(words: &[f64]) -> Matrix3<f64> {
@@ -88,11 +98,6 @@ impl AttitudeLaw for SyncLaw {
         neighbors: &[Neighbor<f64>],
         estimate_rate: &mut [f64],
     ) -> Vector3<f64> {
-        let adaptive = |out: formation_so3::law::Output<Vector3<f64>, Matrix3<f64>>,
-                        rate: &mut [f64]| {
-            flat(&out.estimate_rate, rate);
-            out.command
-        };
         match &self.kind {
             Kind::TraceAdaptive(l) => {
                 adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
@@ -135,11 +140,6 @@ impl AttitudeLaw for SyncLaw {
         neighbors: &[QuaternionNeighbor],
         estimate_rate: &mut [f64],
     ) -> Vector3<f64> {
-        let adaptive = |out: formation_so3::law::Output<Vector3<f64>, Matrix3<f64>>,
-                        rate: &mut [f64]| {
-            flat(&out.estimate_rate, rate);
-            out.command
-        };
         match &self.kind {
             Kind::HalfAngleAdaptive(l) => {
                 adaptive(l.torque(own, &matrix(estimates), neighbors), estimate_rate)
