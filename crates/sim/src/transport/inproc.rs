@@ -104,6 +104,18 @@ impl Slot {
         self.read_into(&mut msg).then_some(msg)
     }
 
+    /// Whether the slot holds a complete message of exchange `step`.
+    #[inline]
+    fn holds(&self, step: u64) -> bool {
+        let seq = self.seq.load(Ordering::Acquire);
+        let found = self.word(1);
+        fence(Ordering::Acquire);
+        seq != 0
+            && seq.is_multiple_of(2)
+            && self.seq.load(Ordering::Relaxed) == seq
+            && found == step
+    }
+
     #[inline]
     fn word(&self, i: usize) -> u64 {
         self.words.get(i).map_or(0, |w| w.load(Ordering::Relaxed))
@@ -271,6 +283,31 @@ impl InprocEndpoint {
         }
     }
 
+    /// The barrier of a [`InprocBus::sequential`] bus: complete at once or failed. A
+    /// neighbour's exchange `step` is looked for in its slot of that parity, the line
+    /// the read after the barrier needs anyway (in turn on one thread, that slot holds
+    /// `step` once the neighbour has published it, `step − 2` before).
+    fn barrier_in_turn(&mut self, step: u64) -> Result<(), TransportError> {
+        let deaths = self.bus.deaths.load(Ordering::SeqCst) > 0;
+        let ready = |bus: &InprocBus, n: u32| {
+            bus.boxes.get(n as usize).is_none_or(|m| {
+                m.slots.get(parity(step)).is_some_and(|s| s.holds(step))
+                    || (deaths && m.dead.load(Ordering::SeqCst))
+            })
+        };
+        if self.neighbors.iter().all(|&n| ready(&self.bus, n)) {
+            self.note_deaths();
+            return Ok(());
+        }
+        let missing = self
+            .neighbors
+            .iter()
+            .copied()
+            .filter(|&n| !ready(&self.bus, n))
+            .collect();
+        Err(TransportError::BarrierTimeout { step, missing })
+    }
+
     fn note_deaths(&mut self) {
         if self.bus.deaths.load(Ordering::SeqCst) == 0 {
             return;
@@ -388,6 +425,9 @@ impl Transport for InprocEndpoint {
     }
 
     fn barrier(&mut self, step: u64) -> Result<(), TransportError> {
+        if self.bus.sequential {
+            return self.barrier_in_turn(step);
+        }
         let ready = |bus: &InprocBus, n: &u32| {
             bus.boxes.get(*n as usize).is_none_or(|m| {
                 m.published.load(Ordering::SeqCst) > step || m.dead.load(Ordering::SeqCst)
@@ -402,15 +442,6 @@ impl Transport for InprocEndpoint {
             if self.neighbors.iter().all(|n| ready(&self.bus, n)) {
                 self.note_deaths();
                 return Ok(());
-            }
-            if self.bus.sequential {
-                let missing = self
-                    .neighbors
-                    .iter()
-                    .copied()
-                    .filter(|n| !ready(&self.bus, n))
-                    .collect();
-                return Err(TransportError::BarrierTimeout { step, missing });
             }
             let now = Instant::now();
             if now >= *yield_until.get_or_insert(now + YIELD_FOR) {
