@@ -52,29 +52,37 @@ tracking!(tracking_f32_1, tracking_input_f32_1, f32, 1);
 tracking!(tracking_f64_2, tracking_input_f64_2, f64, 2);
 tracking!(tracking_f32_2, tracking_input_f32_2, f32, 2);
 
+/// A wrapper of an adaptive law's torque; attitudes as `SO3` unless `$a` is given.
 macro_rules! adaptive {
     ($name:ident, $law:ident, $t:ty) => {
+        adaptive!($name, $law, $t, formation_so3::SO3<$t>);
+    };
+    ($name:ident, $law:ident, $t:ty, $a:ty) => {
         #[no_panic]
         #[inline(never)]
         fn $name(
             law: &$law<$t>,
-            own: &RigidBodyState<$t>,
+            own: &RigidBodyState<$t, $a>,
             j_hat: &Matrix3<$t>,
-            n: &[Neighbor<$t>],
+            n: &[Neighbor<$t, $a>],
         ) -> Output<Vector3<$t>, Matrix3<$t>> {
             law.torque(own, j_hat, n)
         }
     };
 }
 
+/// A wrapper of a known-inertia law's torque; attitudes as `SO3` unless `$a` is given.
 macro_rules! known {
     ($name:ident, $law:ident, $t:ty) => {
+        known!($name, $law, $t, formation_so3::SO3<$t>);
+    };
+    ($name:ident, $law:ident, $t:ty, $a:ty) => {
         #[no_panic]
         #[inline(never)]
         fn $name(
             law: &$law<$t>,
-            own: &RigidBodyState<$t>,
-            n: &[Neighbor<$t>],
+            own: &RigidBodyState<$t, $a>,
+            n: &[Neighbor<$t, $a>],
         ) -> Output<Vector3<$t>, ()> {
             law.torque(own, n)
         }
@@ -99,66 +107,14 @@ known!(half_angle_robust_smooth_f32, HalfAngleRobustSmooth, f32);
 /// The half-angle laws with attitudes as unit quaternions.
 type Quat<T> = UnitQuaternion<T>;
 
-macro_rules! quaternion_laws {
-    ($t:ty, $adaptive:ident, $sign:ident, $known:ident, $smooth:ident) => {
-        #[no_panic]
-        #[inline(never)]
-        fn $adaptive(
-            law: &HalfAngleAdaptive<$t>,
-            own: &RigidBodyState<$t, Quat<$t>>,
-            j_hat: &Matrix3<$t>,
-            n: &[Neighbor<$t, Quat<$t>>],
-        ) -> Output<Vector3<$t>, Matrix3<$t>> {
-            law.torque(own, j_hat, n)
-        }
-
-        #[no_panic]
-        #[inline(never)]
-        fn $sign(
-            law: &HalfAngleRobustSign<$t>,
-            own: &RigidBodyState<$t, Quat<$t>>,
-            j_hat: &Matrix3<$t>,
-            n: &[Neighbor<$t, Quat<$t>>],
-        ) -> Output<Vector3<$t>, Matrix3<$t>> {
-            law.torque(own, j_hat, n)
-        }
-
-        #[no_panic]
-        #[inline(never)]
-        fn $known(
-            law: &HalfAngleKnownInertia<$t>,
-            own: &RigidBodyState<$t, Quat<$t>>,
-            n: &[Neighbor<$t, Quat<$t>>],
-        ) -> Output<Vector3<$t>, ()> {
-            law.torque(own, n)
-        }
-
-        #[no_panic]
-        #[inline(never)]
-        fn $smooth(
-            law: &HalfAngleRobustSmooth<$t>,
-            own: &RigidBodyState<$t, Quat<$t>>,
-            n: &[Neighbor<$t, Quat<$t>>],
-        ) -> Output<Vector3<$t>, ()> {
-            law.torque(own, n)
-        }
-    };
-}
-
-quaternion_laws!(
-    f64,
-    quat_adaptive_f64,
-    quat_sign_f64,
-    quat_known_f64,
-    quat_smooth_f64
-);
-quaternion_laws!(
-    f32,
-    quat_adaptive_f32,
-    quat_sign_f32,
-    quat_known_f32,
-    quat_smooth_f32
-);
+adaptive!(quat_adaptive_f64, HalfAngleAdaptive, f64, Quat<f64>);
+adaptive!(quat_adaptive_f32, HalfAngleAdaptive, f32, Quat<f32>);
+adaptive!(quat_sign_f64, HalfAngleRobustSign, f64, Quat<f64>);
+adaptive!(quat_sign_f32, HalfAngleRobustSign, f32, Quat<f32>);
+known!(quat_known_f64, HalfAngleKnownInertia, f64, Quat<f64>);
+known!(quat_known_f32, HalfAngleKnownInertia, f32, Quat<f32>);
+known!(quat_smooth_f64, HalfAngleRobustSmooth, f64, Quat<f64>);
+known!(quat_smooth_f32, HalfAngleRobustSmooth, f32, Quat<f32>);
 
 /// Runs the quaternion wrappers of one type on synchronized agents (zero torques).
 macro_rules! drive_quaternion {

@@ -399,6 +399,18 @@ mod tests {
     use crate::SO3;
     use crate::attitude_error::trace_error;
 
+    /// A seeded xorshift stream, uniform in [−2, 2).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            4.0 * u - 2.0
+        }
+    }
+
     #[test]
     fn trace_coupling_is_bit_identical_to_the_trace_error_function() {
         let own = RigidBodyState {
@@ -426,15 +438,7 @@ mod tests {
 
     #[test]
     fn fast_half_angle_path_matches_the_general_error_function() {
-        let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            #[allow(clippy::cast_precision_loss)]
-            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
-            4.0 * u - 2.0
-        };
+        let mut next = uniform(0x9E37_79B9_7F4A_7C15_u64);
         let mut fast = 0;
         for _ in 0..2000 {
             let own = RigidBodyState {
@@ -477,15 +481,7 @@ mod tests {
     fn quaternion_pairs_give_the_matrix_pairs_error_vector_and_rate() {
         use nalgebra::UnitQuaternion;
         let q = |r: &SO3<f64>| UnitQuaternion::new_unchecked(r.quaternion());
-        let mut seed = 0x2545_F491_4F6C_DD1D_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            #[allow(clippy::cast_precision_loss)]
-            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
-            4.0 * u - 2.0
-        };
+        let mut next = uniform(0x2545_F491_4F6C_DD1D_u64);
         let mut general = 0;
         for i in 0..3000 {
             let a = SO3::exp(&Vector3::new(next(), next(), next()));
