@@ -352,3 +352,37 @@ pub fn initial_estimates(scenario: &Scenario, k: u32, len: usize) -> Vec<f64> {
         vec![0.0; len]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::bundled;
+
+    fn laws_of(name: &str) -> (Scenario, Vec<Arc<dyn AttitudeLaw>>) {
+        let scenario = bundled(name)
+            .and_then(|t| Scenario::from_toml(t).ok())
+            .unwrap_or_else(|| panic!("bundled scenario {name}"));
+        let laws = build_all(&scenario).unwrap_or_else(|e| panic!("{name}: {e}"));
+        (scenario, laws)
+    }
+
+    #[test]
+    fn agents_share_a_law_that_does_not_depend_on_them_and_keep_their_own_otherwise() {
+        // (3.67)+(3.73) knows no inertia: one instance for all 13 agents
+        let (_, laws) = laws_of("fig3_11_tree13_optimal_adaptive");
+        assert_eq!(laws.len(), 13);
+        assert!(laws.iter().all(|l| Arc::ptr_eq(l, &laws[0])));
+        // (3.47) holds each agent's own inertia: one each, equal to `build`'s
+        let (scenario, laws) = laws_of("fig3_03a_line4_antipodal_optimal");
+        assert!(!Arc::ptr_eq(&laws[0], &laws[1]));
+        let own = RigidBodyState {
+            attitude: formation_so3::SO3::exp(&Vector3::new(0.2, 0.0, 0.1)),
+            omega: Vector3::new(0.3, -0.1, 0.2),
+        };
+        for (k, law) in (0u32..).zip(&laws) {
+            let single = build(&scenario, k).unwrap_or_else(|e| panic!("{e}"));
+            let u = law.torque(0.0, &own, &[], &[], &mut []);
+            assert_eq!(u, single.torque(0.0, &own, &[], &[], &mut []), "agent {k}");
+        }
+    }
+}
