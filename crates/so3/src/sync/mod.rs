@@ -399,6 +399,21 @@ mod tests {
     use crate::SO3;
     use crate::attitude_error::trace_error;
 
+    /// The fast path's `(v, v̇)` and the general function's evaluation of one pair.
+    fn fast_and_general(
+        own: &RigidBodyState<f64>,
+        n: &Neighbor<f64>,
+    ) -> (
+        (Vector3<f64>, Vector3<f64>),
+        crate::attitude_error::ErrorEval<f64>,
+    ) {
+        let p = AntipodalPolicy::Printed;
+        (
+            half_angle_vector_rate(&own.attitude, &n.attitude, &own.omega, &n.omega, p),
+            half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, p),
+        )
+    }
+
     /// A seeded xorshift stream, uniform in [−2, 2).
     fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
         move || {
@@ -450,20 +465,7 @@ mod tests {
                 attitude: SO3::exp(&Vector3::new(next(), next(), next())),
                 omega: Vector3::new(next(), next(), next()),
             };
-            let (v, r) = half_angle_vector_rate(
-                &own.attitude,
-                &n.attitude,
-                &own.omega,
-                &n.omega,
-                AntipodalPolicy::Printed,
-            );
-            let e = half_angle_error(
-                &own.attitude,
-                &n.attitude,
-                &own.omega,
-                &n.omega,
-                AntipodalPolicy::Printed,
-            );
+            let ((v, r), e) = fast_and_general(&own, &n);
             assert!((v - e.vector).norm() <= 1e-14, "{v} vs {}", e.vector);
             assert!(
                 (r - e.rate).norm() <= 1e-14 * (1.0 + e.rate.norm()),
@@ -549,20 +551,7 @@ mod tests {
                 attitude: own.attitude * SO3::exp(&(axis * theta)),
                 omega: Vector3::new(-0.3, 0.4, 0.9),
             };
-            let (v, r) = half_angle_vector_rate(
-                &own.attitude,
-                &n.attitude,
-                &own.omega,
-                &n.omega,
-                AntipodalPolicy::Printed,
-            );
-            let e = half_angle_error(
-                &own.attitude,
-                &n.attitude,
-                &own.omega,
-                &n.omega,
-                AntipodalPolicy::Printed,
-            );
+            let ((v, r), e) = fast_and_general(&own, &n);
             let exact = axis * (theta / 2.0).sin();
             assert!((v - exact).norm() <= 4e-15, "θ = {theta}: {v} vs {exact}");
             assert!((e.vector - exact).norm() <= 1e-15, "θ = {theta}");
