@@ -530,6 +530,26 @@ mod tests {
             let (vq, _) = q(&a).half_angle_pair(&q(&b), &z, &z, policy);
             assert!((v - vq).norm() <= 1e-15, "{policy:?}: {v} vs {vq}");
         }
+        // w = 0 exactly (the pair above is only within rounding of it): the quaternion
+        // form hands the pair to the policy, as the matrix form does. Printed: no
+        // coupling; Axis: the unit axis.
+        let (a, b) = (
+            UnitQuaternion::identity(),
+            UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 1.0, 0.0)),
+        );
+        let (ra, rb) = (a.to_so3(), b.to_so3());
+        for (policy, expected) in [
+            (AntipodalPolicy::Printed, Vector3::zeros()),
+            (AntipodalPolicy::Axis, Vector3::y()),
+        ] {
+            let (vq, rq) = a.half_angle_pair(&b, &z, &z, policy);
+            let (v, r) = ra.half_angle_pair(&rb, &z, &z, policy);
+            assert!((vq - expected).norm() <= 1e-15, "{policy:?}: {vq}");
+            assert!(
+                (vq - v).norm() <= 1e-15 && (rq - r).norm() <= 1e-15,
+                "{policy:?}"
+            );
+        }
     }
 
     #[test]
