@@ -1,13 +1,23 @@
-//! Graphs, Laplacian spectra, distributed estimation and robust consensus
-//! (Chapters 4.2 and 5 of *Spatial Formation Control*).
+//! Graphs, consensus laws and distributed estimation of *Spatial Formation Control*
+//! (Chapters 4.2 and 5).
 //!
-//! This crate is being filled chapter by chapter; its per-agent laws follow the
-//! same shape as the attitude laws of `formation-so3`: own state and neighbour
-//! messages in, command and estimate rates out.
+//! The per-agent laws are `no_std` and implement [`formation_law::AgentLaw`], like the
+//! attitude laws of `formation-so3`: own state and neighbour messages in, command and
+//! estimate rates out. The graphs and the analysis need the `std` feature.
+//!
+//! | module | contents |
+//! |---|---|
+//! | [`graph`] (std) | undirected weighted graphs, generators, Laplacian |
+//! | [`linear`] | single integrators `ẋᵢ = uᵢ` in ℝᴺ under `uᵢ = −Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
+#![deny(missing_docs)]
 #![warn(clippy::std_instead_of_core, clippy::alloc_instead_of_core)]
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!(
     "formation-consensus needs the `std` or the `libm` feature for floating-point functions"
 );
+
+#[cfg(feature = "std")]
+pub mod graph;
+pub mod linear;

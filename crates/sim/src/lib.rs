@@ -8,8 +8,8 @@
 #![deny(missing_docs)]
 
 pub mod agent;
+pub use formation_consensus::graph;
 pub mod error;
-pub mod graph;
 pub mod laws;
 pub mod plot;
 pub mod record;

@@ -1,11 +1,12 @@
 //! Communication graphs: undirected, weighted, stored as adjacency lists.
 //!
-//! A law only ever sees its own neighbour slice; the graph is the simulator's (and the
-//! observer's) view of who hears whom. Storage is compressed (one offset array and one
-//! neighbour array), so memory and per-step work grow with agents + edges.
+//! A law only ever sees its own neighbour slice; the graph is the simulator's, the
+//! observer's and the analysis' view of who hears whom. Storage is compressed (one
+//! offset array and one neighbour array), so memory and per-step work grow with
+//! agents + edges, and every neighbour list is in index order, so every sum over a
+//! neighbourhood runs in a fixed order.
 
 use rand::RngExt;
-use rand_chacha::ChaCha8Rng;
 
 /// One neighbour of an agent: its index and the adjacency weight `a_kj > 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,7 +21,7 @@ pub struct Link {
 ///
 /// # Examples
 /// ```
-/// use formation_sim::graph::Graph;
+/// use formation_consensus::graph::Graph;
 /// let g = Graph::ring(4);
 /// assert_eq!(g.edge_count(), 4);
 /// assert!(g.is_connected());
@@ -173,7 +174,7 @@ impl Graph {
 
     /// An Erdős–Rényi graph `G(n, p)`: each pair joined with probability `p`, drawn
     /// from `rng` in the fixed order `(0,1), (0,2), …, (n−2, n−1)`.
-    pub fn random(n: usize, p: f64, rng: &mut ChaCha8Rng) -> Self {
+    pub fn random<R: rand::Rng + ?Sized>(n: usize, p: f64, rng: &mut R) -> Self {
         let mut edges = Vec::new();
         for i in 0..n {
             for j in i + 1..n {
@@ -218,6 +219,58 @@ impl Graph {
         })
     }
 
+    /// The weight `a_ij` of the edge between `i` and `j` (0 if there is none).
+    pub fn weight(&self, i: usize, j: usize) -> f64 {
+        let row = self.neighbors(i);
+        row.binary_search_by_key(&j, |l| l.agent as usize)
+            .ok()
+            .and_then(|k| row.get(k))
+            .map_or(0.0, |l| l.weight)
+    }
+
+    /// The degree `dᵢ = Σⱼ aᵢⱼ` of agent `i` (weighted).
+    pub fn degree(&self, i: usize) -> f64 {
+        self.neighbors(i).iter().map(|l| l.weight).sum()
+    }
+
+    /// `y = L x` for the Laplacian `L = D − A`, `(L x)ᵢ = Σⱼ aᵢⱼ (xᵢ − xⱼ)`, in
+    /// `O(agents + edges)` (`x` and the result indexed by agent; a shorter `x` is read
+    /// as zero past its end).
+    pub fn laplacian_times(&self, x: &[f64]) -> Vec<f64> {
+        (0..self.len())
+            .map(|i| {
+                let xi = x.get(i).copied().unwrap_or(0.0);
+                self.neighbors(i)
+                    .iter()
+                    .map(|l| l.weight * (xi - x.get(l.agent as usize).copied().unwrap_or(0.0)))
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// The Laplacian `L = D − A` as a dense `n × n` matrix (small graphs; see
+    /// [`Graph::laplacian_times`] for large ones).
+    ///
+    /// # Examples
+    /// ```
+    /// use formation_consensus::graph::Graph;
+    /// let l = Graph::line(3).laplacian();
+    /// assert_eq!(l[(1, 1)], 2.0);
+    /// assert_eq!(l[(0, 1)], -1.0);
+    /// assert_eq!(l.row_sum().norm(), 0.0);
+    /// ```
+    pub fn laplacian(&self) -> nalgebra::DMatrix<f64> {
+        let n = self.len();
+        let mut l = nalgebra::DMatrix::zeros(n, n);
+        for i in 0..n {
+            for link in self.neighbors(i) {
+                l[(i, link.agent as usize)] = -link.weight;
+                l[(i, i)] += link.weight;
+            }
+        }
+        l
+    }
+
     /// Whether every agent can reach every other (true for zero or one agent).
     pub fn is_connected(&self) -> bool {
         let n = self.len();
@@ -254,6 +307,7 @@ fn idx(k: usize) -> u32 {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn shapes_have_the_right_edge_counts() {
@@ -284,6 +338,20 @@ mod tests {
             assert_eq!(g.neighbors(k).len(), 1);
         }
         assert!(g.is_connected());
+    }
+
+    #[test]
+    fn laplacian_product_matches_the_dense_laplacian() {
+        let g = Graph::from_edges(4, &[(0, 1, 2.0), (1, 2, 1.0), (2, 3, 0.5), (0, 3, 1.5)]);
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let dense = g.laplacian() * nalgebra::DVector::from_column_slice(&x);
+        let sparse = g.laplacian_times(&x);
+        for (a, b) in dense.iter().zip(&sparse) {
+            assert!((a - b).abs() < 1e-12);
+        }
+        assert_eq!(g.weight(0, 3), 1.5);
+        assert_eq!(g.weight(1, 3), 0.0);
+        assert_eq!(g.degree(0), 3.5);
     }
 
     #[test]
