@@ -27,8 +27,8 @@
 //!
 //! # No panic, no heap
 //! Every torque function is checked at link time with `#[no_panic]` for `f32` and
-//! `f64` by the separate crate `crates/so3/nopanic-check` (`cargo build --release
-//! --manifest-path crates/so3/nopanic-check/Cargo.toml`; its `deliberate-panic`
+//! `f64` by the separate crate `ci/nopanic` (`cargo build --release
+//! --manifest-path ci/nopanic/Cargo.toml`; its `deliberate-panic`
 //! feature adds a slice index and makes that build fail). Non-finite inputs are not
 //! rejected on the control path: they propagate to a non-finite command, which the
 //! caller detects with `is_finite`.
