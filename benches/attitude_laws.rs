@@ -10,8 +10,8 @@ use core::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use formation_so3::attitude_error::AntipodalPolicy;
-use formation_so3::law::{AgentLaw, Neighbor, RigidBodyState};
 use formation_so3::nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use formation_so3::rigid_body::{AgentLaw, AttitudeNeighbor, RigidBodyState, neighbor};
 use formation_so3::sync::{
     Adaptation, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
     HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
@@ -22,7 +22,7 @@ use formation_so3::{Real, SO3};
 /// Seeded neighbour messages (xorshift64*): attitudes within ±0.5 rad per axis of the
 /// identity and rates within ±0.5 rad/s — the operating regime of a synchronizing
 /// network (relative angles below 2π/3 take the fast half-angle path).
-fn messages<T: Real>(n: usize, seed: u64) -> Vec<Neighbor<T>> {
+fn messages<T: Real>(n: usize, seed: u64) -> Vec<AttitudeNeighbor<T>> {
     let mut s = seed;
     let mut next = move || {
         s ^= s >> 12;
@@ -33,10 +33,12 @@ fn messages<T: Real>(n: usize, seed: u64) -> Vec<Neighbor<T>> {
         T::lit(u - 0.5)
     };
     (0..n)
-        .map(|_| Neighbor {
-            weight: T::one(),
-            attitude: SO3::exp(&Vector3::new(next(), next(), next())),
-            omega: Vector3::new(next(), next(), next()),
+        .map(|_| {
+            neighbor(
+                T::one(),
+                SO3::exp(&Vector3::new(next(), next(), next())),
+                Vector3::new(next(), next(), next()),
+            )
         })
         .collect()
 }
@@ -48,8 +50,9 @@ where
     L: AgentLaw<
             T,
             State = RigidBodyState<T>,
-            Message = Neighbor<T>,
+            Message = RigidBodyState<T>,
             Estimate = E,
+            Input = (),
             Command = Vector3<T>,
         >,
 {
@@ -65,7 +68,13 @@ where
         let msgs = messages::<T>(n, 7 + n as u64);
         g.bench_with_input(BenchmarkId::from_parameter(n), &msgs, |b, msgs| {
             b.iter(|| {
-                black_box(law).output(T::zero(), black_box(&own), black_box(&est), black_box(msgs))
+                black_box(law).output(
+                    T::zero(),
+                    black_box(&own),
+                    &(),
+                    black_box(&est),
+                    black_box(msgs),
+                )
             });
         });
     }
@@ -90,13 +99,9 @@ fn bench_quaternion<T: Real>(c: &mut Criterion, ty: &str, law: &HalfAngleAdaptiv
     };
     let j_hat = Matrix3::identity() * T::lit(0.7);
     for n in [1usize, 3, 12] {
-        let msgs: Vec<Neighbor<T, UnitQuaternion<T>>> = messages::<T>(n, 7 + n as u64)
+        let msgs: Vec<AttitudeNeighbor<T, UnitQuaternion<T>>> = messages::<T>(n, 7 + n as u64)
             .iter()
-            .map(|m| Neighbor {
-                weight: m.weight,
-                attitude: q(&m.attitude),
-                omega: m.omega,
-            })
+            .map(|m| neighbor(m.weight, q(&m.message.attitude), m.message.omega))
             .collect();
         g.bench_with_input(BenchmarkId::from_parameter(n), &msgs, |b, msgs| {
             b.iter(|| black_box(law).torque(black_box(&own), black_box(&j_hat), black_box(msgs)));

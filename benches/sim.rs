@@ -50,11 +50,10 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(10));
 
     // The bundled tree scenario, shortened to 2000 steps.
-    let mut tree =
-        Scenario::from_toml(bundled("fig3_11_tree13_optimal_adaptive").unwrap()).unwrap();
+    let text = bundled("fig3_11_tree13_optimal_adaptive").unwrap();
+    let mut tree = Scenario::from_toml(&format!("{text}\n[observer]\nlyapunov = false\n")).unwrap();
     tree.duration = 2.0;
     tree.record.every = 2000;
-    tree.observer.lyapunov = false;
     let cases = [
         ("tree_13".to_owned(), tree),
         (

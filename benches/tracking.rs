@@ -8,9 +8,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use formation_so3::law::RigidBodyState;
+use formation_so3::rigid_body::RigidBodyState;
 use formation_so3::tracking::{
-    Adaptation, InertiaBounds, InertiaSignals, PerTerm, Reference, TrackingGains, torque,
+    InertiaBounds, InertiaSignals, PerTerm, Reference, TrackingAdaptation, TrackingGains, torque,
     torque_input_dependent,
 };
 use formation_so3::weighted_error::ErrorWeight;
@@ -24,7 +24,7 @@ struct Case<T: Real> {
     est: PerTerm<Matrix3<T>, 1>,
 }
 
-fn case<T: Real>(adaptation: Adaptation<T, 1>) -> Case<T> {
+fn case<T: Real>(adaptation: TrackingAdaptation<T, 1>) -> Case<T> {
     let l = T::lit;
     let k = ErrorWeight::try_new(Matrix3::from_diagonal(&Vector3::new(
         l(1.0),
@@ -68,17 +68,17 @@ fn bench_type<T: Real>(c: &mut Criterion, name: &str) {
         psi_dot: [T::lit(3.0)],
     };
     let variants = [
-        ("gradient", Adaptation::Gradient),
+        ("gradient", TrackingAdaptation::Gradient),
         (
             "sigma",
-            Adaptation::SigmaModification {
+            TrackingAdaptation::SigmaModification {
                 sigma0: PerTerm::splat(T::lit(0.5)),
                 m0: PerTerm::splat(T::lit(60.0)),
             },
         ),
         (
             "projection",
-            Adaptation::Projection {
+            TrackingAdaptation::Projection {
                 epsilon: PerTerm::splat(T::lit(5000.0)),
             },
         ),
@@ -97,7 +97,7 @@ fn bench_type<T: Real>(c: &mut Criterion, name: &str) {
             });
         });
     }
-    let x = case::<T>(Adaptation::Gradient);
+    let x = case::<T>(TrackingAdaptation::Gradient);
     c.bench_function(
         &format!("tracking/{name}/torque_input_dependent/gradient"),
         |b| {

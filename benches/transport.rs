@@ -26,6 +26,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion};
+use formation_sim::kinds::{MessageSchema, any_content};
 use formation_sim::transport::Transport;
 use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links};
 use formation_sim::transport::inproc::InprocBus;
@@ -40,6 +41,15 @@ fn ring(n: u32) -> Vec<(u32, u32)> {
     (0..n).map(|i| (i, (i + 1) % n)).collect()
 }
 
+/// The schema of the bench's messages: the default, empty one (only the headers
+/// travel and are checked).
+const EMPTY: MessageSchema = MessageSchema {
+    kind: 0,
+    version: 0,
+    len: 0,
+    check: any_content,
+};
+
 fn env_duration_us(name: &str) -> Option<Duration> {
     std::env::var(name)
         .ok()
@@ -48,7 +58,7 @@ fn env_duration_us(name: &str) -> Option<Duration> {
 }
 
 fn options(domain: &Domain, run: &str) -> IpcOptions {
-    let mut o = IpcOptions::lockstep(domain.clone(), run);
+    let mut o = IpcOptions::lockstep(domain.clone(), run, EMPTY);
     o.deadline = Duration::from_secs(30);
     o.connect_timeout = Duration::from_secs(60);
     if let Some(d) = env_duration_us("FORMATION_BENCH_SPIN_US") {
@@ -384,7 +394,7 @@ fn bench_net<N: Net>(
 
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("one_hop_latency");
-    let default = IpcOptions::lockstep(Domain::new("unused").unwrap(), "unused");
+    let default = IpcOptions::lockstep(Domain::new("unused").unwrap(), "unused", EMPTY);
     for (name, spin, yield_for) in [
         // The defaults: yield while polling, block after `yield_for`.
         ("iceoryx2_threads_default", default.spin, default.yield_for),

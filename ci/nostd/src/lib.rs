@@ -1,17 +1,21 @@
 //! Links the core crates into a `#![no_std]` static library, as firmware would.
 //!
-//! Every law (the seven synchronization laws and the tracking law, plain and
-//! input-dependent) is called in `f32` and `f64`, so the build monomorphizes them all
+//! Every law (the eight synchronization laws, also through the `SyncLaw` dispatch of
+//! `SyncLawKind::ALL`, and the tracking law, plain, input-dependent and through
+//! `AgentLaw`) is called in `f32` and `f64`, so the build monomorphizes them all
 //! without std.
 #![no_std]
 
+mod consensus;
+
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
-use formation_so3::law::{Neighbor, RigidBodyState};
 use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::rigid_body::AgentLaw;
+use formation_so3::rigid_body::{RigidBodyState, neighbor};
 use formation_so3::sync::{
     Adaptation, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
-    HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
-    TraceRobustSign, TraceRobustSmooth,
+    HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, SyncLaw, SyncLawKind,
+    SyncParameters, TraceAdaptive, TraceKnownInertia, TraceRobustSign, TraceRobustSmooth,
 };
 use formation_so3::tracking::{
     self, InertiaBounds, InertiaSignals, PerTerm, Reference, TrackingGains,
@@ -46,12 +50,25 @@ fn check<T: Real>(w: Vector3<T>) -> T {
         attitude: SO3::identity(),
         omega: w,
     };
-    let n = [Neighbor {
-        weight: T::one(),
-        attitude: r,
-        omega: -w,
-    }; 2];
+    let n = [neighbor(T::one(), r, -w); 2];
     let j_hat = Matrix3::identity();
+    acc += TraceKnownInertia { sync, inertia }
+        .torque(&own, &n)
+        .command
+        .norm();
+    let params = SyncParameters {
+        sync,
+        adaptation,
+        inertia: Some(inertia),
+        smooth: Some(robust),
+        sign: Some(sign),
+        policy,
+    };
+    for kind in SyncLawKind::ALL {
+        if let Ok(law) = SyncLaw::try_new(kind, &params) {
+            acc += law.output(T::zero(), &own, &(), &j_hat, &n).command.norm();
+        }
+    }
     acc += TraceAdaptive { sync, adaptation }
         .torque(&own, &j_hat, &n)
         .command
@@ -118,13 +135,13 @@ fn check<T: Real>(w: Vector3<T>) -> T {
         sigma_min: lit(5.0),
         sigma_max: lit(12.0),
     };
-    let adaptations: [tracking::Adaptation<T, 1>; 3] = [
-        tracking::Adaptation::Gradient,
-        tracking::Adaptation::SigmaModification {
+    let adaptations: [tracking::TrackingAdaptation<T, 1>; 3] = [
+        tracking::TrackingAdaptation::Gradient,
+        tracking::TrackingAdaptation::SigmaModification {
             sigma0: PerTerm::splat(lit(0.1)),
             m0: PerTerm::splat(lit(10.0)),
         },
-        tracking::Adaptation::Projection {
+        tracking::TrackingAdaptation::Projection {
             epsilon: PerTerm::splat(lit(100.0)),
         },
     ];
@@ -153,6 +170,17 @@ fn check<T: Real>(w: Vector3<T>) -> T {
         if let Ok(out) = tracking::torque_input_dependent(&gains, &own, &reference, &psi, &est) {
             acc += out.output.command.norm();
         }
+        for rates in [
+            tracking::SignalRates::Measured,
+            tracking::SignalRates::FromMoment,
+        ] {
+            let law = tracking::TrackingLaw { gains, rates };
+            let body = tracking::TrackedBody { body: own, signals };
+            acc += law
+                .output(T::zero(), &body, &reference, &est, &[])
+                .command
+                .norm();
+        }
     }
     acc
 }
@@ -160,13 +188,15 @@ fn check<T: Real>(w: Vector3<T>) -> T {
 /// Exercises the geometry and every law in `f32` and returns a checksum.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f32(x: f32, y: f32, z: f32) -> f32 {
-    check(Vector3::new(x, y, z))
+    let w = Vector3::new(x, y, z);
+    check(w) + consensus::check(w)
 }
 
 /// The same in `f64`.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f64(x: f64, y: f64, z: f64) -> f64 {
-    check(Vector3::new(x, y, z))
+    let w = Vector3::new(x, y, z);
+    check(w) + consensus::check(w)
 }
 
 #[panic_handler]

@@ -115,7 +115,7 @@ impl<T: Real, const R: usize, const C: usize> VectorSpace<T> for SMatrix<T, R, C
     }
     #[inline]
     fn all_finite(&self) -> bool {
-        self.iter().all(|x| x.is_finite())
+        self.iter().all(nalgebra::ComplexField::is_finite)
     }
 }
 
@@ -345,7 +345,7 @@ impl<T: Real> Manifold<T> for UnitQuaternion<T> {
 
     #[inline]
     fn is_finite(&self) -> bool {
-        self.coords.iter().all(|x| x.is_finite())
+        self.coords.iter().all(nalgebra::ComplexField::is_finite)
     }
 }
 
@@ -387,6 +387,7 @@ impl<T: Real + VectorSpace<T>> Manifold<T> for Circle<T> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

@@ -1,4 +1,5 @@
 //! The integrator's order and its invariants, in `f32` and `f64`.
+#![allow(clippy::float_cmp)]
 
 use formation_law::integrator::{closed_loop_step, rk4};
 use formation_law::{AgentLaw, Circle, Manifold, Neighbor, Output, Plant, Real};

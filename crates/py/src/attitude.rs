@@ -1,21 +1,21 @@
 //! `formation.attitude`: the synchronization laws of Chapter 3 (Sections 3.2–3.3) as
 //! Python objects, per agent and over a whole network.
 //!
-//! One native class, `SyncLaw`, holds any of the seven laws of
-//! [`formation_so3::sync`]; the Python module wraps it in one class per law with the
+//! One native class, `SyncLaw`, holds any of the eight laws of
+//! [`formation_so3::sync`] (the core's [`SyncLaw`], chosen by [`SyncLawKind`]); the
+//! Python module wraps it in one class per law with the
 //! gains as keyword arguments. Gains are validated once, in the constructor
 //! (`GainError` naming the gain); the torque calls then only validate the arrays.
 #![allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
 #![allow(rustdoc::broken_intra_doc_links)]
 
+use formation_law::{AgentLaw, Certificate};
 use formation_so3::attitude_error::AntipodalPolicy;
-use formation_so3::law::{Neighbor, RigidBodyState};
 use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::rigid_body::{AttitudeNeighbor, ObservedBody, RigidBodyState, neighbor};
 use formation_so3::sync::{
-    Adaptation, HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign,
-    HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust, SyncGains, TraceAdaptive,
-    TraceRobustSign, TraceRobustSmooth, half_angle_disagreement, lyapunov_3_14, lyapunov_3_48,
-    lyapunov_3_68, trace_disagreement,
+    Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains, SyncLaw, SyncLawKind, SyncParameters,
+    SyncSums, half_angle_disagreement, trace_disagreement,
 };
 use numpy::{PyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -24,25 +24,6 @@ use pyo3::prelude::*;
 use crate::convert::{ArrayIn, Stack, finite, mat, output, put_mat, put_vec3, stack, vec3};
 use crate::error::{ElementError, ElementErrorKind, GainError};
 use crate::so3::rotation;
-
-/// One of the seven synchronization laws, `f64`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Law {
-    /// (3.13)+(3.20).
-    TraceAdaptive(TraceAdaptive<f64>),
-    /// (3.24)+(3.25).
-    TraceRobustSmooth(TraceRobustSmooth<f64>),
-    /// (3.32)–(3.34).
-    TraceRobustSign(TraceRobustSign<f64>),
-    /// (3.47).
-    HalfAngleKnownInertia(HalfAngleKnownInertia<f64>),
-    /// (3.67)+(3.73).
-    HalfAngleAdaptive(HalfAngleAdaptive<f64>),
-    /// (3.77)–(3.79).
-    HalfAngleRobustSign(HalfAngleRobustSign<f64>),
-    /// (3.82).
-    HalfAngleRobustSmooth(HalfAngleRobustSmooth<f64>),
-}
 
 /// Why a law call was rejected.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,130 +56,27 @@ impl From<CallError> for PyErr {
     }
 }
 
-impl Law {
-    /// The class name in Python.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::TraceAdaptive(_) => "TraceAdaptive",
-            Self::TraceRobustSmooth(_) => "TraceRobustSmooth",
-            Self::TraceRobustSign(_) => "TraceRobustSign",
-            Self::HalfAngleKnownInertia(_) => "HalfAngleKnownInertia",
-            Self::HalfAngleAdaptive(_) => "HalfAngleAdaptive",
-            Self::HalfAngleRobustSign(_) => "HalfAngleRobustSign",
-            Self::HalfAngleRobustSmooth(_) => "HalfAngleRobustSmooth",
-        }
-    }
-
-    /// Whether the law adapts an inertia estimate `Ĵ`.
-    pub fn adaptive(&self) -> bool {
-        !matches!(
-            self,
-            Self::HalfAngleKnownInertia(_) | Self::HalfAngleRobustSmooth(_)
-        )
-    }
-
-    /// The shared backstepping gains.
-    pub fn sync(&self) -> &SyncGains<f64> {
-        match self {
-            Self::TraceAdaptive(l) => &l.sync,
-            Self::TraceRobustSmooth(l) => &l.sync,
-            Self::TraceRobustSign(l) => &l.sync,
-            Self::HalfAngleKnownInertia(l) => &l.sync,
-            Self::HalfAngleAdaptive(l) => &l.sync,
-            Self::HalfAngleRobustSign(l) => &l.sync,
-            Self::HalfAngleRobustSmooth(l) => &l.sync,
-        }
-    }
-
-    /// The law's own inertia (known-inertia laws only).
-    pub fn inertia(&self) -> Option<&Inertia<f64>> {
-        match self {
-            Self::HalfAngleKnownInertia(l) => Some(&l.inertia),
-            Self::HalfAngleRobustSmooth(l) => Some(&l.inertia),
-            _ => None,
-        }
-    }
-
-    /// This law with inertia `j` (known-inertia laws; others unchanged).
-    #[must_use]
-    pub fn with_inertia(mut self, j: Inertia<f64>) -> Self {
-        match &mut self {
-            Self::HalfAngleKnownInertia(l) => l.inertia = j,
-            Self::HalfAngleRobustSmooth(l) => l.inertia = j,
-            _ => {}
-        }
-        self
-    }
-
-    /// Torque `u` and, for adaptive laws, `Ĵ̇` (zero for the others).
-    pub fn torque(
-        &self,
-        own: &RigidBodyState<f64>,
-        j_hat: &Matrix3<f64>,
-        neighbours: &[Neighbor<f64>],
-    ) -> (Vector3<f64>, Matrix3<f64>) {
-        let z = Matrix3::zeros();
-        match self {
-            Self::TraceAdaptive(l) => split(l.torque(own, j_hat, neighbours)),
-            Self::TraceRobustSmooth(l) => split(l.torque(own, j_hat, neighbours)),
-            Self::TraceRobustSign(l) => split(l.torque(own, j_hat, neighbours)),
-            Self::HalfAngleKnownInertia(l) => (l.torque(own, neighbours).command, z),
-            Self::HalfAngleAdaptive(l) => split(l.torque(own, j_hat, neighbours)),
-            Self::HalfAngleRobustSign(l) => split(l.torque(own, j_hat, neighbours)),
-            Self::HalfAngleRobustSmooth(l) => (l.torque(own, neighbours).command, z),
-        }
-    }
-
-    /// The law's Lyapunov function, (3.14), (3.48) or (3.68), on the network.
-    pub fn lyapunov(
-        &self,
-        states: &[RigidBodyState<f64>],
-        inertias: &[Matrix3<f64>],
-        estimates: &[Matrix3<f64>],
-        weight: impl Fn(usize, usize) -> f64,
-    ) -> f64 {
-        match self {
-            Self::TraceAdaptive(l) => {
-                lyapunov_3_14(states, inertias, estimates, weight, &l.sync, &l.adaptation)
-            }
-            Self::TraceRobustSmooth(l) => {
-                lyapunov_3_14(states, inertias, estimates, weight, &l.sync, &l.adaptation)
-            }
-            Self::TraceRobustSign(l) => {
-                lyapunov_3_14(states, inertias, estimates, weight, &l.sync, &l.adaptation)
-            }
-            Self::HalfAngleKnownInertia(l) => {
-                lyapunov_3_48(states, inertias, weight, &l.sync, l.policy)
-            }
-            Self::HalfAngleAdaptive(l) => lyapunov_3_68(
-                states,
-                inertias,
-                estimates,
-                weight,
-                &l.sync,
-                &l.adaptation,
-                l.policy,
-            ),
-            Self::HalfAngleRobustSign(l) => lyapunov_3_68(
-                states,
-                inertias,
-                estimates,
-                weight,
-                &l.sync,
-                &l.adaptation,
-                l.policy,
-            ),
-            Self::HalfAngleRobustSmooth(l) => {
-                lyapunov_3_48(states, inertias, weight, &l.sync, l.policy)
-            }
-        }
-    }
+/// `(u, Ĵ̇)` of `law` for one agent (zero `Ĵ̇` for the known-inertia laws).
+fn law_torque(
+    law: &SyncLaw<f64>,
+    own: &RigidBodyState<f64>,
+    j_hat: &Matrix3<f64>,
+    neighbours: &[AttitudeNeighbor<f64>],
+) -> (Vector3<f64>, Matrix3<f64>) {
+    let out = law.output(0.0, own, &(), j_hat, neighbours);
+    (out.command, out.estimate_rate)
 }
 
-fn split(
-    o: formation_so3::law::Output<Vector3<f64>, Matrix3<f64>>,
-) -> (Vector3<f64>, Matrix3<f64>) {
-    (o.command, o.estimate_rate)
+/// `law` with the inertia `j` (a known-inertia law; others unchanged).
+fn with_inertia(law: &SyncLaw<f64>, j: Inertia<f64>) -> SyncLaw<f64> {
+    let mut l = *law;
+    match &mut l {
+        SyncLaw::TraceKnownInertia(x) => x.inertia = j,
+        SyncLaw::HalfAngleKnownInertia(x) => x.inertia = j,
+        SyncLaw::HalfAngleRobustSmooth(x) => x.inertia = j,
+        _ => {}
+    }
+    l
 }
 
 fn gain_err(e: formation_so3::sync::GainError) -> PyErr {
@@ -217,6 +95,13 @@ fn policy(antipodal: &str) -> PyResult<AntipodalPolicy> {
 
 fn missing(law: &str, gain: &str) -> PyErr {
     PyTypeError::new_err(format!("{law} needs the gain `{gain}`"))
+}
+
+/// Every synchronization law's class name, in the order of the thesis (the names the
+/// Python classes take; the list the Python package is checked against).
+#[pyfunction(name = "sync_law_kinds")]
+pub fn sync_law_kinds_py() -> Vec<&'static str> {
+    SyncLawKind::ALL.iter().map(|k| k.type_name()).collect()
 }
 
 fn read3(a: Option<ArrayIn<'_>>, name: &'static str) -> PyResult<Option<Vector3<f64>>> {
@@ -333,7 +218,7 @@ type Array<'py> = Bound<'py, PyArrayDyn<f64>>;
 #[pyclass(name = "SyncLaw", module = "formation._formation", frozen)]
 #[derive(Clone, Debug)]
 pub struct SyncLawPy {
-    law: Law,
+    law: SyncLaw<f64>,
 }
 
 #[pymethods]
@@ -400,69 +285,58 @@ impl SyncLawPy {
             };
             SignRobust::try_new(v, boundary_layer).map_err(gain_err)
         };
-        let law = match kind {
-            "TraceAdaptive" => Law::TraceAdaptive(TraceAdaptive {
-                sync,
-                adaptation: adaptation()?,
-            }),
-            "TraceRobustSmooth" => Law::TraceRobustSmooth(TraceRobustSmooth {
-                sync,
-                adaptation: adaptation()?,
-                robust: smooth(kind)?,
-            }),
-            "TraceRobustSign" => Law::TraceRobustSign(TraceRobustSign {
-                sync,
-                adaptation: adaptation()?,
-                sign: sign(kind)?,
-            }),
-            "HalfAngleKnownInertia" => Law::HalfAngleKnownInertia(HalfAngleKnownInertia {
-                sync,
-                inertia: inertia()?,
-                policy,
-            }),
-            "HalfAngleAdaptive" => Law::HalfAngleAdaptive(HalfAngleAdaptive {
-                sync,
-                adaptation: adaptation()?,
-                policy,
-            }),
-            "HalfAngleRobustSign" => Law::HalfAngleRobustSign(HalfAngleRobustSign {
-                sync,
-                adaptation: adaptation()?,
-                sign: sign(kind)?,
-                policy,
-            }),
-            "HalfAngleRobustSmooth" => Law::HalfAngleRobustSmooth(HalfAngleRobustSmooth {
-                sync,
-                inertia: inertia()?,
-                robust: smooth(kind)?,
-                policy,
-            }),
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "unknown synchronization law {other:?}"
-                )));
-            }
+        let Some(which) = SyncLawKind::from_name(kind) else {
+            return Err(PyValueError::new_err(format!(
+                "unknown synchronization law {kind:?}, expected one of {:?}",
+                sync_law_kinds_py()
+            )));
         };
+        let name = which.type_name();
+        let params = SyncParameters {
+            sync,
+            adaptation: if which.adaptive() {
+                adaptation()?
+            } else {
+                Adaptation::unit()
+            },
+            inertia: if which.knows_inertia() {
+                Some(inertia()?)
+            } else {
+                None
+            },
+            smooth: if which.robust() == Some(true) {
+                Some(smooth(name)?)
+            } else {
+                None
+            },
+            sign: if which.robust() == Some(false) {
+                Some(sign(name)?)
+            } else {
+                None
+            },
+            policy,
+        };
+        let law = SyncLaw::try_new(which, &params).map_err(gain_err)?;
         Ok(Self { law })
     }
 
     /// The law's name.
     #[getter]
     fn kind(&self) -> &'static str {
-        self.law.name()
+        self.law.kind().type_name()
     }
 
     /// Whether the law adapts an inertia estimate ``J_hat``.
     #[getter]
     fn adaptive(&self) -> bool {
-        self.law.adaptive()
+        self.law.kind().adaptive()
     }
 
     fn __repr__(&self) -> String {
         let s = self.law.sync();
         format!(
             "{}(mu={}, alpha={}, l={}, omega_d={:?})",
-            self.law.name(),
+            self.law.kind().type_name(),
             s.mu(),
             s.alpha(),
             s.l(),
@@ -515,17 +389,13 @@ impl SyncLawPy {
                 "weights: {w} must be finite and non-negative"
             )));
         }
-        let neighbours: Vec<Neighbor<f64>> = states(&nr, &nw)?
+        let neighbours: Vec<AttitudeNeighbor<f64>> = states(&nr, &nw)?
             .into_iter()
             .zip(wts.data.iter())
-            .map(|(s, &weight)| Neighbor {
-                weight,
-                attitude: s.attitude,
-                omega: s.omega,
-            })
+            .map(|(s, &weight)| neighbor(weight, s.attitude, s.omega))
             .collect();
         let j_hat = self.estimate(j_hat)?;
-        let (u, jd) = py.detach(|| self.law.torque(&own, &j_hat, &neighbours));
+        let (u, jd) = py.detach(|| law_torque(&self.law, &own, &j_hat, &neighbours));
         let mut ub = vec![0.0; 3];
         if let Some(a) = ub.as_chunks_mut::<3>().0.first_mut() {
             put_vec3(&u, a);
@@ -563,14 +433,10 @@ impl SyncLawPy {
                 for (j, s) in st.iter().enumerate() {
                     let w = adj.get(k * n + j).copied().unwrap_or(0.0);
                     if j != k && w != 0.0 {
-                        nb.push(Neighbor {
-                            weight: w,
-                            attitude: s.attitude,
-                            omega: s.omega,
-                        });
+                        nb.push(neighbor(w, s.attitude, s.omega));
                     }
                 }
-                let (t, r) = law.torque(own, jh, &nb);
+                let (t, r) = law_torque(law, own, jh, &nb);
                 put_vec3(&t, uk);
                 jd.push(r);
             }
@@ -601,22 +467,39 @@ impl SyncLawPy {
             (None, None) => {
                 return Err(PyTypeError::new_err(format!(
                     "{}.lyapunov needs the true inertias `inertia` (its estimation term compares them with J_hat)",
-                    self.law.name()
+                    self.law.kind().type_name()
                 )));
             }
         };
         let est = self.estimates(j_hat.as_ref(), n)?;
+        let law = self.law;
         Ok(py.detach(|| {
-            self.law.lyapunov(&st, &inertias, &est, |k, j| {
-                adj.get(k * n + j).copied().unwrap_or(0.0)
-            })
+            let bodies: Vec<ObservedBody<f64>> = st
+                .iter()
+                .zip(&inertias)
+                .zip(&est)
+                .map(|((s, j), e)| ObservedBody {
+                    state: *s,
+                    inertia: *j,
+                    estimate: if law.kind().adaptive() { *e } else { *j },
+                })
+                .collect();
+            let mut sums = SyncSums::default();
+            for (k, b) in bodies.iter().enumerate() {
+                let heard = bodies.iter().enumerate().filter_map(|(j, o)| {
+                    let w = adj.get(k * n + j).copied().unwrap_or(0.0);
+                    (j != k && w != 0.0).then_some((w, o))
+                });
+                law.accumulate(&mut sums, b, heard);
+            }
+            law.figures(&sums).lyapunov
         }))
     }
 }
 
 impl SyncLawPy {
     fn estimate(&self, j_hat: Option<ArrayIn<'_>>) -> PyResult<Matrix3<f64>> {
-        match (self.law.adaptive(), j_hat) {
+        match (self.law.kind().adaptive(), j_hat) {
             (true, Some(a)) => {
                 let m = read33(Some(a), "J_hat")?.unwrap_or_else(Matrix3::zeros);
                 if finite(m.as_slice()) {
@@ -627,44 +510,48 @@ impl SyncLawPy {
             }
             (true, None) => Err(PyTypeError::new_err(format!(
                 "{} adapts an inertia estimate: pass J_hat",
-                self.law.name()
+                self.law.kind().type_name()
             ))),
             (false, None) => Ok(Matrix3::zeros()),
             (false, Some(_)) => Err(PyTypeError::new_err(format!(
                 "{} has a known inertia and no estimate: J_hat must be None",
-                self.law.name()
+                self.law.kind().type_name()
             ))),
         }
     }
 
     fn estimates(&self, j_hat: Option<&ArrayIn<'_>>, n: usize) -> PyResult<Vec<Matrix3<f64>>> {
-        match (self.law.adaptive(), j_hat) {
+        match (self.law.kind().adaptive(), j_hat) {
             (true, Some(a)) => broadcast_matrices(a, "J_hat", n),
             (true, None) => Err(PyTypeError::new_err(format!(
                 "{} adapts an inertia estimate: pass J_hat",
-                self.law.name()
+                self.law.kind().type_name()
             ))),
             (false, None) => Ok(vec![Matrix3::zeros(); n]),
             (false, Some(_)) => Err(PyTypeError::new_err(format!(
                 "{} has a known inertia and no estimate: J_hat must be None",
-                self.law.name()
+                self.law.kind().type_name()
             ))),
         }
     }
 
-    fn per_agent_laws(&self, inertia: Option<&ArrayIn<'_>>, n: usize) -> PyResult<Vec<Law>> {
+    fn per_agent_laws(
+        &self,
+        inertia: Option<&ArrayIn<'_>>,
+        n: usize,
+    ) -> PyResult<Vec<SyncLaw<f64>>> {
         match (inertia, self.law.inertia()) {
             (None, _) => Ok(vec![self.law; n]),
             (Some(_), None) => Err(PyTypeError::new_err(format!(
                 "{} estimates the inertia: pass J_hat, not inertia",
-                self.law.name()
+                self.law.kind().type_name()
             ))),
             (Some(a), Some(_)) => broadcast_matrices(a, "inertia", n)?
                 .into_iter()
                 .enumerate()
                 .map(|(agent, j)| {
                     Inertia::try_new(j)
-                        .map(|j| self.law.with_inertia(j))
+                        .map(|j| with_inertia(&self.law, j))
                         .map_err(|e| {
                             CallError::Inertia {
                                 agent,
@@ -683,7 +570,7 @@ impl SyncLawPy {
         rates: &[Matrix3<f64>],
         single: bool,
     ) -> PyResult<Option<Array<'py>>> {
-        if !self.law.adaptive() {
+        if !self.law.kind().adaptive() {
             return Ok(None);
         }
         let mut data = vec![0.0; 9 * rates.len()];
@@ -782,6 +669,7 @@ pub fn half_angle_disagreement_py(
 /// Registers the class and functions of this module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<SyncLawPy>()?;
+    m.add_function(wrap_pyfunction!(sync_law_kinds_py, m)?)?;
     m.add_function(wrap_pyfunction!(trace_disagreement_py, m)?)?;
     m.add_function(wrap_pyfunction!(half_angle_disagreement_py, m)?)?;
     Ok(())

@@ -7,10 +7,11 @@
 #![allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
 #![allow(rustdoc::broken_intra_doc_links)]
 
-use formation_so3::law::RigidBodyState;
 use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::rigid_body::RigidBodyState;
 use formation_so3::tracking::{
-    Adaptation, InertiaBounds, InertiaSignals, PerTerm, Reference, TrackingGains, lyapunov, torque,
+    InertiaBounds, InertiaSignals, PerTerm, Reference, TrackingAdaptation, TrackingGains, lyapunov,
+    torque,
 };
 use formation_so3::weighted_error::{ErrorWeight, weighted_error};
 use numpy::PyArrayDyn;
@@ -66,12 +67,12 @@ fn build<const N: usize>(
         v.ok_or_else(|| PyTypeError::new_err(format!("adaptation {adaptation:?} needs `{name}`")))
     }
     let adaptation = match adaptation {
-        "gradient" => Adaptation::Gradient,
-        "sigma" => Adaptation::SigmaModification {
+        "gradient" => TrackingAdaptation::Gradient,
+        "sigma" => TrackingAdaptation::SigmaModification {
             sigma0: per_term("sigma0", need(adaptation, "sigma0", sigma0)?)?,
             m0: per_term("m0", need(adaptation, "m0", m0)?)?,
         },
-        "projection" => Adaptation::Projection {
+        "projection" => TrackingAdaptation::Projection {
             epsilon: per_term("epsilon", need(adaptation, "epsilon", epsilon)?)?,
         },
         other => {

@@ -16,6 +16,7 @@ COMPLETE3 = np.ones((3, 3)) - np.eye(3)
 
 def make_all():
     return [
+        attitude.TraceKnownInertia(mu=5.0, alpha=1.0, inertia=J),
         attitude.TraceAdaptive(mu=5.0, alpha=1.0),
         attitude.TraceRobustSmooth(mu=5.0, alpha=3.0, delta=math.sqrt(300), epsilon=1.0, sigma=1.0),
         attitude.TraceRobustSign(mu=5.0, alpha=1.0, delta=[1.0, 2.0, 3.0], boundary_layer=0.1),
@@ -24,6 +25,17 @@ def make_all():
         attitude.HalfAngleRobustSign(mu=5.0, alpha=1.0, delta=2.0),
         attitude.HalfAngleRobustSmooth(mu=5.0, alpha=1.0, inertia=J, delta=20.0, epsilon=1.0),
     ]
+
+
+def test_every_core_synchronization_law_has_a_python_class():
+    """The core's list of laws (SyncLawKind::ALL) against the package's classes."""
+    from formation import _formation
+
+    kinds = _formation.sync_law_kinds()
+    assert len(kinds) == 8
+    classes = {name for name in attitude.__all__ if isinstance(getattr(attitude, name), type)}
+    assert set(kinds) <= classes, set(kinds) - classes
+    assert [type(law).__name__ for law in make_all()] == kinds
 
 
 def random_network(rng, n):

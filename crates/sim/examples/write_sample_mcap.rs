@@ -41,15 +41,15 @@ fn main() -> Result<(), Box<dyn Error>> {
     if until_interrupted {
         return record_until_interrupted(&out);
     }
-    let stats = record::write(
-        &out,
-        &log,
-        &synthetic::synthetic_agents(),
-        &RecordOptions::default(),
-    )?;
+    let scenario = synthetic::synthetic_scenario();
+    let stats = record::write(&out, &log, &scenario, &RecordOptions::default())?;
     println!("{}: {} messages", out.display(), stats.messages);
     if let Some(path) = plot_path {
-        plot::render(&log, &path, &PlotOptions::default())?;
+        plot::render(
+            &synthetic::synthetic_plot(&log),
+            &path,
+            &PlotOptions::default(),
+        )?;
         println!("{}", path.display());
     }
     Ok(())
@@ -59,11 +59,8 @@ fn main() -> Result<(), Box<dyn Error>> {
 fn record_until_interrupted(out: &Path) -> Result<(), Box<dyn Error>> {
     const MAX_STEPS: u32 = 200_000;
     let stop = record::interrupt_flag()?;
-    let mut recorder = Recorder::create(
-        out,
-        &synthetic::synthetic_agents(),
-        &RecordOptions::default(),
-    )?;
+    let scenario = synthetic::synthetic_scenario();
+    let mut recorder = Recorder::for_scenario(out, &scenario, &RecordOptions::default())?;
     let mut steps = 0;
     for i in 0..MAX_STEPS {
         if stop.load(Ordering::SeqCst) {

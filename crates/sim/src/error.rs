@@ -336,6 +336,9 @@ pub enum SimError {
     /// A feature this build does not have.
     #[error("{0}")]
     Unavailable(String),
+    /// The recording failed.
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
 }
 
 #[cfg(test)]

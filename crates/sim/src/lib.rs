@@ -1,27 +1,31 @@
 //! Scenarios, the deterministic runner, transports, recordings and plots.
 //!
-//! A run: a [`scenario::Scenario`] (TOML, validated) → a [`runner::Runner`] that builds
-//! one [`agent::AgentRunner`] per agent (its own scenario slice + one
-//! [`transport::Transport`] endpoint) and steps them in lockstep → a
-//! [`sample::RunLog`] of samples and network metrics from the observer →
-//! a [`summary::Summary`] (JSON), a recording and plots.
+//! A run: a [`scenario::Scenario`] (TOML, validated, its agent [`kinds`] built) → a
+//! [`runner::Runner`] that builds one [`agent::AgentRunner`] per agent (its own
+//! scenario slice + one [`transport::Transport`] endpoint) and steps them in lockstep
+//! → the agents' samples, the observer's network metrics and the events, streamed to
+//! the run's hooks ([`runner::RunHooks`]): the [`record::Recorder`] (MCAP), the
+//! [`summary::SummaryBuilder`] (JSON), the [`plot::PlotBuffer`] (PNG/SVG).
+//! [`session::Session`] is that whole flow, for the command line and Python alike.
 #![deny(missing_docs)]
 
 pub mod agent;
-pub use formation_consensus::graph;
+pub mod assemble;
 pub mod error;
-pub mod laws;
+pub mod kinds;
 pub mod plot;
 pub mod record;
 pub mod runner;
 pub mod sample;
 pub mod scenario;
+pub mod session;
 pub mod summary;
 pub mod supervisor;
-pub mod tracking;
 pub mod transport;
 
 pub use error::{ScenarioError, SimError};
+pub use formation_consensus::graph;
 pub use runner::{Run, RunHooks, Runner};
 pub use scenario::Scenario;
+pub use session::{Exchange, Session};
 pub use summary::Summary;

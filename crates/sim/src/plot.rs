@@ -1,15 +1,14 @@
-//! Figures of a run in the thesis's kinds, as PNG or SVG.
+//! Figures of a run, as PNG or SVG.
 //!
-//! [`render`] stacks the chosen [`Panel`]s in one figure: the body-rate components
-//! `Ω₁, Ω₂, Ω₃` against time with one line per agent (three panels), the network's
-//! attitude disagreement against time, its rate error, and the value of the law's
-//! Lyapunov function against time. The format follows the file's extension (`.png` or
-//! `.svg`).
+//! [`render`] stacks the panels of the agent kind ([`Layout::panels`]) in one figure:
+//! a word of every agent against time (body rates, positions, headings), a network
+//! metric against time (disagreement, the law's Lyapunov function), or the agents'
+//! paths in a plane. The format follows the file's extension (`.png` or `.svg`).
 //!
-//! The titles and axis labels name what the metrics measure ([`Metrics`]): for a
-//! synchronization law the disagreement and `max‖Ω_k − Ω_d‖`, for the tracking law
-//! (3.108) the attitude tracking error `Ψ` (3.101), `‖e_ω‖` (3.100) and the Lyapunov
-//! function (3.106). [`PlotOptions::for_scenario`] picks them from the scenario.
+//! The data come from a [`PlotBuffer`], the run's hooks that keep what the panels need
+//! within a fixed budget (at most [`PlotBuffer::MAX_POINTS`] instants, thinned by two
+//! whenever it fills, and the first [`PlotBuffer::MAX_AGENTS`] agents), so a long run
+//! or a large network plots in bounded memory.
 //!
 //! Text is laid out and rasterised with DejaVu Sans, which is compiled into the crate
 //! (its licence is in `assets/fonts/LICENSE-DejaVu.txt`), so figures render the same on a
@@ -19,22 +18,19 @@
 //!
 //! # Examples
 //! ```
-//! use formation_sim::plot::{self, PlotOptions};
-//! use formation_sim::sample::{NetworkSample, RunLog};
+//! use formation_sim::plot::{self, PlotBuffer, PlotOptions};
+//! use formation_sim::runner::Runner;
+//! use formation_sim::scenario::{Scenario, bundled};
 //!
-//! let log = RunLog {
-//!     network: (0..50)
-//!         .map(|i| {
-//!             let time = 0.1 * f64::from(i);
-//!             NetworkSample { time, disagreement: (-time).exp(), ..NetworkSample::default() }
-//!         })
-//!         .collect(),
-//!     ..RunLog::default()
-//! };
+//! let mut scenario = Scenario::from_toml(bundled("tree13").unwrap())?;
+//! scenario.duration = 0.5;
+//! let runner = Runner::new(scenario)?;
+//! let mut buffer = PlotBuffer::new(runner.layout());
+//! runner.run(&mut buffer)?;
 //! let dir = tempfile::tempdir()?;
 //! let path = dir.path().join("run.svg");
-//! plot::render(&log, &path, &PlotOptions::default())?;
-//! assert!(std::fs::read_to_string(&path)?.contains("Disagreement"));
+//! plot::render(&buffer, &path, &PlotOptions::default())?;
+//! assert!(std::fs::read_to_string(&path)?.contains("Attitude disagreement"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -46,8 +42,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::sample::RunLog;
-use crate::scenario::{LawSpec, Scenario};
+use crate::kinds::{Layout, Panel, Word};
+use crate::runner::RunHooks;
+use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
 
 /// DejaVu Sans, embedded so that text renders without system fonts.
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -90,79 +87,152 @@ pub enum PlotError {
     },
 }
 
-/// One panel (or group of panels) of a figure.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Panel {
-    /// Body rates `Ω₁, Ω₂, Ω₃` \[rad/s\] against time, one panel each, one line per agent.
-    Rates,
-    /// Attitude disagreement of the network against time (for the tracking law, the
-    /// attitude tracking error `Ψ` (3.101)).
-    Disagreement,
-    /// Rate error against time: `max_k ‖Ω_k − Ω_d‖` (for the tracking law `‖e_ω‖` (3.100)).
-    RateError,
-    /// Value of the law's Lyapunov function against time.
-    Lyapunov,
+/// What a figure shows, kept as a run streams by, within a fixed budget.
+#[derive(Clone, Debug)]
+pub struct PlotBuffer {
+    layout: Layout,
+    /// The words the panels read.
+    words: Vec<Word>,
+    /// Times of the kept instants.
+    times: Vec<f64>,
+    /// Per kept instant, per metric.
+    network: Vec<Vec<f64>>,
+    /// Per plotted agent, per kept instant, the words (NaN where the agent had no sample).
+    agents: Vec<Vec<Vec<f64>>>,
+    /// Keep every `stride`-th instant.
+    stride: u64,
+    seen: u64,
+    agent_count: usize,
 }
 
-impl Panel {
-    fn rows(self) -> u32 {
-        match self {
-            Self::Rates => 3,
-            Self::Disagreement | Self::RateError | Self::Lyapunov => 1,
+impl PlotBuffer {
+    /// Most instants kept: past it, every other one is dropped and the stride doubles.
+    pub const MAX_POINTS: usize = 4096;
+    /// Most agents drawn.
+    pub const MAX_AGENTS: usize = 64;
+
+    /// A buffer for the panels of `layout`.
+    pub fn new(layout: &Layout) -> Self {
+        let mut words = Vec::new();
+        for p in &layout.panels {
+            match p {
+                Panel::Agents { word, .. } => words.push(*word),
+                Panel::Plane { x, y, .. } => {
+                    words.push(*x);
+                    words.push(*y);
+                }
+                Panel::Metric(_) => {}
+            }
         }
-    }
-}
-
-/// What the network metrics of a run measure, for the titles and axis labels.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Metrics {
-    /// A synchronization law: disagreement of the agents, rates against `Ω_d`.
-    #[default]
-    Synchronization,
-    /// The tracking law (3.108): errors against the reference `R_r(t)`, `ω_r(t)`.
-    Tracking,
-}
-
-impl Metrics {
-    /// `(caption, y-axis label)` of a panel of one network metric.
-    fn network_labels(self, panel: Panel) -> (&'static str, &'static str) {
-        match (self, panel) {
-            (Self::Synchronization, Panel::Disagreement) => {
-                ("Attitude disagreement", "Disagreement")
-            }
-            (Self::Synchronization, Panel::RateError) => {
-                ("Rate error max‖Ω − Ω_d‖", "Rate error [rad/s]")
-            }
-            (Self::Synchronization, _) => ("Lyapunov function", "V"),
-            (Self::Tracking, Panel::Disagreement) => ("Attitude tracking error Ψ (3.101)", "Ψ"),
-            (Self::Tracking, Panel::RateError) => (
-                "Angular velocity tracking error ‖e_ω‖ (3.100)",
-                "‖e_ω‖ [rad/s]",
-            ),
-            (Self::Tracking, _) => ("Lyapunov function V (3.106)", "V"),
+        words.dedup();
+        Self {
+            layout: layout.clone(),
+            words,
+            times: Vec::new(),
+            network: Vec::new(),
+            agents: Vec::new(),
+            stride: 1,
+            seen: 0,
+            agent_count: 0,
         }
     }
 
-    /// The name of body-rate component `axis` (0-based).
-    fn rate_name(self, axis: usize) -> &'static str {
-        let names = match self {
-            Self::Synchronization => ["Ω₁", "Ω₂", "Ω₃"],
-            Self::Tracking => ["ω₁", "ω₂", "ω₃"],
-        };
-        names.get(axis).copied().unwrap_or("?")
+    /// A buffer filled from a whole run log.
+    pub fn from_log(layout: &Layout, log: &RunLog) -> Self {
+        let mut b = Self::new(layout);
+        for (i, net) in log.network.iter().enumerate() {
+            let samples: Vec<AgentSample> = log
+                .agents
+                .iter()
+                .filter_map(|series| series.get(i).cloned())
+                .filter(|s| s.time.total_cmp(&net.time).is_eq())
+                .collect();
+            b.agent_count = b.agent_count.max(log.agents.len());
+            b.instant(&samples, net);
+        }
+        b
+    }
+
+    /// The layout the buffer was made for.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    fn thin(&mut self) {
+        fn every_other<T>(v: &mut Vec<T>) {
+            let mut i = 0;
+            v.retain(|_| {
+                i += 1;
+                (i - 1) % 2 == 0
+            });
+        }
+        every_other(&mut self.times);
+        every_other(&mut self.network);
+        for a in &mut self.agents {
+            every_other(a);
+        }
+        self.stride *= 2;
+    }
+
+    fn word_series(&self, k: usize, w: usize) -> Vec<(f64, f64)> {
+        self.agents.get(k).map_or_else(Vec::new, |rows| {
+            self.times
+                .iter()
+                .zip(rows)
+                .map(|(t, row)| (*t, row.get(w).copied().unwrap_or(f64::NAN)))
+                .collect()
+        })
     }
 }
 
-/// What a figure shows and how big it is.
+impl RunHooks for PlotBuffer {
+    fn instant(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+        let keep = self.seen.is_multiple_of(self.stride);
+        self.seen += 1;
+        if let Some(last) = agents.last() {
+            self.agent_count = self.agent_count.max(last.agent as usize + 1);
+        }
+        if !keep {
+            return;
+        }
+        let plotted = self.agent_count.min(Self::MAX_AGENTS);
+        while self.agents.len() < plotted {
+            self.agents
+                .push(vec![vec![f64::NAN; self.words.len()]; self.times.len()]);
+        }
+        self.times.push(network.time);
+        self.network.push(network.values.clone());
+        let nan = vec![f64::NAN; self.words.len()];
+        for row in &mut self.agents {
+            row.push(nan.clone());
+        }
+        for s in agents {
+            if let Some(row) = self
+                .agents
+                .get_mut(s.agent as usize)
+                .and_then(|a| a.last_mut())
+            {
+                for (slot, w) in row.iter_mut().zip(&self.words) {
+                    *slot = w.of(s).unwrap_or(f64::NAN);
+                }
+            }
+        }
+        if self.times.len() > Self::MAX_POINTS {
+            self.thin();
+        }
+    }
+
+    fn event(&mut self, _event: &Event) {}
+}
+
+/// How big a figure is and what it says.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlotOptions {
-    /// Panels, top to bottom.
-    pub panels: Vec<Panel>,
+    /// Panels, top to bottom; `None`: the kind's own ([`Layout::panels`]).
+    pub panels: Option<Vec<Panel>>,
     /// Figure width \[px\] (SVG user units).
     pub width: u32,
-    /// Height of one panel row \[px\]; the figure is as tall as its rows plus the title.
+    /// Height of one panel \[px\]; the figure is as tall as its panels plus the title.
     pub row_height: u32,
     /// Title over the figure, if any.
     pub title: Option<String>,
@@ -170,52 +240,17 @@ pub struct PlotOptions {
     pub agent_labels: Vec<String>,
     /// Most agents that get a legend; with more, the legend is left out.
     pub max_legend_entries: usize,
-    /// What the network metrics measure (titles and axis labels).
-    pub metrics: Metrics,
 }
 
 impl Default for PlotOptions {
     fn default() -> Self {
         Self {
-            panels: vec![Panel::Rates, Panel::Disagreement, Panel::Lyapunov],
+            panels: None,
             width: 1000,
             row_height: 260,
             title: None,
             agent_labels: Vec::new(),
             max_legend_entries: 16,
-            metrics: Metrics::Synchronization,
-        }
-    }
-}
-
-impl PlotOptions {
-    /// The figure of a run of `scenario`: for a synchronization law the default
-    /// panels; for the tracking law the body rates, the attitude tracking error `Ψ`
-    /// (3.101), `‖e_ω‖` (3.100) and the Lyapunov function (3.106), labelled as such.
-    ///
-    /// # Examples
-    /// ```
-    /// use formation_sim::plot::{Metrics, PlotOptions};
-    /// use formation_sim::scenario::{Scenario, bundled};
-    /// let s = Scenario::from_toml(bundled("tracking_fuel_depletion").unwrap())?;
-    /// assert_eq!(PlotOptions::for_scenario(&s).metrics, Metrics::Tracking);
-    /// let s = Scenario::from_toml(bundled("tree13").unwrap())?;
-    /// assert_eq!(PlotOptions::for_scenario(&s), PlotOptions::default());
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn for_scenario(scenario: &Scenario) -> Self {
-        match scenario.law {
-            LawSpec::GeometricTracking(_) => Self {
-                panels: vec![
-                    Panel::Rates,
-                    Panel::Disagreement,
-                    Panel::RateError,
-                    Panel::Lyapunov,
-                ],
-                metrics: Metrics::Tracking,
-                ..Self::default()
-            },
-            _ => Self::default(),
         }
     }
 }
@@ -253,30 +288,21 @@ enum Format {
     Svg,
 }
 
-/// Draws the figure of `log` described by `options` to `path` (PNG or SVG by extension).
+/// Draws the figure of `data` described by `options` to `path` (PNG or SVG by extension).
 ///
 /// # Errors
 /// [`PlotError::UnsupportedFormat`] for another extension, [`PlotError::BadOption`] for
 /// no panels or a zero size, [`PlotError::Draw`] if drawing or writing fails.
 pub fn render(
-    log: &RunLog,
+    data: &PlotBuffer,
     path: impl AsRef<Path>,
     options: &PlotOptions,
 ) -> Result<(), PlotError> {
     let path = path.as_ref();
-    let format = match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
+    check_path(path)?;
+    let format = match extension(path).as_deref() {
         Some("png") => Format::Png,
-        Some("svg") => Format::Svg,
-        _ => {
-            return Err(PlotError::UnsupportedFormat {
-                path: path.to_path_buf(),
-            });
-        }
+        _ => Format::Svg,
     };
     let bad = |field, value: String, expected| PlotError::BadOption {
         path: path.to_path_buf(),
@@ -284,7 +310,8 @@ pub fn render(
         value,
         expected,
     };
-    if options.panels.is_empty() {
+    let panels = options.panels.as_ref().unwrap_or(&data.layout.panels);
+    if panels.is_empty() {
         return Err(bad("panels", "[]".to_owned(), "at least one panel"));
     }
     if !(200..=20_000).contains(&options.width) {
@@ -300,8 +327,8 @@ pub fn render(
     register_font().map_err(|()| PlotError::Font {
         path: path.to_path_buf(),
     })?;
-    let layout = Layout::new(log, options);
-    let size = (options.width, layout.height);
+    let frame = Frame::new(data, panels, options);
+    let size = (options.width, frame.height);
     let draw_error = |e: &dyn std::fmt::Display| PlotError::Draw {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -309,28 +336,39 @@ pub fn render(
     match format {
         Format::Png => {
             let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw(&root, log, options, &layout).map_err(|e| draw_error(&e))?;
+            draw(&root, data, panels, options, &frame).map_err(|e| draw_error(&e))?;
             root.present().map_err(|e| draw_error(&e))
         }
         Format::Svg => {
             let root = SVGBackend::new(path, size).into_drawing_area();
-            draw(&root, log, options, &layout).map_err(|e| draw_error(&e))?;
+            draw(&root, data, panels, options, &frame).map_err(|e| draw_error(&e))?;
             root.present().map_err(|e| draw_error(&e))
         }
     }
 }
 
-/// Font size of the legend entries [px].
-const LEGEND_FONT: u32 = 15;
-/// Height of one legend line [px].
-const LEGEND_LINE: u32 = 24;
-/// Length of the line sample in front of a legend label [px].
-const LEGEND_SAMPLE: u32 = 26;
-/// Height of the title band [px].
-const TITLE_HEIGHT: u32 = 50;
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+}
+
+/// Checks that `path` names a figure this module can write (`.png` or `.svg`), before a
+/// run spends any time.
+///
+/// # Errors
+/// [`PlotError::UnsupportedFormat`] for another extension.
+pub fn check_path(path: &Path) -> Result<(), PlotError> {
+    match extension(path).as_deref() {
+        Some("png" | "svg") => Ok(()),
+        _ => Err(PlotError::UnsupportedFormat {
+            path: path.to_path_buf(),
+        }),
+    }
+}
 
 /// Where the parts of a figure go, decided before the backend exists.
-struct Layout {
+struct Frame {
     /// Title band height [px] (0 without a title).
     title: u32,
     /// Legend labels, one per agent; empty for no legend.
@@ -344,19 +382,17 @@ struct Layout {
     height: u32,
 }
 
-impl Layout {
-    fn new(log: &RunLog, options: &PlotOptions) -> Self {
+impl Frame {
+    fn new(data: &PlotBuffer, panels: &[Panel], options: &PlotOptions) -> Self {
         let title = if options.title.is_some() {
             TITLE_HEIGHT
         } else {
             0
         };
-        let shows_agents = options.panels.contains(&Panel::Rates);
-        let labels: Vec<String> = if shows_agents
-            && !log.agents.is_empty()
-            && log.agents.len() <= options.max_legend_entries
-        {
-            (0..log.agents.len())
+        let shows_agents = panels.iter().any(|p| !matches!(p, Panel::Metric(_)));
+        let n = data.agents.len();
+        let labels: Vec<String> = if shows_agents && n > 0 && n <= options.max_legend_entries {
+            (0..n)
                 .map(|k| {
                     options
                         .agent_labels
@@ -383,7 +419,7 @@ impl Layout {
         } else {
             lines * LEGEND_LINE + 12
         };
-        let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
+        let rows = u32::try_from(panels.len()).unwrap_or(u32::MAX);
         Self {
             title,
             labels,
@@ -393,14 +429,6 @@ impl Layout {
             height: title + legend + rows * options.row_height,
         }
     }
-}
-
-fn register_font() -> Result<(), ()> {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok()
-    });
-    if ok { Ok(()) } else { Err(()) }
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -413,66 +441,92 @@ struct Series {
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    log: &RunLog,
+    data: &PlotBuffer,
+    panels: &[Panel],
     options: &PlotOptions,
-    layout: &Layout,
+    frame: &Frame,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
-    let (title, rest) = root.split_vertically(layout.title);
+    let (title, rest) = root.split_vertically(frame.title);
     if let Some(text) = &options.title {
         let style = TextStyle::from(("sans-serif", 28)).pos(Pos::new(HPos::Center, VPos::Center));
         let x = i32::try_from(options.width / 2).unwrap_or(0);
-        let y = i32::try_from(layout.title / 2).unwrap_or(0);
+        let y = i32::try_from(frame.title / 2).unwrap_or(0);
         title.draw_text(text, &style, (x, y))?;
     }
-    let (legend, area) = rest.split_vertically(layout.legend);
-    draw_legend(&legend, layout)?;
-    let rows: u32 = options.panels.iter().map(|p| p.rows()).sum();
-    let row_count = usize::try_from(rows).unwrap_or(usize::MAX);
-    let cells = area.split_evenly((row_count, 1));
-    let mut cells = cells.iter();
-    for panel in &options.panels {
+    let (legend, area) = rest.split_vertically(frame.legend);
+    draw_legend(&legend, frame)?;
+    let cells = area.split_evenly((panels.len(), 1));
+    let index = |w: &Word| data.words.iter().position(|x| x == w);
+    for (panel, cell) in panels.iter().zip(cells.iter()) {
         match panel {
-            Panel::Rates => {
-                for axis in 0..3 {
-                    let name = options.metrics.rate_name(axis);
-                    let series = log
-                        .agents
-                        .iter()
-                        .enumerate()
-                        .map(|(k, samples)| Series {
-                            colour: k,
-                            points: samples
-                                .iter()
-                                .map(|s| (s.time, s.omega.get(axis).copied().unwrap_or(f64::NAN)))
-                                .collect(),
-                        })
-                        .collect::<Vec<_>>();
-                    if let Some(cell) = cells.next() {
-                        let y_desc = format!("{name} [rad/s]");
-                        let caption = format!("Body rate {name}");
-                        draw_panel(cell, &caption, &y_desc, &series)?;
-                    }
-                }
+            Panel::Agents { title, label, word } => {
+                let series: Vec<Series> = (0..data.agents.len())
+                    .map(|k| Series {
+                        colour: k,
+                        points: index(word).map_or_else(Vec::new, |w| data.word_series(k, w)),
+                    })
+                    .collect();
+                draw_panel(cell, title, "t [s]", label, &series)?;
             }
-            Panel::Disagreement | Panel::RateError | Panel::Lyapunov => {
-                let (caption, y_desc) = options.metrics.network_labels(*panel);
-                let value: fn(&crate::sample::NetworkSample) -> f64 = match panel {
-                    Panel::Disagreement => |n| n.disagreement,
-                    Panel::RateError => |n| n.rate_error,
-                    _ => |n| n.lyapunov,
-                };
+            Panel::Metric(m) => {
+                let (title, label) = data
+                    .layout
+                    .metrics
+                    .get(*m)
+                    .map_or(("?", ""), |x| (x.title.as_str(), x.label.as_str()));
                 let series = [Series {
                     colour: 0,
-                    points: log.network.iter().map(|n| (n.time, value(n))).collect(),
+                    points: data
+                        .times
+                        .iter()
+                        .zip(&data.network)
+                        .map(|(t, v)| (*t, v.get(*m).copied().unwrap_or(f64::NAN)))
+                        .collect(),
                 }];
-                if let Some(cell) = cells.next() {
-                    draw_panel(cell, caption, y_desc, &series)?;
-                }
+                draw_panel(cell, title, "t [s]", label, &series)?;
+            }
+            Panel::Plane { title, x, y, label } => {
+                let series: Vec<Series> = (0..data.agents.len())
+                    .map(|k| {
+                        let (xs, ys) = match (index(x), index(y)) {
+                            (Some(a), Some(b)) => (data.word_series(k, a), data.word_series(k, b)),
+                            _ => (Vec::new(), Vec::new()),
+                        };
+                        Series {
+                            colour: k,
+                            points: xs.iter().zip(&ys).map(|(a, b)| (a.1, b.1)).collect(),
+                        }
+                    })
+                    .collect();
+                draw_panel(
+                    cell,
+                    title,
+                    &format!("x {label}"),
+                    &format!("y {label}"),
+                    &series,
+                )?;
             }
         }
     }
     Ok(())
+}
+
+/// Font size of the legend entries [px].
+const LEGEND_FONT: u32 = 15;
+/// Height of one legend line [px].
+const LEGEND_LINE: u32 = 24;
+/// Length of the line sample in front of a legend label [px].
+const LEGEND_SAMPLE: u32 = 26;
+/// Height of the title band [px].
+const TITLE_HEIGHT: u32 = 50;
+
+fn register_font() -> Result<(), ()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok()
+    });
+    if ok { Ok(()) } else { Err(()) }
 }
 
 /// The finite range of values, widened when flat or empty.
@@ -503,6 +557,7 @@ fn finite_runs(points: &[(f64, f64)]) -> impl Iterator<Item = &[(f64, f64)]> {
 fn draw_panel<DB: DrawingBackend>(
     cell: &DrawingArea<DB, Shift>,
     caption: &str,
+    x_desc: &str,
     y_desc: &str,
     series: &[Series],
 ) -> DrawResult<DB> {
@@ -524,7 +579,7 @@ fn draw_panel<DB: DrawingBackend>(
         .build_cartesian_2d(x.clone(), y.clone())?;
     chart
         .configure_mesh()
-        .x_desc("t [s]")
+        .x_desc(x_desc)
         .y_desc(y_desc)
         .axis_desc_style(("sans-serif", 17))
         .label_style(("sans-serif", 14))
@@ -555,7 +610,7 @@ fn draw_panel<DB: DrawingBackend>(
 /// The agents' legend: a band of entries (line sample, label), wrapped into lines.
 fn draw_legend<DB: DrawingBackend>(
     band: &DrawingArea<DB, Shift>,
-    layout: &Layout,
+    layout: &Frame,
 ) -> DrawResult<DB> {
     if layout.labels.is_empty() {
         return Ok(());
@@ -615,18 +670,16 @@ mod tests {
 
     #[test]
     fn unknown_extension_is_refused() {
-        let e = render(&RunLog::default(), "figure.jpg", &PlotOptions::default()).unwrap_err();
+        let b = PlotBuffer::new(&Layout::default());
+        let e = render(&b, "figure.jpg", &PlotOptions::default()).unwrap_err();
         assert!(matches!(e, PlotError::UnsupportedFormat { .. }));
         assert!(e.to_string().contains("figure.jpg"), "{e}");
     }
 
     #[test]
     fn no_panels_is_refused() {
-        let options = PlotOptions {
-            panels: Vec::new(),
-            ..PlotOptions::default()
-        };
-        let e = render(&RunLog::default(), "figure.svg", &options).unwrap_err();
+        let b = PlotBuffer::new(&Layout::default());
+        let e = render(&b, "figure.svg", &PlotOptions::default()).unwrap_err();
         assert!(matches!(
             e,
             PlotError::BadOption {
@@ -634,5 +687,31 @@ mod tests {
                 ..
             }
         ));
+    }
+
+    #[test]
+    fn a_long_run_is_thinned_within_the_budget() {
+        let layout = Layout {
+            metrics: vec![crate::kinds::Metric::new("m", "m", "m")],
+            panels: vec![Panel::Metric(0)],
+            ..Layout::default()
+        };
+        let mut b = PlotBuffer::new(&layout);
+        for i in 0..100_000_u32 {
+            let t = f64::from(i);
+            b.instant(
+                &[],
+                &NetworkSample {
+                    time: t,
+                    values: vec![t],
+                },
+            );
+        }
+        assert!(b.times.len() <= PlotBuffer::MAX_POINTS);
+        assert!(b.times.len() > PlotBuffer::MAX_POINTS / 2);
+        assert_eq!(b.times.first(), Some(&0.0));
+        // evenly spaced
+        let d = b.times[1] - b.times[0];
+        assert!(b.times.windows(2).all(|w| (w[1] - w[0] - d).abs() < 1e-9));
     }
 }

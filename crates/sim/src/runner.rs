@@ -1,35 +1,41 @@
 //! The deterministic runner: builds each agent's slice of a scenario, drives the agents
-//! in lockstep through their transport endpoints, and lets the observer turn the
-//! samples into network metrics.
+//! in lockstep through their transport endpoints, and streams the samples, the
+//! observer's network metrics and the events to the run's [`RunHooks`] (a recorder, a
+//! summary, a plot buffer, a collector), keeping none of them itself.
 //!
 //! A run is a pure function of the scenario (and its seed): agents are stepped in
 //! index order, sums run in neighbour-index order, random draws come from
 //! per-purpose, per-agent streams ([`crate::scenario::stream`]), and no wall-clock
 //! enters the results. The sequential and the threaded runner call the very same
-//! [`AgentRunner::step`], so they give bit-identical logs.
+//! [`AgentRunner::step`] and hand their records to the same [`Assembler`], so they
+//! give bit-identical runs.
 
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, mpsc};
 
-use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error};
-use formation_so3::law::RigidBodyState;
-use formation_so3::nalgebra::{Matrix3, Vector3};
-
-use crate::agent::{AgentConfig, AgentRunner, AttitudeLaw, Disturbance, attitude_of};
+use crate::agent::{AgentConfig, AgentRunner, Counts, Record};
+use crate::assemble::{Assembled, Assembler, Observer};
 use crate::error::SimError;
 use crate::graph::Graph;
+use crate::kinds::Layout;
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
-use crate::scenario::{DisagreementKind, DisturbanceSpec, PairSet, Scenario};
+use crate::scenario::Scenario;
 use crate::transport::Transport;
 use crate::transport::faults::LinkFaults;
 use crate::transport::inproc::{InprocBus, InprocEndpoint};
 
-/// Hooks a caller may give a run: streaming samples (a recorder), progress (a bar),
-/// cancellation (Ctrl-C). Every method has a do-nothing default.
+/// Hooks a caller may give a run: streaming samples and events (a recorder, a summary),
+/// progress (a bar), cancellation (Ctrl-C). Every method has a do-nothing default.
 pub trait RunHooks {
-    /// All agents' samples and the network sample at one sampling instant, in time order.
-    fn sample(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+    /// All present agents' samples and the network sample at one sampling instant, in
+    /// time order.
+    fn instant(&mut self, agents: &[AgentSample], network: &NetworkSample) {
         let _ = (agents, network);
+    }
+
+    /// An event, in time order.
+    fn event(&mut self, event: &Event) {
+        let _ = event;
     }
 
     /// `done` of `total` steps are complete.
@@ -38,7 +44,7 @@ pub trait RunHooks {
     }
 
     /// Whether the run should stop early (checked once per step).
-    fn cancelled(&self) -> bool {
+    fn cancelled(&mut self) -> bool {
         false
     }
 }
@@ -49,209 +55,129 @@ pub struct NoHooks;
 
 impl RunHooks for NoHooks {}
 
-/// What a run produced.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Run {
-    /// Samples and events.
+/// Hooks that keep everything in a [`RunLog`] (tests, Python).
+#[derive(Clone, Debug, Default)]
+pub struct LogCollector {
+    /// What was collected.
     pub log: RunLog,
-    /// Steps carried out.
-    pub steps: u64,
-    /// Neighbour messages missing when a step needed them (0 in lockstep).
-    pub missed_messages: u64,
-    /// Whether the run was stopped before its end.
-    pub interrupted: bool,
 }
 
-/// One agent's samples, missed messages and events of a threaded run.
-type PerAgent = (u32, Vec<AgentSample>, u64, Vec<Event>);
-
-/// The observer: the global view, for metrics only (no law reads it).
-#[derive(Debug)]
-pub struct Observer {
-    graph: Graph,
-    /// Topology switches `(start time, graph)`, ascending.
-    switches: Vec<(f64, Graph)>,
-    laws: Vec<Arc<dyn AttitudeLaw>>,
-    inertias: Vec<Matrix3<f64>>,
-    omega_d: Vector3<f64>,
-    kind: DisagreementKind,
-    pairs: PairSet,
-    lyapunov: bool,
-}
-
-impl Observer {
-    /// The network sample at one instant from the agents' samples (index order); an
-    /// agent without a sample (killed) is left out, and the metrics are those of the
-    /// survivors on the graph reduced to them.
-    #[allow(clippy::too_many_lines)] // one metric after the other
-    pub fn observe(&self, samples: &[AgentSample]) -> NetworkSample {
-        let now = samples.first().map_or(0.0, |s| s.time);
-        let graph = self
-            .switches
-            .iter()
-            .rev()
-            .find(|(t, _)| *t <= now)
-            .map_or(&self.graph, |(_, g)| g);
-        if let Some((disagreement, lyapunov, rate_error)) = self
-            .laws
-            .first()
-            .and_then(|law| law.network_metrics(samples))
-        {
-            return NetworkSample {
-                time: samples.first().map_or(0.0, |s| s.time),
-                disagreement,
-                lyapunov,
-                rate_error,
-            };
-        }
-        let attitudes: Vec<_> = samples.iter().map(attitude_of).collect();
-        let omegas: Vec<_> = samples.iter().map(|s| Vector3::from(s.omega)).collect();
-        let zero = Vector3::zeros();
-        let psi = |i: usize, j: usize| match self.kind {
-            DisagreementKind::HalfAngle => {
-                half_angle_error(
-                    &attitudes[i],
-                    &attitudes[j],
-                    &zero,
-                    &zero,
-                    AntipodalPolicy::Printed,
-                )
-                .value
-            }
-            DisagreementKind::Trace => {
-                3.0 - attitudes[i].matrix().tr_mul(attitudes[j].matrix()).trace()
-            }
-        };
-        // Agents missing from `samples` (killed) are left out: the metrics are those
-        // of the survivors on the graph reduced to them.
-        let mut pos = vec![None; graph.len()];
-        for (p, s) in samples.iter().enumerate() {
-            if let Some(slot) = pos.get_mut(s.agent as usize) {
-                *slot = Some(p);
-            }
-        }
-        let at = |agent: usize| pos.get(agent).copied().flatten();
-        let n = samples.len();
-        let mut disagreement = 0.0;
-        match self.pairs {
-            PairSet::Edges => {
-                for (i, s) in samples.iter().enumerate() {
-                    for l in graph.neighbors(s.agent as usize) {
-                        if let Some(j) = at(l.agent as usize) {
-                            disagreement += l.weight * psi(i, j);
-                        }
-                    }
-                }
-            }
-            PairSet::All => {
-                for i in 0..n {
-                    for j in 0..n {
-                        if i != j {
-                            disagreement += psi(i, j);
-                        }
-                    }
-                }
-            }
-        }
-        let lyapunov = if self.lyapunov {
-            let states: Vec<_> = attitudes
-                .iter()
-                .zip(&omegas)
-                .map(|(r, w)| RigidBodyState {
-                    attitude: *r,
-                    omega: *w,
-                })
-                .collect();
-            let estimates: Vec<_> = samples
-                .iter()
-                .filter(|s| s.estimates.len() == 9)
-                .map(|s| Matrix3::from_row_slice(&s.estimates))
-                .collect();
-            let inertias: Vec<_> = samples
-                .iter()
-                .filter_map(|s| self.inertias.get(s.agent as usize).copied())
-                .collect();
-            let weight = |k: usize, j: usize| {
-                let (Some(a), Some(b)) = (samples.get(k), samples.get(j)) else {
-                    return 0.0;
-                };
-                let row = graph.neighbors(a.agent as usize);
-                row.binary_search_by_key(&b.agent, |l| l.agent)
-                    .ok()
-                    .and_then(|i| row.get(i))
-                    .map_or(0.0, |l| l.weight)
-            };
-            self.laws.first().map_or(0.0, |law| {
-                law.lyapunov(&states, &inertias, &estimates, &weight)
-            })
-        } else {
-            0.0
-        };
-        let rate_error = omegas
-            .iter()
-            .map(|w| (w - self.omega_d).norm())
-            .fold(0.0, f64::max);
-        NetworkSample {
-            time: samples.first().map_or(0.0, |s| s.time),
-            disagreement,
-            lyapunov,
-            rate_error,
+impl LogCollector {
+    /// A collector for `agents` agents.
+    pub fn new(agents: usize) -> Self {
+        Self {
+            log: RunLog {
+                agents: vec![Vec::new(); agents],
+                ..RunLog::default()
+            },
         }
     }
 }
 
-/// Builds the law of one agent from the scenario.
-pub type LawFactory<'a> =
-    dyn Fn(&Scenario, u32) -> Result<Arc<dyn AttitudeLaw>, SimError> + Sync + 'a;
+impl RunHooks for LogCollector {
+    fn instant(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+        for s in agents {
+            if let Some(series) = self.log.agents.get_mut(s.agent as usize) {
+                series.push(s.clone());
+            }
+        }
+        self.log.network.push(network.clone());
+    }
 
-/// A scenario ready to run: its graph and its agents' laws built and checked.
+    fn event(&mut self, event: &Event) {
+        self.log.events.push(event.clone());
+    }
+}
+
+/// Several hooks at once, in order.
+pub struct Fanout<'a>(pub Vec<&'a mut dyn RunHooks>);
+
+impl RunHooks for Fanout<'_> {
+    fn instant(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+        for h in &mut self.0 {
+            h.instant(agents, network);
+        }
+    }
+    fn event(&mut self, event: &Event) {
+        for h in &mut self.0 {
+            h.event(event);
+        }
+    }
+    fn progress(&mut self, done: u64, total: u64) {
+        for h in &mut self.0 {
+            h.progress(done, total);
+        }
+    }
+    fn cancelled(&mut self) -> bool {
+        self.0.iter_mut().any(|h| h.cancelled())
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunOutcome {
+    /// Steps carried out.
+    pub steps: u64,
+    /// Whether the run was stopped before its end.
+    pub interrupted: bool,
+    /// Sampling instants handed to the hooks.
+    pub instants: u64,
+    /// Events handed to the hooks.
+    pub events: u64,
+    /// The agents' counts (missed and refused messages), summed.
+    pub counts: Counts,
+}
+
+impl RunOutcome {
+    fn new(steps: u64, interrupted: bool, a: Assembled) -> Self {
+        Self {
+            steps,
+            interrupted,
+            instants: a.instants,
+            events: a.events,
+            counts: a.counts,
+        }
+    }
+}
+
+/// A run kept in memory ([`Runner::collect`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Run {
+    /// Samples and events.
+    pub log: RunLog,
+    /// How it ended.
+    pub outcome: RunOutcome,
+}
+
+/// A scenario ready to run: its graph and its topology switches built and checked.
 #[derive(Debug)]
 pub struct Runner {
     scenario: Scenario,
     graph: Graph,
     switches: Vec<(u64, Graph)>,
-    laws: Vec<Arc<dyn AttitudeLaw>>,
 }
 
 impl Runner {
-    /// Prepares a run with the laws the scenario names ([`crate::laws::build_all`]).
+    /// Prepares a run.
     ///
     /// # Errors
-    /// [`SimError::Scenario`] when a law cannot be built (gains rejected by the core's
-    /// `try_new`, or a law kind this build does not have), or [`SimError::Config`]
-    /// for a law that needs a connected graph on a disconnected one.
+    /// [`SimError::Scenario`] for a bad explicit edge list, [`SimError::Config`] for a
+    /// law that needs a connected graph on a disconnected one.
     pub fn new(scenario: Scenario) -> Result<Self, SimError> {
-        let laws = crate::laws::build_all(&scenario)?;
-        Self::with_built(scenario, laws)
-    }
-
-    /// Prepares a run with laws from `factory` (for laws defined outside this crate).
-    ///
-    /// # Errors
-    /// Whatever `factory` returns, or [`SimError::Config`] for a law that needs a
-    /// connected graph on a disconnected one.
-    pub fn with_laws(scenario: Scenario, factory: &LawFactory<'_>) -> Result<Self, SimError> {
-        let laws = (0..scenario.agent_count())
-            .map(|k| factory(&scenario, k))
-            .collect::<Result<Vec<_>, _>>()?;
-        Self::with_built(scenario, laws)
-    }
-
-    fn with_built(scenario: Scenario, laws: Vec<Arc<dyn AttitudeLaw>>) -> Result<Self, SimError> {
         let graph = scenario.graph()?;
         let switches = scenario.topology_switches()?;
         let union = scenario.union_graph()?;
-        if laws.iter().any(|l| l.needs_connected_graph()) && !union.is_connected() {
+        let kind = scenario.kind();
+        if kind.needs_connected_graph() && !union.is_connected() {
             return Err(SimError::Config(format!(
                 "graph: law {} needs a connected graph",
-                laws[0].name()
+                kind.law_name()
             )));
         }
         Ok(Self {
             scenario,
             graph,
             switches,
-            laws,
         })
     }
 
@@ -265,26 +191,18 @@ impl Runner {
         &self.graph
     }
 
-    /// The law of agent 0 (every bundled scenario runs one law on every agent).
-    pub fn law_name(&self) -> &'static str {
-        self.laws.first().map_or("", |l| l.name())
+    /// The law's name for reports.
+    pub fn law_name(&self) -> String {
+        self.scenario.kind().law_name()
     }
 
-    /// Names of the estimate words of agent 0's law: `J_hat_rc` (row, column, 1-based)
-    /// for the 9 words of an inertia estimate, `e0, e1, …` otherwise.
-    pub fn estimate_names(&self) -> Vec<String> {
-        let n = self.laws.first().map_or(0, |l| l.estimate_len());
-        if n == 9 {
-            (0..9)
-                .map(|i| format!("J_hat_{}{}", i / 3 + 1, i % 3 + 1))
-                .collect()
-        } else {
-            (0..n).map(|i| format!("e{i}")).collect()
-        }
+    /// What the run records.
+    pub fn layout(&self) -> &Layout {
+        self.scenario.kind().layout()
     }
 
     /// One `topology_switch` event per `[[topology]]` entry (agent 0 stands for the
-    /// network), for the recording.
+    /// network).
     #[allow(clippy::cast_precision_loss)]
     pub fn switch_events(&self) -> Vec<Event> {
         self.switches
@@ -316,16 +234,17 @@ impl Runner {
             .iter()
             .map(|(step, g)| (*step as f64 * s.step, g.clone()))
             .collect();
-        Observer {
-            graph: self.graph.clone(),
-            switches,
-            laws: self.laws.clone(),
-            inertias: (0..s.agent_count()).map(|k| s.inertia(k)).collect(),
-            omega_d: Vector3::from(s.law.gains().omega_d),
-            kind: s.observer.disagreement,
-            pairs: s.observer.pairs,
-            lyapunov: s.observer.lyapunov,
-        }
+        Observer::new(self.graph.clone(), switches, s.kind().observer(s))
+    }
+
+    /// An assembly of this run's records for `hooks`.
+    pub fn assembler<'h>(&self, hooks: &'h mut dyn RunHooks) -> Assembler<'h> {
+        Assembler::new(
+            self.scenario.agent_count() as usize,
+            self.observer(),
+            hooks,
+            self.switch_events(),
+        )
     }
 
     /// Agent `k`'s slice of the scenario: all that its step loop needs, computed from
@@ -335,42 +254,15 @@ impl Runner {
     /// [`SimError::Config`] for an unknown agent.
     pub fn agent_config(&self, k: u32) -> Result<AgentConfig, SimError> {
         let s = &self.scenario;
-        let law = self
-            .laws
-            .get(k as usize)
-            .cloned()
-            .ok_or_else(|| SimError::Config(format!("no agent {k}")))?;
-        let estimates = crate::laws::initial_estimates(s, k, law.estimate_len());
-        let disturbance = match &s.disturbance {
-            DisturbanceSpec::None => Disturbance::None,
-            DisturbanceSpec::Constant { value } => Disturbance::Constant(Vector3::from(*value)),
-            DisturbanceSpec::Sinusoidal {
-                amplitude,
-                frequency,
-                phase,
-            } => Disturbance::Sinusoidal {
-                amplitude: Vector3::from(*amplitude),
-                frequency: *frequency,
-                phase: *phase,
-            },
-            DisturbanceSpec::BoundedRandom { bound } => {
-                Disturbance::bounded_random(*bound, s.seed, k)
-            }
-        };
         Ok(AgentConfig {
             index: k,
-            inertia: s.inertia(k),
-            attitude: s.initial_attitude(k),
-            omega: s.initial_rate(k),
-            estimates,
+            core: s.kind().core(k, s)?,
             neighbors: self.graph.neighbors(k as usize).to_vec(),
             switches: self
                 .switches
                 .iter()
                 .map(|(step, g)| (*step, g.neighbors(k as usize).to_vec()))
                 .collect(),
-            law,
-            disturbance,
             step: s.step,
             steps: s.steps(),
         })
@@ -392,21 +284,31 @@ impl Runner {
             .collect()
     }
 
-    /// Runs every agent in turn on this thread, over the in-process transport.
+    /// Runs the scenario to the end (or until `hooks` cancel) in memory and keeps
+    /// everything.
+    ///
+    /// # Errors
+    /// As [`Runner::run`].
+    pub fn collect(&self) -> Result<Run, SimError> {
+        let mut collector = LogCollector::new(self.scenario.agent_count() as usize);
+        let outcome = self.run(&mut collector)?;
+        Ok(Run {
+            log: collector.log,
+            outcome,
+        })
+    }
+
+    /// Runs every agent in turn on this thread, over the in-process transport,
+    /// streaming to `hooks`.
     ///
     /// # Errors
     /// [`SimError`] from the agents or the transport.
-    pub fn run(&self, hooks: &mut dyn RunHooks) -> Result<Run, SimError> {
+    pub fn run(&self, hooks: &mut dyn RunHooks) -> Result<RunOutcome, SimError> {
         let n = self.scenario.agent_count() as usize;
         let total = self.scenario.steps();
         let every = self.scenario.record.every.max(1);
-        let observer = self.observer();
         let bus = InprocBus::sequential(n);
         let mut agents = self.agents(&bus)?;
-        let mut log = RunLog {
-            agents: vec![Vec::new(); n],
-            ..RunLog::default()
-        };
         for a in &mut agents {
             a.start()?;
         }
@@ -414,12 +316,12 @@ impl Runner {
             .map(|k| self.scenario.kill_step(k))
             .collect();
         let mut alive = vec![true; n];
-        let mut samples = Vec::with_capacity(n);
-        let mut heard = Vec::new();
+        let mut samples: Vec<AgentSample> = Vec::with_capacity(n);
         let mut interrupted = false;
         let mut done = 0;
+        let mut assembler = self.assembler(hooks);
         for k in 1..=total {
-            if hooks.cancelled() {
+            if assembler.hooks().cancelled() {
                 interrupted = true;
                 break;
             }
@@ -428,72 +330,84 @@ impl Runner {
                     continue;
                 }
                 if *kill == Some(a.steps_done()) {
-                    kill_agent(a, &mut log);
+                    let killed = a.kill();
+                    a.finish(Some(killed), &mut |r| match r {
+                        Record::Event(e) => assembler.event(e),
+                        Record::Done(c) => assembler.count(c),
+                        Record::Sample(_) => {}
+                    });
                     *live = false;
                     continue;
                 }
                 a.step()?;
                 // Collected while the agent is in cache (a second sweep over a large
-                // network costs a cache miss per agent), recorded after this step's
-                // kills as before.
-                heard.extend(a.transport_mut().take_events());
+                // network costs a cache miss per agent).
+                for e in a.take_events() {
+                    assembler.event(e);
+                }
             }
-            log.events.append(&mut heard);
             done = k;
             if (k - 1).is_multiple_of(every) {
-                samples.clear();
-                samples.extend(
-                    agents
-                        .iter()
-                        .zip(&alive)
-                        .filter(|(_, l)| **l)
-                        .map(|(a, _)| a.last_sample()),
-                );
-                record(&observer, &samples, &mut log, hooks);
+                fill(&mut samples, agents.iter().zip(&alive), |a, s| {
+                    a.last_sample_into(s);
+                });
+                assembler.instant(&samples);
             }
-            hooks.progress(k, total);
+            assembler.hooks().progress(k, total);
         }
         samples.clear();
         for (a, live) in agents.iter_mut().zip(&alive) {
             if *live {
                 samples.push(a.final_sample()?);
+                for e in a.take_events() {
+                    assembler.event(e);
+                }
             }
         }
-        record(&observer, &samples, &mut log, hooks);
-        add_drop_events(&agents, &mut log);
-        log.events.extend(self.switch_events());
-        log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
-        let missed_messages = agents.iter().map(AgentRunner::missed_messages).sum();
-        Ok(Run {
-            log,
-            steps: done,
-            missed_messages,
-            interrupted,
-        })
+        assembler.instant(&samples);
+        for (a, live) in agents.iter_mut().zip(&alive) {
+            if *live {
+                a.finish(None, &mut |r| match r {
+                    Record::Event(e) => assembler.event(e),
+                    Record::Done(c) => assembler.count(c),
+                    Record::Sample(_) => {}
+                });
+            }
+        }
+        Ok(RunOutcome::new(done, interrupted, assembler.finish()))
     }
 
     /// Runs the agents on `threads` threads (agents dealt round-robin), each agent in
     /// its own lockstep loop over the in-process transport. Same arithmetic as
-    /// [`Runner::run`], hence the same log, bit for bit.
+    /// [`Runner::run`], hence the same hooks' calls, bit for bit.
     ///
     /// # Errors
     /// [`SimError`] from the agents or the transport, [`SimError::AgentThread`] if an
     /// agent thread panicked.
-    pub fn run_threaded(&self, threads: usize) -> Result<Run, SimError> {
-        self.run_threaded_until(threads, &AtomicBool::new(false))
+    pub fn run_threaded(
+        &self,
+        threads: usize,
+        hooks: &mut dyn RunHooks,
+    ) -> Result<RunOutcome, SimError> {
+        self.run_threaded_until(threads, &AtomicBool::new(false), hooks)
     }
 
-    /// [`Runner::run_threaded`], stopping between steps once `cancel` is set (Ctrl-C):
-    /// the threads agree on a last step that none has passed (without a barrier per step),
-    /// every agent completes exactly that many, and the run ends as
-    /// [`Runner::run`] ends when its hooks cancel — final samples taken, the log
-    /// consistent, [`Run::interrupted`] set. The log is then the one of the
+    /// [`Runner::run_threaded`], stopping between steps once `cancel` is set (Ctrl-C)
+    /// or `hooks` cancel: the threads agree on a last step that none has passed
+    /// (without a barrier per step), every agent completes exactly that many, and the
+    /// run ends as [`Runner::run`] ends when its hooks cancel — final samples taken,
+    /// [`RunOutcome::interrupted`] set; the hooks then saw what they see from the
     /// sequential run stopped after the same step, bit for bit.
     ///
     /// # Errors
     /// As [`Runner::run_threaded`].
     #[allow(clippy::too_many_lines)] // the thread body and the assembly read best together
-    pub fn run_threaded_until(&self, threads: usize, cancel: &AtomicBool) -> Result<Run, SimError> {
+    pub fn run_threaded_until(
+        &self,
+        threads: usize,
+        cancel: &AtomicBool,
+        hooks: &mut dyn RunHooks,
+    ) -> Result<RunOutcome, SimError> {
         let n = self.scenario.agent_count() as usize;
         let total = self.scenario.steps();
         let every = self.scenario.record.every.max(1);
@@ -506,14 +420,18 @@ impl Runner {
         let scenario = &self.scenario;
         let stop = StopAgreement::new(cancel, threads);
         let stop = &stop;
-        let per_agent: Vec<PerAgent> = std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::sync_channel::<(u32, Record)>(4 * n + 64);
+        let mut assembler = self.assembler(hooks);
+        let result = std::thread::scope(|scope| {
             let handles: Vec<_> = groups
                 .into_iter()
                 .enumerate()
                 .map(|(t, mut group)| {
-                    let h = scope.spawn(move || -> Result<Vec<PerAgent>, SimError> {
-                        let mut out: Vec<Vec<AgentSample>> = vec![Vec::new(); group.len()];
-                        let mut logs: Vec<RunLog> = vec![RunLog::default(); group.len()];
+                    let tx = tx.clone();
+                    scope.spawn(move || -> Result<(), SimError> {
+                        let send = |k: u32, r: Record| {
+                            let _ = tx.send((k, r));
+                        };
                         let mut alive = vec![true; group.len()];
                         for a in &mut group {
                             a.start()?;
@@ -522,99 +440,87 @@ impl Runner {
                             if !stop.allows(t, k) {
                                 break;
                             }
-                            for (((a, o), l), live) in group
-                                .iter_mut()
-                                .zip(out.iter_mut())
-                                .zip(logs.iter_mut())
-                                .zip(alive.iter_mut())
-                            {
+                            for (a, live) in group.iter_mut().zip(alive.iter_mut()) {
                                 if !*live {
                                     continue;
                                 }
-                                if scenario.kill_step(a.index()) == Some(a.steps_done()) {
-                                    kill_agent(a, l);
+                                let me = a.index();
+                                if scenario.kill_step(me) == Some(a.steps_done()) {
+                                    let killed = a.kill();
+                                    a.finish(Some(killed), &mut |r| send(me, r));
                                     *live = false;
                                     continue;
                                 }
                                 a.step()?;
-                                l.events.extend(a.transport_mut().take_events());
+                                for e in a.take_events() {
+                                    send(me, Record::Event(e));
+                                }
                                 if (a.steps_done() - 1).is_multiple_of(every) {
-                                    o.push(a.last_sample());
+                                    send(me, Record::Sample(a.last_sample()));
                                 }
                             }
                         }
-                        for (((a, o), l), live) in group
-                            .iter_mut()
-                            .zip(out.iter_mut())
-                            .zip(logs.iter_mut())
-                            .zip(&alive)
-                        {
+                        for (a, live) in group.iter_mut().zip(&alive) {
                             if *live {
-                                o.push(a.final_sample()?);
+                                let me = a.index();
+                                let last = a.final_sample()?;
+                                for e in a.take_events() {
+                                    send(me, Record::Event(e));
+                                }
+                                send(me, Record::Sample(last));
+                                a.finish(None, &mut |r| send(me, r));
                             }
-                            add_drop_events(std::slice::from_ref(a), l);
                         }
-                        Ok(group
-                            .iter()
-                            .zip(out)
-                            .zip(logs)
-                            .map(|((a, o), l)| (a.index(), o, a.missed_messages(), l.events))
-                            .collect())
-                    });
-                    (t, h)
+                        Ok(())
+                    })
                 })
                 .collect();
-            let mut all = Vec::with_capacity(n);
-            for (t, h) in handles {
+            drop(tx);
+            for (k, record) in rx {
+                assembler.push(k, record);
+                if assembler.hooks().cancelled() {
+                    cancel.store(true, Ordering::Relaxed);
+                }
+            }
+            let mut first = Ok(());
+            for (t, h) in handles.into_iter().enumerate() {
                 let r = h
                     .join()
-                    .map_err(|_| SimError::AgentThread(u32::try_from(t).unwrap_or(u32::MAX)))?;
-                all.extend(r?);
-            }
-            Ok::<_, SimError>(all)
-        })?;
-        let mut per_agent = per_agent;
-        per_agent.sort_by_key(|(k, _, _, _)| *k);
-        let observer = self.observer();
-        let count = per_agent
-            .iter()
-            .map(|(_, s, _, _)| s.len())
-            .max()
-            .unwrap_or(0);
-        let mut log = RunLog {
-            agents: vec![Vec::new(); n],
-            ..RunLog::default()
-        };
-        let mut hooks = NoHooks;
-        let mut samples = Vec::with_capacity(n);
-        for i in 0..count {
-            samples.clear();
-            // Killed agents stop early; the last instant is everyone's final sample.
-            let last = i + 1 == count;
-            samples.extend(per_agent.iter().filter_map(|(_, s, _, _)| {
-                if last && s.len() < count {
-                    None
-                } else {
-                    s.get(i).cloned()
+                    .map_err(|_| SimError::AgentThread(u32::try_from(t).unwrap_or(u32::MAX)))
+                    .and_then(|r| r);
+                if first.is_ok() {
+                    first = r;
                 }
-            }));
-            record(&observer, &samples, &mut log, &mut hooks);
-        }
-        log.events = per_agent
-            .iter()
-            .flat_map(|(_, _, _, e)| e.iter().cloned())
-            .chain(self.switch_events())
-            .collect();
-        log.events.sort_by(|a, b| a.time.total_cmp(&b.time));
-        let missed_messages = per_agent.iter().map(|(_, _, m, _)| m).sum();
+            }
+            first
+        });
+        result?;
         let steps = stop.last().map_or(total, |last| last.min(total));
-        Ok(Run {
-            log,
-            steps,
-            missed_messages,
-            interrupted: steps < total,
-        })
+        Ok(RunOutcome::new(steps, steps < total, assembler.finish()))
     }
+}
+
+/// `out` refilled with one sample per live agent, written by `write` into the buffers
+/// already there.
+fn fill<'a, T: Transport + 'a>(
+    out: &mut Vec<AgentSample>,
+    agents: impl Iterator<Item = (&'a AgentRunner<T>, &'a bool)>,
+    write: impl Fn(&AgentRunner<T>, &mut AgentSample),
+) {
+    let mut used = 0;
+    for (a, live) in agents {
+        if !*live {
+            continue;
+        }
+        if out.len() <= used {
+            out.push(AgentSample::default());
+        }
+        if let Some(s) = out.get_mut(used) {
+            write(a, s);
+        }
+        used += 1;
+    }
+    out.truncate(used);
 }
 
 /// How the agent threads of [`Runner::run_threaded_until`] agree on the last step of a
@@ -689,54 +595,4 @@ impl<'a> StopAgreement<'a> {
         let last = self.last.load(Ordering::SeqCst);
         (last != u64::MAX).then_some(last)
     }
-}
-
-/// Kills agent `a` now (it publishes nothing more) and records it.
-fn kill_agent(a: &mut AgentRunner<LinkFaults<InprocEndpoint>>, log: &mut RunLog) {
-    a.transport().inner().die();
-    let time = a.last_sample().time;
-    log.events.push(Event {
-        time,
-        agent: a.index(),
-        kind: "agent_killed".to_owned(),
-        detail: format!(
-            "agent {} killed by the scenario after {} steps",
-            a.index(),
-            a.steps_done()
-        ),
-    });
-}
-
-/// One `message_dropped` event per agent whose incoming links lost messages.
-fn add_drop_events(agents: &[AgentRunner<LinkFaults<InprocEndpoint>>], log: &mut RunLog) {
-    for a in agents {
-        let lost = a.transport().dropped_total();
-        if lost > 0 {
-            log.events.push(Event {
-                time: a.last_sample().time,
-                agent: a.index(),
-                kind: "message_dropped".to_owned(),
-                detail: format!(
-                    "{lost} incoming messages lost on the links of agent {}",
-                    a.index()
-                ),
-            });
-        }
-    }
-}
-
-fn record(
-    observer: &Observer,
-    samples: &[AgentSample],
-    log: &mut RunLog,
-    hooks: &mut dyn RunHooks,
-) {
-    let net = observer.observe(samples);
-    hooks.sample(samples, &net);
-    for s in samples {
-        if let Some(series) = log.agents.get_mut(s.agent as usize) {
-            series.push(s.clone());
-        }
-    }
-    log.network.push(net);
 }

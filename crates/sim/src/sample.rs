@@ -1,7 +1,6 @@
-//! What a run produces per step: one sample per agent, one for the network, and events.
-//!
-//! The runner fills these; the recorder writes them to MCAP as they come and the
-//! plots and summary read them back from a [`RunLog`].
+//! What a run produces: one sample per agent and sampling instant, one network sample
+//! per instant, and events. Every value is a named vector; the names come from the
+//! agent kind's [`Layout`](crate::kinds::Layout).
 
 /// One agent's state at one instant, as recorded.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -10,28 +9,22 @@ pub struct AgentSample {
     pub agent: u32,
     /// Simulation time \[s\].
     pub time: f64,
-    /// Attitude as a unit quaternion `(w, x, y, z)`, `w ≥ 0`.
-    pub attitude: [f64; 4],
-    /// Body rate `Ω` \[rad/s\].
-    pub omega: [f64; 3],
-    /// Applied control torque `u` \[N·m\], body axes.
-    pub torque: [f64; 3],
-    /// The law's estimates, flattened (for example `Ĵ` row-major), empty if none.
+    /// The plant's state words (a rigid body: `q_w, q_x, q_y, q_z, omega_x, …`).
+    pub state: Vec<f64>,
+    /// The command applied at that instant (a rigid body: the torque `u`).
+    pub command: Vec<f64>,
+    /// The law's estimates (for example `Ĵ` row by row), empty if none.
     pub estimates: Vec<f64>,
 }
 
-/// Network-wide metrics at one instant, computed by the observer (never read by a law).
+/// Network-wide metrics at one instant, computed by the observer (never read by a law),
+/// in the order of the kind's [`Layout::metrics`](crate::kinds::Layout::metrics).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct NetworkSample {
     /// Simulation time \[s\].
     pub time: f64,
-    /// Attitude disagreement of the network (the law's potential, e.g. (3.46) or
-    /// (3.177)); for a tracking law the attitude tracking error `Ψ` (3.101).
-    pub disagreement: f64,
-    /// Value of the law's Lyapunov function.
-    pub lyapunov: f64,
-    /// Largest `‖Ω_k − Ω_d‖` over the agents (tracking: `‖e_ω‖` (3.100)) \[rad/s\].
-    pub rate_error: f64,
+    /// One value per metric.
+    pub values: Vec<f64>,
 }
 
 /// Something that happened during a run: a fault, a detected death, a rejected message.
@@ -47,11 +40,13 @@ pub struct Event {
     pub detail: String,
 }
 
-/// Everything a run produced, in memory: per-agent series and network series, sampled
-/// at the recording interval.
+/// Everything a run produced, in memory: per-agent series and network series at the
+/// sampling instants, and the events (time order). Collected only on request
+/// ([`crate::runner::LogCollector`]): a run streams its samples to its hooks and keeps
+/// none of them itself.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunLog {
-    /// Per agent, its samples in time order.
+    /// Per agent, its samples in time order (a killed agent's series ends early).
     pub agents: Vec<Vec<AgentSample>>,
     /// Network samples in time order.
     pub network: Vec<NetworkSample>,

@@ -1,82 +1,48 @@
-//! The summary of a run: what converged, when, and the final state. Deterministic: a
-//! pure function of the run log and the scenario, no wall-clock in it.
+//! The summary of a run: what converged, when, and the final state, from running
+//! statistics of the samples as they stream by (nothing is kept but one sample per
+//! agent). Deterministic: a pure function of the run and the scenario, no wall-clock
+//! in it.
+
+use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::runner::Run;
-use crate::sample::{AgentSample, NetworkSample};
+use crate::kinds::Layout;
+use crate::runner::{RunHooks, RunOutcome};
+use crate::sample::{AgentSample, Event, NetworkSample};
 use crate::scenario::Scenario;
-use crate::tracking::TrackingReference;
 
-/// The network metrics at one instant.
+/// One network metric over a run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Metrics {
-    /// Time \[s\].
-    pub time: f64,
-    /// Disagreement (the observer's function); for a tracking law the attitude
-    /// tracking error `Ψ = ½ tr(K_p(I − R_rᵀR))` (3.101).
-    pub disagreement: f64,
-    /// Lyapunov value of the law.
-    pub lyapunov: f64,
-    /// `max_k ‖Ω_k − Ω_d‖`, for a tracking law `max_k ‖e_ω,k‖` (3.100) \[rad/s\].
-    pub rate_error: f64,
-}
-
-impl From<&NetworkSample> for Metrics {
-    fn from(s: &NetworkSample) -> Self {
-        Self {
-            time: s.time,
-            disagreement: s.disagreement,
-            lyapunov: s.lyapunov,
-            rate_error: s.rate_error,
-        }
-    }
-}
-
-/// Worst values over the tail window `t ≥ from`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Tail {
-    /// Start of the window \[s\].
-    pub from: f64,
-    /// Largest rate error in the window \[rad/s\].
-    pub max_rate_error: f64,
-    /// Largest disagreement in the window.
-    pub max_disagreement: f64,
-    /// Largest `|Ω_k,i − Ω_d,i|` over agents `k` and axes `i` in the window; for a
-    /// tracking law the components of `e_ω = ω − RᵀR_r ω_r` (3.100) against the
-    /// scenario's reference \[rad/s\].
-    pub max_component_error: f64,
-    /// Per body axis `i`, the largest `|Ω_k,i − Ω_d,i|` (tracking: `|e_ω,i|`) over
-    /// agents `k` in the window \[rad/s\].
-    pub max_axis_error: [f64; 3],
-}
-
-/// The attitude tracking error `e_R` (3.104) of a tracking run against its reference
-/// `R_r(t)` (the rate error `e_ω` (3.100) is in [`Metrics::rate_error`] and
-/// [`Tail::max_axis_error`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct TrackingErrors {
-    /// `max_k ‖e_R,k‖` at `t = 0`.
-    pub initial_attitude_error: f64,
-    /// `max_k ‖e_R,k‖` at the end.
-    pub final_attitude_error: f64,
-    /// Largest `‖e_R,k‖` over agents `k` in the tail window.
-    pub tail_max_attitude_error: f64,
-    /// Per body axis `i`, the largest `|e_R,k,i|` over agents `k` in the tail window.
-    pub tail_max_attitude_axis_error: [f64; 3],
+pub struct MetricSummary {
+    /// At the first sampling instant.
+    pub initial: f64,
+    /// At the last.
+    #[serde(rename = "final")]
+    pub last: f64,
+    /// The largest value.
+    pub max: f64,
+    /// The smallest value.
+    pub min: f64,
+    /// The largest value in the tail window (`t ≥ tail_from`).
+    pub tail_max: f64,
+    /// The largest increase between consecutive instants (≤ 0 up to integration error
+    /// for a Lyapunov function that the theorem says is non-increasing), 0 with fewer
+    /// than two instants.
+    pub max_increase: f64,
 }
 
 /// When the metrics entered their tolerance for good (first sample after which they
-/// stay below it), `None` if they had not by the end.
+/// stay below it), `None` if they had not by the end (or the kind has no such metric).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Convergence {
-    /// Tolerance on the rate error \[rad/s\].
+    /// Tolerance on the metric `rate_error`.
     pub rate_tolerance: f64,
-    /// Time the rate error settled below its tolerance \[s\].
+    /// Time it settled below its tolerance \[s\].
     pub rate_time: Option<f64>,
-    /// Tolerance on the disagreement.
+    /// Tolerance on the metric `disagreement`.
     pub disagreement_tolerance: f64,
-    /// Time the disagreement settled below its tolerance \[s\].
+    /// Time it settled below its tolerance \[s\].
     pub disagreement_time: Option<f64>,
 }
 
@@ -90,23 +56,35 @@ pub struct Counts {
     /// Steps carried out.
     pub steps: u64,
     /// Sampling instants.
-    pub samples: usize,
+    pub samples: u64,
     /// Events logged.
-    pub events: usize,
+    pub events: u64,
     /// Neighbour messages missing when needed.
     pub missed_messages: u64,
+    /// Neighbour messages refused (another kind, version or length).
+    pub rejected_messages: u64,
 }
 
-/// One agent at the end of the run.
+/// The metrics at one of the scenario's checkpoints.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Checkpoint {
+    /// The time of the instant \[s\].
+    pub time: f64,
+    /// Every metric there.
+    pub values: BTreeMap<String, f64>,
+}
+
+/// One agent at the end of the run (a killed agent: at its last sample).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AgentFinal {
     /// Index.
     pub agent: u32,
-    /// Final body rate `Ω` \[rad/s\].
-    pub omega: [f64; 3],
-    /// Final attitude `(w, x, y, z)`.
-    pub attitude: [f64; 4],
-    /// Final estimates (flattened; empty for laws without).
+    /// Time of the sample \[s\].
+    pub time: f64,
+    /// Its state words, named by [`Summary::state_names`].
+    pub state: Vec<f64>,
+    /// Its estimate words, named by [`Summary::estimate_names`] (empty for laws
+    /// without).
     pub estimates: Vec<f64>,
 }
 
@@ -115,6 +93,8 @@ pub struct AgentFinal {
 pub struct Summary {
     /// Scenario name.
     pub scenario: String,
+    /// Agent kind.
+    pub kind: String,
     /// Law name.
     pub law: String,
     /// Master seed.
@@ -127,128 +107,36 @@ pub struct Summary {
     pub interrupted: bool,
     /// Counts.
     pub counts: Counts,
-    /// Metrics at `t = 0`.
-    pub initial: Metrics,
-    /// Metrics at the end.
-    #[serde(rename = "final")]
-    pub last: Metrics,
-    /// Largest disagreement over the run.
-    pub max_disagreement: f64,
-    /// Largest increase of the Lyapunov value between consecutive samples (≤ 0 up
-    /// to integration error where the theorem says it is non-increasing).
-    pub max_lyapunov_increase: f64,
-    /// The tail window.
-    pub tail: Tail,
+    /// Time of the first sampling instant \[s\].
+    pub start: f64,
+    /// Time of the last \[s\].
+    pub end: f64,
+    /// Start of the tail window \[s\] (default: the last 20 % of the run).
+    pub tail_from: f64,
+    /// Every network metric over the run, by name.
+    pub metrics: BTreeMap<String, MetricSummary>,
     /// Settling times.
     pub convergence: Convergence,
     /// Metrics at the scenario's checkpoints (the first sample at or after each).
-    pub checkpoints: Vec<Metrics>,
+    pub checkpoints: Vec<Checkpoint>,
+    /// The names of the agents' state words.
+    pub state_names: Vec<String>,
+    /// The names of their estimate words.
+    pub estimate_names: Vec<String>,
     /// Every agent's final state.
     pub agents: Vec<AgentFinal>,
-    /// The attitude tracking error, for a run of the tracking law (absent otherwise).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tracking: Option<TrackingErrors>,
 }
 
 impl Summary {
-    /// Summarises `run` of `scenario` (law named `law`, graph of `edges` edges).
-    pub fn new(scenario: &Scenario, law: &str, edges: usize, run: &Run) -> Self {
-        let net = &run.log.network;
-        let zero = Metrics {
-            time: 0.0,
-            disagreement: 0.0,
-            lyapunov: 0.0,
-            rate_error: 0.0,
-        };
-        let initial = net.first().map_or(zero, Metrics::from);
-        let last = net.last().map_or(zero, Metrics::from);
-        let tail_from = scenario
-            .summary
-            .tail_from
-            .unwrap_or(0.8 * scenario.duration);
-        let reference = TrackingReference::of(scenario);
-        let max_axis_error = max_rate_axis_error(
-            reference.as_ref(),
-            scenario.law.gains().omega_d,
-            &run.log.agents,
-            tail_from,
-        );
-        let tracking = reference
-            .as_ref()
-            .map(|r| tracking_errors(r, &run.log.agents, tail_from));
-        let max_component_error = max_axis_error.iter().copied().fold(0.0, f64::max);
-        let in_tail = || net.iter().filter(|s| s.time >= tail_from);
-        let tail = Tail {
-            from: tail_from,
-            max_rate_error: in_tail().map(|s| s.rate_error).fold(0.0, f64::max),
-            max_disagreement: in_tail().map(|s| s.disagreement).fold(0.0, f64::max),
-            max_component_error,
-            max_axis_error,
-        };
-        let settle = |tol: f64, f: fn(&NetworkSample) -> f64| -> Option<f64> {
-            let mut t = None;
-            for s in net.iter().rev() {
-                if f(s) <= tol {
-                    t = Some(s.time);
-                } else {
-                    break;
-                }
-            }
-            t
-        };
-        let convergence = Convergence {
-            rate_tolerance: scenario.summary.rate_tolerance,
-            rate_time: settle(scenario.summary.rate_tolerance, |s| s.rate_error),
-            disagreement_tolerance: scenario.summary.disagreement_tolerance,
-            disagreement_time: settle(scenario.summary.disagreement_tolerance, |s| s.disagreement),
-        };
-        let checkpoints = scenario
-            .summary
-            .checkpoints
-            .iter()
-            .filter_map(|&t| net.iter().find(|s| s.time >= t - 1e-9).map(Metrics::from))
-            .collect();
-        let agents = run
-            .log
-            .agents
-            .iter()
-            .filter_map(|series| series.last())
-            .map(|s| AgentFinal {
-                agent: s.agent,
-                omega: s.omega,
-                attitude: s.attitude,
-                estimates: s.estimates.clone(),
-            })
-            .collect();
-        Self {
-            scenario: scenario.name.clone(),
-            law: law.to_owned(),
-            seed: scenario.seed,
-            step: scenario.step,
-            duration: scenario.duration,
-            interrupted: run.interrupted,
-            counts: Counts {
-                agents: run.log.agents.len(),
-                edges,
-                steps: run.steps,
-                samples: net.len(),
-                events: run.log.events.len(),
-                missed_messages: run.missed_messages,
-            },
-            initial,
-            last,
-            max_disagreement: net.iter().map(|s| s.disagreement).fold(0.0, f64::max),
-            max_lyapunov_increase: net
-                .windows(2)
-                .map(|w| w[1].lyapunov - w[0].lyapunov)
-                .reduce(f64::max)
-                .unwrap_or(0.0),
-            tail,
-            convergence,
-            checkpoints,
-            agents,
-            tracking,
-        }
+    /// A metric by name.
+    pub fn metric(&self, name: &str) -> Option<&MetricSummary> {
+        self.metrics.get(name)
+    }
+
+    /// Agent `k`'s final state word `name`.
+    pub fn final_state(&self, k: usize, name: &str) -> Option<f64> {
+        let i = self.state_names.iter().position(|n| n == name)?;
+        self.agents.get(k)?.state.get(i).copied()
     }
 
     /// The summary as pretty JSON.
@@ -257,53 +145,236 @@ impl Summary {
     }
 }
 
-/// Per body axis, the largest rate error over the agents' samples at `t ≥ tail_from`:
-/// `|Ω_i − Ω_d,i|`, or `|e_ω,i|` (3.100) against the reference of a tracking run.
-fn max_rate_axis_error(
-    reference: Option<&TrackingReference>,
-    omega_d: [f64; 3],
-    agents: &[Vec<AgentSample>],
-    tail_from: f64,
-) -> [f64; 3] {
-    let mut max = [0.0_f64; 3];
-    for s in agents.iter().flatten().filter(|s| s.time >= tail_from) {
-        let e: [f64; 3] = match reference {
-            Some(r) => r.errors(s).1.into(),
-            None => [0, 1, 2].map(|i| s.omega[i] - omega_d[i]),
-        };
-        for (m, e) in max.iter_mut().zip(e) {
-            *m = m.max(e.abs());
-        }
-    }
-    max
+/// A metric's running statistics.
+#[derive(Clone, Copy, Debug)]
+struct Running {
+    initial: Option<f64>,
+    last: f64,
+    max: f64,
+    min: f64,
+    tail_max: f64,
+    max_increase: Option<f64>,
+    /// Since when it has stayed within its tolerance.
+    settled: Option<f64>,
 }
 
-/// `e_R` (3.104) of every agent's samples against the reference.
-fn tracking_errors(
-    reference: &TrackingReference,
-    agents: &[Vec<AgentSample>],
-    tail_from: f64,
-) -> TrackingErrors {
-    let norm_at = |pick: fn(&[AgentSample]) -> Option<&AgentSample>| {
-        agents
-            .iter()
-            .filter_map(|series| pick(series))
-            .map(|s| reference.errors(s).0.norm())
-            .fold(0.0, f64::max)
-    };
-    let mut tail_max = 0.0_f64;
-    let mut axes = [0.0_f64; 3];
-    for s in agents.iter().flatten().filter(|s| s.time >= tail_from) {
-        let e_r = reference.errors(s).0;
-        tail_max = tail_max.max(e_r.norm());
-        for (m, e) in axes.iter_mut().zip(e_r.iter()) {
-            *m = m.max(e.abs());
+impl Running {
+    fn new() -> Self {
+        Self {
+            initial: None,
+            last: 0.0,
+            max: f64::NEG_INFINITY,
+            min: f64::INFINITY,
+            tail_max: f64::NEG_INFINITY,
+            max_increase: None,
+            settled: None,
         }
     }
-    TrackingErrors {
-        initial_attitude_error: norm_at(<[AgentSample]>::first),
-        final_attitude_error: norm_at(<[AgentSample]>::last),
-        tail_max_attitude_error: tail_max,
-        tail_max_attitude_axis_error: axes,
+
+    fn add(&mut self, t: f64, x: f64, tail: bool, tolerance: Option<f64>) {
+        if self.initial.is_some() {
+            let d = x - self.last;
+            self.max_increase = Some(self.max_increase.map_or(d, |m| m.max(d)));
+        } else {
+            self.initial = Some(x);
+        }
+        self.last = x;
+        self.max = self.max.max(x);
+        self.min = self.min.min(x);
+        if tail {
+            self.tail_max = self.tail_max.max(x);
+        }
+        if let Some(tol) = tolerance {
+            if x <= tol {
+                self.settled.get_or_insert(t);
+            } else {
+                self.settled = None;
+            }
+        }
     }
+
+    fn finish(&self) -> MetricSummary {
+        let or0 = |x: f64| if x.is_finite() { x } else { 0.0 };
+        MetricSummary {
+            initial: self.initial.unwrap_or(0.0),
+            last: self.last,
+            max: or0(self.max),
+            min: or0(self.min),
+            tail_max: or0(self.tail_max),
+            max_increase: self.max_increase.unwrap_or(0.0),
+        }
+    }
+}
+
+/// The running statistics of a run, fed as a [`RunHooks`]; [`SummaryBuilder::finish`]
+/// gives the [`Summary`].
+#[derive(Debug)]
+pub struct SummaryBuilder {
+    names: Vec<String>,
+    running: Vec<Running>,
+    tolerances: Vec<Option<f64>>,
+    tail_from: f64,
+    checkpoints: Vec<(f64, Option<Checkpoint>)>,
+    last: Vec<Option<AgentSample>>,
+    start: Option<f64>,
+    end: f64,
+    layout: Layout,
+    head: Head,
+}
+
+#[derive(Debug)]
+struct Head {
+    scenario: String,
+    kind: String,
+    law: String,
+    seed: u64,
+    step: f64,
+    duration: f64,
+    edges: usize,
+    rate_tolerance: f64,
+    disagreement_tolerance: f64,
+}
+
+impl SummaryBuilder {
+    /// The summary of a run of `scenario` on a graph of `edges` edges.
+    pub fn new(scenario: &Scenario, edges: usize) -> Self {
+        let layout = scenario.kind().layout().clone();
+        let names = layout.metric_names();
+        let s = &scenario.summary;
+        let tolerances = names
+            .iter()
+            .map(|n| match n.as_str() {
+                "rate_error" => Some(s.rate_tolerance),
+                "disagreement" => Some(s.disagreement_tolerance),
+                _ => None,
+            })
+            .collect();
+        Self {
+            running: vec![Running::new(); names.len()],
+            names,
+            tolerances,
+            tail_from: s.tail_from.unwrap_or(0.8 * scenario.duration),
+            checkpoints: s.checkpoints.iter().map(|t| (*t, None)).collect(),
+            last: vec![None; scenario.agent_count() as usize],
+            start: None,
+            end: 0.0,
+            layout,
+            head: Head {
+                scenario: scenario.name.clone(),
+                kind: scenario.kind().name().to_owned(),
+                law: scenario.kind().law_name(),
+                seed: scenario.seed,
+                step: scenario.step,
+                duration: scenario.duration,
+                edges,
+                rate_tolerance: s.rate_tolerance,
+                disagreement_tolerance: s.disagreement_tolerance,
+            },
+        }
+    }
+
+    /// The summary, with the outcome's counts.
+    pub fn finish(&self, outcome: &RunOutcome) -> Summary {
+        let metrics: BTreeMap<String, MetricSummary> = self
+            .names
+            .iter()
+            .zip(&self.running)
+            .map(|(n, r)| (n.clone(), r.finish()))
+            .collect();
+        let settled = |name: &str| {
+            self.names
+                .iter()
+                .position(|n| n == name)
+                .and_then(|i| self.running.get(i))
+                .and_then(|r| r.settled)
+        };
+        let agents = self
+            .last
+            .iter()
+            .flatten()
+            .map(|s| AgentFinal {
+                agent: s.agent,
+                time: s.time,
+                state: s.state.clone(),
+                estimates: s.estimates.clone(),
+            })
+            .collect();
+        let h = &self.head;
+        Summary {
+            scenario: h.scenario.clone(),
+            kind: h.kind.clone(),
+            law: h.law.clone(),
+            seed: h.seed,
+            step: h.step,
+            duration: h.duration,
+            interrupted: outcome.interrupted,
+            counts: Counts {
+                agents: self.last.len(),
+                edges: h.edges,
+                steps: outcome.steps,
+                samples: outcome.instants,
+                events: outcome.events,
+                missed_messages: outcome.counts.missed,
+                rejected_messages: outcome.counts.rejected,
+            },
+            start: self.start.unwrap_or(0.0),
+            end: self.end,
+            tail_from: self.tail_from,
+            metrics,
+            convergence: Convergence {
+                rate_tolerance: h.rate_tolerance,
+                rate_time: settled("rate_error"),
+                disagreement_tolerance: h.disagreement_tolerance,
+                disagreement_time: settled("disagreement"),
+            },
+            checkpoints: self
+                .checkpoints
+                .iter()
+                .filter_map(|(_, c)| c.clone())
+                .collect(),
+            state_names: self.layout.state.clone(),
+            estimate_names: self.layout.estimates.clone(),
+            agents,
+        }
+    }
+}
+
+impl RunHooks for SummaryBuilder {
+    fn instant(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+        let t = network.time;
+        self.start.get_or_insert(t);
+        self.end = t;
+        let tail = t >= self.tail_from;
+        for ((r, x), tol) in self
+            .running
+            .iter_mut()
+            .zip(&network.values)
+            .zip(&self.tolerances)
+        {
+            r.add(t, *x, tail, *tol);
+        }
+        for (at, c) in &mut self.checkpoints {
+            if c.is_none() && t >= *at - 1e-9 {
+                *c = Some(Checkpoint {
+                    time: t,
+                    values: self
+                        .names
+                        .iter()
+                        .zip(&network.values)
+                        .map(|(n, v)| (n.clone(), *v))
+                        .collect(),
+                });
+            }
+        }
+        for s in agents {
+            if let Some(slot) = self.last.get_mut(s.agent as usize) {
+                match slot {
+                    Some(old) => old.clone_from(s),
+                    None => *slot = Some(s.clone()),
+                }
+            }
+        }
+    }
+
+    fn event(&mut self, _event: &Event) {}
 }

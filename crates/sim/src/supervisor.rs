@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 
 use formation_wire::StateMessage;
 
+use crate::agent::{Counts, Record};
 use crate::sample::{AgentSample, Event};
 use crate::transport::{Transport, TransportError};
 
@@ -323,19 +324,20 @@ impl AgentLog {
         }
     }
 
-    /// Appends a sample.
+    /// Appends a sample: `S agent time n_state n_command n_estimates words…`.
     ///
     /// # Errors
     /// [`SupervisorError::Log`] on a write failure.
     pub fn sample(&mut self, s: &AgentSample) -> Result<(), SupervisorError> {
-        let mut line = format!("S\t{}\t{}", s.agent, bits(s.time));
-        for x in s
-            .attitude
-            .iter()
-            .chain(&s.omega)
-            .chain(&s.torque)
-            .chain(&s.estimates)
-        {
+        let mut line = format!(
+            "S\t{}\t{}\t{}\t{}\t{}",
+            s.agent,
+            bits(s.time),
+            s.state.len(),
+            s.command.len(),
+            s.estimates.len()
+        );
+        for x in s.state.iter().chain(&s.command).chain(&s.estimates) {
             line.push('\t');
             line.push_str(&bits(*x));
         }
@@ -360,6 +362,22 @@ impl AgentLog {
             .map_err(|err| self.io(err))
     }
 
+    /// Appends one of the agent loop's records (the end of the loop with its counts:
+    /// `D missed rejected`).
+    ///
+    /// # Errors
+    /// [`SupervisorError::Log`] on a write failure.
+    pub fn record(&mut self, r: &Record) -> Result<(), SupervisorError> {
+        match r {
+            Record::Sample(s) => self.sample(s),
+            Record::Event(e) => self.event(e),
+            Record::Done(c) => {
+                let line = format!("D\t{}\t{}\n", c.missed, c.rejected);
+                self.out.write_all(line.as_bytes()).map_err(|e| self.io(e))
+            }
+        }
+    }
+
     /// Pushes buffered lines to the file (call at least once per recorded step, so a
     /// killed agent leaves everything before its death).
     ///
@@ -377,19 +395,23 @@ fn parse_bits(s: &str) -> Option<f64> {
 fn parse_sample<'a>(mut fields: impl Iterator<Item = &'a str>) -> Option<AgentSample> {
     let agent = fields.next()?.parse().ok()?;
     let time = parse_bits(fields.next()?)?;
+    let ns: usize = fields.next()?.parse().ok()?;
+    let nc: usize = fields.next()?.parse().ok()?;
+    let ne: usize = fields.next()?.parse().ok()?;
     let values: Option<Vec<f64>> = fields.map(parse_bits).collect();
     let values = values?;
-    let (head, estimates) = values.split_at_checked(10)?;
-    let mut s = AgentSample {
+    if values.len() != ns + nc + ne {
+        return None;
+    }
+    let (state, rest) = values.split_at(ns);
+    let (command, estimates) = rest.split_at(nc);
+    Some(AgentSample {
         agent,
         time,
+        state: state.to_vec(),
+        command: command.to_vec(),
         estimates: estimates.to_vec(),
-        ..AgentSample::default()
-    };
-    s.attitude.copy_from_slice(head.get(0..4)?);
-    s.omega.copy_from_slice(head.get(4..7)?);
-    s.torque.copy_from_slice(head.get(7..10)?);
-    Some(s)
+    })
 }
 
 fn parse_event<'a>(mut fields: impl Iterator<Item = &'a str>) -> Option<Event> {
@@ -405,33 +427,87 @@ fn parse_event<'a>(mut fields: impl Iterator<Item = &'a str>) -> Option<Event> {
     })
 }
 
+fn parse_done<'a>(mut fields: impl Iterator<Item = &'a str>) -> Option<Counts> {
+    Some(Counts {
+        missed: fields.next()?.parse().ok()?,
+        rejected: fields.next()?.parse().ok()?,
+    })
+}
+
+/// Reads an agent log record by record, as it was written. A malformed or unterminated
+/// line (a process killed mid-write) ends the reading.
+pub struct AgentLogReader {
+    path: PathBuf,
+    reader: BufReader<File>,
+    line: String,
+    ended: bool,
+}
+
+impl AgentLogReader {
+    /// Opens the log at `path`.
+    ///
+    /// # Errors
+    /// [`SupervisorError::Log`] if the file cannot be opened.
+    pub fn open(path: &Path) -> Result<Self, SupervisorError> {
+        let file = File::open(path).map_err(|source| SupervisorError::Log {
+            path: path.to_owned(),
+            source,
+        })?;
+        Ok(Self {
+            path: path.to_owned(),
+            reader: BufReader::new(file),
+            line: String::new(),
+            ended: false,
+        })
+    }
+
+    /// The next record, `None` at the end (or at a torn line).
+    ///
+    /// # Errors
+    /// [`SupervisorError::Log`] if the file cannot be read.
+    pub fn next_record(&mut self) -> Result<Option<Record>, SupervisorError> {
+        if self.ended {
+            return Ok(None);
+        }
+        self.line.clear();
+        let n = self
+            .reader
+            .read_line(&mut self.line)
+            .map_err(|source| SupervisorError::Log {
+                path: self.path.clone(),
+                source,
+            })?;
+        if n == 0 || !self.line.ends_with('\n') {
+            self.ended = true;
+            return Ok(None);
+        }
+        let mut fields = self.line.trim_end_matches('\n').split('\t');
+        let parsed = match fields.next() {
+            Some("S") => parse_sample(fields).map(Record::Sample),
+            Some("E") => parse_event(fields).map(Record::Event),
+            Some("D") => parse_done(fields).map(Record::Done),
+            _ => None,
+        };
+        if parsed.is_none() {
+            self.ended = true;
+        }
+        Ok(parsed)
+    }
+}
+
 /// Reads an agent log back: its samples and events in file order. A malformed or
 /// unterminated line (a process killed mid-write) ends the reading.
 ///
 /// # Errors
 /// [`SupervisorError::Log`] if the file cannot be read.
 pub fn read_agent_log(path: &Path) -> Result<(Vec<AgentSample>, Vec<Event>), SupervisorError> {
-    let io = |source| SupervisorError::Log {
-        path: path.to_owned(),
-        source,
-    };
-    let mut reader = BufReader::new(File::open(path).map_err(io)?);
+    let mut reader = AgentLogReader::open(path)?;
     let (mut samples, mut events) = (Vec::new(), Vec::new());
-    let mut line = String::new();
-    loop {
-        line.clear();
-        let n = reader.read_line(&mut line).map_err(io)?;
-        if n == 0 || !line.ends_with('\n') {
-            break;
-        }
-        let mut fields = line.trim_end_matches('\n').split('\t');
-        let parsed = match fields.next() {
-            Some("S") => parse_sample(fields).map(|s| samples.push(s)),
-            Some("E") => parse_event(fields).map(|e| events.push(e)),
-            _ => None,
-        };
-        if parsed.is_none() {
-            break;
+    while let Some(r) = reader.next_record()? {
+        match r {
+            Record::Sample(s) => samples.push(s),
+            Record::Event(e) => events.push(e),
+            Record::Done(_) => {}
         }
     }
     Ok((samples, events))
@@ -469,9 +545,8 @@ mod tests {
         let sample = AgentSample {
             agent: 3,
             time: 0.1 + 0.2,
-            attitude: [0.5, -0.5, 0.5, f64::MIN_POSITIVE],
-            omega: [1e-300, -0.0, 3.0],
-            torque: [f64::MAX, 0.0, -1.0],
+            state: vec![0.5, -0.5, 0.5, f64::MIN_POSITIVE, 1e-300, -0.0, 3.0],
+            command: vec![f64::MAX, 0.0, -1.0],
             estimates: vec![1.0 / 3.0, 2.0],
         };
         let event = Event {

@@ -2,7 +2,8 @@
 //! same trajectory in-process and over iceoryx2, and synchronization survives them.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use formation_sim::runner::NoHooks;
+use formation_sim::runner::{LogCollector, Run};
+use formation_sim::sample::{Event, NetworkSample, RunLog};
 use formation_sim::transport::iceoryx2::Domain;
 use formation_sim::transport::iceoryx2::run::{IpcRun, run_threads};
 use formation_sim::{Runner, Scenario};
@@ -64,21 +65,61 @@ fn run_processes_cli(faults: &str, prefix: &str) -> (formation_sim::sample::RunL
     (formation_sim::record::read(&rec).unwrap(), domain)
 }
 
-fn final_disagreement(run: &formation_sim::runner::Run) -> f64 {
-    run.log.network.last().unwrap().disagreement
+/// The network disagreement of one instant.
+fn disagreement(n: &NetworkSample) -> f64 {
+    let i = ring6("").kind().layout().metric("disagreement").unwrap();
+    n.values[i]
+}
+
+fn final_disagreement(log: &RunLog) -> f64 {
+    disagreement(log.network.last().unwrap())
+}
+
+/// `events` in one order (time, agent, kind, detail), whatever the order of the run.
+fn sorted(events: &[Event]) -> Vec<Event> {
+    let mut v = events.to_vec();
+    v.sort_by(|a, b| {
+        a.time
+            .total_cmp(&b.time)
+            .then(a.agent.cmp(&b.agent))
+            .then_with(|| a.kind.cmp(&b.kind))
+            .then_with(|| a.detail.cmp(&b.detail))
+    });
+    v
+}
+
+/// The whole run of `scenario` in process, in turn on one thread.
+fn run(scenario: Scenario) -> Run {
+    Runner::new(scenario).unwrap().collect().unwrap()
+}
+
+/// The run of `runner` on `threads` in-process threads.
+fn threaded(runner: &Runner, threads: usize) -> RunLog {
+    let mut log = LogCollector::new(runner.scenario().agent_count() as usize);
+    runner.run_threaded(threads, &mut log).unwrap();
+    log.log
+}
+
+/// The run of `runner` over iceoryx2 threads in a fresh domain `prefix`.
+fn ipc_threads(runner: &Runner, prefix: &str) -> RunLog {
+    let mut log = LogCollector::new(runner.scenario().agent_count() as usize);
+    run_threads(
+        runner,
+        &IpcRun::new(Domain::unique(prefix).unwrap()),
+        &mut log,
+    )
+    .unwrap();
+    log.log
 }
 
 #[test]
 fn twenty_percent_drop_still_synchronizes_and_changes_the_trajectory() {
-    let clean = Runner::new(ring6("")).unwrap().run(&mut NoHooks).unwrap();
-    let lossy = Runner::new(ring6("[faults]\ndrop = 0.2\n"))
-        .unwrap()
-        .run(&mut NoHooks)
-        .unwrap();
+    let clean = run(ring6(""));
+    let lossy = run(ring6("[faults]\ndrop = 0.2\n"));
     assert_ne!(clean.log.agents, lossy.log.agents, "drops must matter");
-    let start = lossy.log.network.first().unwrap().disagreement;
-    let end = final_disagreement(&lossy);
-    let clean_end = final_disagreement(&clean);
+    let start = disagreement(lossy.log.network.first().unwrap());
+    let end = final_disagreement(&lossy.log);
+    let clean_end = final_disagreement(&clean.log);
     assert!(
         end < 1e-3 && end < start * 1e-4,
         "{start} -> {end} (clean {clean_end})"
@@ -92,27 +133,28 @@ fn faulty_scenario_is_bit_identical_in_process_threaded_and_over_iceoryx2_thread
         "[faults]\ndrop = 0.2\ndelay = 1\n\n[[faults.link]]\nfrom = 0\nto = 1\ndrop = 0.5\ndelay = 3\n",
     );
     let runner = Runner::new(scenario).unwrap();
-    let inproc = runner.run(&mut NoHooks).unwrap();
-    let threaded = runner.run_threaded(3).unwrap();
-    assert_eq!(threaded.log.agents, inproc.log.agents);
-    let ipc = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_fault").unwrap())).unwrap();
-    assert_eq!(ipc.log.agents, inproc.log.agents);
-    assert_eq!(ipc.log.network, inproc.log.network);
-    let end = final_disagreement(&inproc);
+    let inproc = runner.collect().unwrap();
+    let threads = threaded(&runner, 3);
+    assert_eq!(threads.agents, inproc.log.agents);
+    assert_eq!(threads.network, inproc.log.network);
+    assert_eq!(sorted(&threads.events), sorted(&inproc.log.events));
+    let ipc = ipc_threads(&runner, "fmt_fault");
+    assert_eq!(ipc.agents, inproc.log.agents);
+    assert_eq!(ipc.network, inproc.log.network);
+    assert_eq!(sorted(&ipc.events), sorted(&inproc.log.events));
+    let end = final_disagreement(&inproc.log);
     assert!(end < 1e-2, "{end}");
 }
 
 #[test]
 fn faulty_scenario_over_formation_run_processes_is_bit_identical_to_in_process() {
     let faults = "[faults]\ndrop = 0.2\ndelay = 1\n\n[[faults.link]]\nfrom = 0\nto = 1\ndrop = 0.5\ndelay = 3\n";
-    let inproc = Runner::new(ring6(faults))
-        .unwrap()
-        .run(&mut NoHooks)
-        .unwrap();
+    let inproc = run(ring6(faults));
     let (back, _) = run_processes_cli(faults, "fmt_fproc");
     assert_eq!(back.agents, inproc.log.agents);
     assert_eq!(back.network, inproc.log.network);
     assert_eq!(drops(&back.events), drops(&inproc.log.events));
+    assert_eq!(back.events, inproc.log.events);
 }
 
 #[test]
@@ -142,10 +184,10 @@ fn a_killed_agent_stops_its_neighbours_see_it_dead_and_the_survivors_synchronize
         "[faults]\ndrop = 0.1\n\n[[faults.kill]]\nagent = 2\ntime = 3.0\n",
     ))
     .unwrap();
-    let run = runner.run(&mut NoHooks).unwrap();
-    let threaded = runner.run_threaded(2).unwrap();
-    assert_eq!(threaded.log.agents, run.log.agents);
-    assert_eq!(threaded.log.network, run.log.network);
+    let run = runner.collect().unwrap();
+    let threaded = threaded(&runner, 2);
+    assert_eq!(threaded.agents, run.log.agents);
+    assert_eq!(threaded.network, run.log.network);
 
     let dead = &run.log.agents[2];
     let last = dead.last().unwrap().time;
@@ -169,30 +211,11 @@ fn a_killed_agent_stops_its_neighbours_see_it_dead_and_the_survivors_synchronize
     let seen = kinds("agent_dead");
     assert_eq!(seen, vec![2, 2]);
     assert!(!kinds("message_dropped").is_empty());
-    let mut threaded_kinds: Vec<_> = threaded
-        .log
-        .events
-        .iter()
-        .map(|e| (e.agent, e.kind.clone()))
-        .collect();
-    let mut kinds_seq: Vec<_> = run
-        .log
-        .events
-        .iter()
-        .map(|e| (e.agent, e.kind.clone()))
-        .collect();
-    threaded_kinds.sort();
-    kinds_seq.sort();
-    assert_eq!(threaded_kinds, kinds_seq);
+    // The threads report the same events.
+    assert_eq!(sorted(&threaded.events), sorted(&run.log.events));
 
-    let at_kill = run
-        .log
-        .network
-        .iter()
-        .find(|s| s.time >= 3.0)
-        .unwrap()
-        .disagreement;
-    let end = final_disagreement(&run);
+    let at_kill = disagreement(run.log.network.iter().find(|s| s.time >= 3.0).unwrap());
+    let end = final_disagreement(&run.log);
     assert!(end < 5e-3 && end < at_kill * 1e-2, "{at_kill} -> {end}");
 }
 
@@ -230,15 +253,15 @@ const KILL: &str = "[faults]\ndrop = 0.1\n\n[[faults.kill]]\nagent = 2\ntime = 3
 #[test]
 fn a_scenario_kill_over_iceoryx2_threads_is_detected_and_the_survivors_synchronize() {
     let runner = Runner::new(ring6(KILL)).unwrap();
-    let run = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_kthr").unwrap())).unwrap();
-    assert_eq!(kinds(&run.log.events, "agent_killed"), vec![2]);
-    assert_eq!(kinds(&run.log.events, "agent_dead"), vec![2, 2]);
-    let inproc = runner.run(&mut NoHooks).unwrap();
-    assert_eq!(drops(&run.log.events), drops(&inproc.log.events));
-    let full = run.log.agents[0].len();
-    assert!(run.log.agents[2].len() < full);
-    assert_eq!(run.log.network.len(), full);
-    let end = final_disagreement(&run);
+    let log = ipc_threads(&runner, "fmt_kthr");
+    assert_eq!(kinds(&log.events, "agent_killed"), vec![2]);
+    assert_eq!(kinds(&log.events, "agent_dead"), vec![2, 2]);
+    let inproc = runner.collect().unwrap();
+    assert_eq!(drops(&log.events), drops(&inproc.log.events));
+    let full = log.agents[0].len();
+    assert!(log.agents[2].len() < full);
+    assert_eq!(log.network.len(), full);
+    let end = final_disagreement(&log);
     assert!(end < 5e-3, "{end}");
 }
 
@@ -253,7 +276,7 @@ fn a_scenario_kill_under_formation_run_processes_is_recorded_and_survivors_synch
     assert!(domain.management_segments().is_empty());
     let end = back.network.last().unwrap();
     assert!((end.time - 15.0).abs() < 1e-9, "{}", end.time);
-    assert!(end.disagreement < 5e-3, "{}", end.disagreement);
+    assert!(disagreement(end) < 5e-3, "{}", disagreement(end));
 }
 
 /// The `message_dropped` events of a run: (agent, time, detail), sorted.
@@ -271,14 +294,14 @@ fn drops(events: &[formation_sim::sample::Event]) -> Vec<(u32, u64, String)> {
 fn message_drops_are_recorded_alike_in_process_over_iceoryx2_threads_and_processes() {
     let faults = "[faults]\ndrop = 0.2\n";
     let runner = Runner::new(ring6(faults)).unwrap();
-    let inproc = drops(&runner.run(&mut NoHooks).unwrap().log.events);
+    let inproc = drops(&runner.collect().unwrap().log.events);
     // Every agent of the ring loses some of its neighbours' messages.
     assert_eq!(
         inproc.iter().map(|d| d.0).collect::<Vec<_>>(),
         (0..6).collect::<Vec<_>>()
     );
-    let threads = run_threads(&runner, &IpcRun::new(Domain::unique("fmt_dthr").unwrap())).unwrap();
-    assert_eq!(drops(&threads.log.events), inproc);
+    let threads = ipc_threads(&runner, "fmt_dthr");
+    assert_eq!(drops(&threads.events), inproc);
 
     let (back, _) = run_processes_cli(faults, "fmt_dproc");
     assert_eq!(drops(&back.events), inproc);

@@ -21,8 +21,11 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use formation_sim::sample::AgentSample;
 use formation_sim::supervisor::{AgentLog, Supervisor, merge_agent_logs, run_agent_loop};
-use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links};
-use ipc_common::{ConsensusAgent, Shared, TestDomain, disagreement, neighbour_lists, ring, tree13};
+use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, Links};
+use ipc_common::{
+    ConsensusAgent, Shared, TestDomain, disagreement, lockstep, neighbour_lists, ring,
+    sample_attitude, tree13,
+};
 
 const ENV: &str = "FORMATION_IPC_TEST_AGENT";
 const SEED: u64 = 0x5eed;
@@ -67,7 +70,7 @@ fn agent_process_entry() {
     let (n, edges) = graph(graph_name);
     let links = Links::undirected(n, &edges).unwrap();
     let lists = neighbour_lists(n, &edges);
-    let mut options = IpcOptions::lockstep(Domain::new(prefix).unwrap(), run);
+    let mut options = lockstep(Domain::new(prefix).unwrap(), run);
     options.deadline = Duration::from_millis(deadline_ms.parse().unwrap());
     let mut transport = IceoryxTransport::connect(options, &links, agent).unwrap();
     let mut log = AgentLog::create(Path::new(log_path)).unwrap();
@@ -216,7 +219,7 @@ fn tree13_as_processes_is_bit_identical_to_in_process_and_threads() {
             .map(|k| {
                 let (links, lists, d) = (&links, &lists, &threads_domain);
                 scope.spawn(move || {
-                    let mut o = IpcOptions::lockstep(Domain::clone(d), "ttree");
+                    let mut o = lockstep(Domain::clone(d), "ttree");
                     o.deadline = Duration::from_secs(5);
                     let mut t = IceoryxTransport::connect(o, links, k).unwrap();
                     let mut agent = ConsensusAgent::new(k, SEED);
@@ -312,7 +315,7 @@ fn killing_one_agent_of_a_ring_leaves_the_survivors_synchronizing() {
         .iter()
         .enumerate()
         .filter(|(k, _)| *k != victim as usize)
-        .map(|(_, s)| s.last().unwrap().attitude)
+        .map(|(_, s)| sample_attitude(s.last().unwrap()))
         .collect();
     assert!(disagreement(&last) < 1e-6, "{}", disagreement(&last));
 
@@ -401,12 +404,8 @@ fn node_holder_entry() {
     };
     let (prefix, ready) = spec.split_once(';').unwrap();
     let links = Links::undirected(1, &[]).unwrap();
-    let _t = IceoryxTransport::connect(
-        IpcOptions::lockstep(Domain::new(prefix).unwrap(), "holder"),
-        &links,
-        0,
-    )
-    .unwrap();
+    let _t = IceoryxTransport::connect(lockstep(Domain::new(prefix).unwrap(), "holder"), &links, 0)
+        .unwrap();
     std::fs::write(ready, "ready").unwrap();
     std::thread::sleep(Duration::from_secs(60));
 }
@@ -444,6 +443,6 @@ fn stale_resources_of_a_killed_process_are_cleaned_at_the_next_start() {
     assert_eq!(domain.node_counts().unwrap(), (0, 0));
     // The same service can be created again.
     let links = Links::undirected(1, &[]).unwrap();
-    let t = IceoryxTransport::connect(IpcOptions::lockstep(domain.clone(), "holder"), &links, 0);
+    let t = IceoryxTransport::connect(lockstep(domain.clone(), "holder"), &links, 0);
     assert!(t.is_ok());
 }

@@ -6,8 +6,8 @@
 use std::process::Command;
 use std::time::Duration;
 
-use formation_sim::record::{self, AgentChannel, RecordOptions, Recorder};
-use formation_sim::runner::NoHooks;
+use formation_sim::record::{self, RecordOptions, Recorder};
+use formation_sim::runner::{Fanout, LogCollector};
 use formation_sim::scenario::bundled;
 use formation_sim::transport::iceoryx2::Domain;
 use formation_sim::transport::iceoryx2::run::{IpcRun, run_processes, run_threads};
@@ -28,18 +28,25 @@ fn shm_leftovers(domain: &Domain) -> Vec<String> {
 fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
     let scenario = Scenario::from_toml(bundled(TREE).unwrap()).unwrap();
     let runner = Runner::new(scenario).unwrap();
-    let inproc = runner.run(&mut NoHooks).unwrap();
+    let inproc = runner.collect().unwrap();
 
     let threads_domain = Domain::unique("fmt_rthr").unwrap();
-    let threads = run_threads(&runner, &IpcRun::new(threads_domain.clone())).unwrap();
+    let mut threads = LogCollector::new(13);
+    let outcome = run_threads(&runner, &IpcRun::new(threads_domain.clone()), &mut threads).unwrap();
     assert!(threads.log.events.is_empty(), "{:?}", threads.log.events);
     assert_eq!(threads.log.agents, inproc.log.agents);
     assert_eq!(threads.log.network, inproc.log.network);
+    assert_eq!(outcome, inproc.outcome);
     assert_eq!(shm_leftovers(&threads_domain), Vec::<String>::new());
 
+    // The process run, recorded as it is assembled.
     let ipc = IpcRun::new(Domain::unique("fmt_rproc").unwrap());
     let dir = tempfile::tempdir().unwrap();
-    let (processes, exits) = run_processes(
+    let path = dir.path().join("run.mcap");
+    let mut recorder =
+        Recorder::for_scenario(&path, runner.scenario(), &RecordOptions::default()).unwrap();
+    let mut processes = LogCollector::new(13);
+    let (outcome, exits) = run_processes(
         &runner,
         &ipc,
         dir.path(),
@@ -55,6 +62,7 @@ fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
                 .arg(log);
             c
         },
+        &mut Fanout(vec![&mut processes, &mut recorder]),
     )
     .unwrap();
     assert!(
@@ -71,20 +79,12 @@ fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
     assert_eq!(processes.log.agents, inproc.log.agents);
     assert_eq!(shm_leftovers(&ipc.domain), Vec::<String>::new());
     assert_eq!(processes.log.network, inproc.log.network);
+    assert_eq!(outcome, inproc.outcome);
     assert_eq!(ipc.domain.node_counts().unwrap(), (0, 0));
 
     // The recording of the process run reads back whole.
-    let path = dir.path().join("run.mcap");
-    let channels: Vec<_> = (0..13)
-        .map(|k| AgentChannel::new(format!("agent_{k}")).with_estimates(runner.estimate_names()))
-        .collect();
-    let mut rec = Recorder::create(&path, &channels, &RecordOptions::default()).unwrap();
-    rec.record_log(&processes.log).unwrap();
-    rec.finish().unwrap();
+    recorder.finish().unwrap();
     let back = record::read(&path).unwrap();
     assert_eq!(back.agents.len(), 13);
-    for (a, b) in back.agents.iter().zip(&inproc.log.agents) {
-        assert_eq!(a.len(), b.len());
-    }
-    assert_eq!(back.network.len(), inproc.log.network.len());
+    assert_eq!(back, inproc.log);
 }

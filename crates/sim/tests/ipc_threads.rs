@@ -20,7 +20,10 @@ use formation_sim::transport::Transport;
 use formation_sim::transport::iceoryx2::faults::{FaultPlan, LinkFault, LinkFaults};
 use formation_sim::transport::iceoryx2::{Domain, IceoryxTransport, IpcOptions, Links, SyncMode};
 use formation_wire::StateMessage;
-use ipc_common::{ConsensusAgent, Shared, TestDomain, disagreement, neighbour_lists, ring, tree13};
+use ipc_common::{
+    ConsensusAgent, Shared, TestDomain, disagreement, lockstep, neighbour_lists, ring,
+    sample_attitude, schema, tree13,
+};
 
 const SEED: u64 = 0x5eed;
 
@@ -97,7 +100,7 @@ fn final_disagreement(samples: &[Vec<AgentSample>], skip: Option<usize>) -> f64 
         .iter()
         .enumerate()
         .filter(|(i, _)| Some(*i) != skip)
-        .map(|(_, s)| s.last().unwrap().attitude)
+        .map(|(_, s)| sample_attitude(s.last().unwrap()))
         .collect();
     disagreement(&atts)
 }
@@ -106,7 +109,8 @@ fn initial_disagreement(n: u32) -> f64 {
     let atts: Vec<[f64; 4]> = (0..n)
         .map(|k| {
             use formation_sim::supervisor::StepAgent;
-            ConsensusAgent::new(k, SEED).initial().attitude
+            let m = ConsensusAgent::new(k, SEED).initial();
+            [m.words[0], m.words[1], m.words[2], m.words[3]]
         })
         .collect();
     disagreement(&atts)
@@ -115,7 +119,7 @@ fn initial_disagreement(n: u32) -> f64 {
 /// Lockstep options; the deadline watchdog is relaxed (test machines are loaded, and
 /// no test here is about hung agents — deaths are detected by node liveness).
 fn options(domain: &Domain, run: &str) -> IpcOptions {
-    let mut o = IpcOptions::lockstep(domain.clone(), run);
+    let mut o = lockstep(domain.clone(), run);
     o.deadline = Duration::from_secs(5);
     o
 }
@@ -133,19 +137,26 @@ fn two_nodes_exchange_state_messages() {
                     let mut t =
                         IceoryxTransport::connect(options(domain, "two"), links, k).unwrap();
                     let other = 1 - k;
+                    let schema = schema();
                     for step in 0..50u64 {
-                        let msg = StateMessage {
+                        let mut msg = StateMessage {
                             agent: k,
+                            kind: schema.kind,
+                            schema: schema.version,
+                            len: schema.len,
                             step,
                             sequence: step + 1,
                             time: 0.5 * step as f64,
                             ..StateMessage::default()
                         };
+                        msg.words[0] = 1.0;
+                        msg.words[6] = f64::from(k);
                         t.publish(&msg).unwrap();
                         t.barrier(step).unwrap();
                         let got = t.latest(other).unwrap().unwrap();
                         assert_eq!(got.agent, other);
                         assert_eq!(got.step, step);
+                        assert_eq!(got.words[6].to_bits(), f64::from(other).to_bits());
                         assert!(t.is_alive(other));
                     }
                     assert_eq!(t.link_stats(other).unwrap().rejected, 0);
@@ -210,7 +221,7 @@ fn twenty_percent_drop_on_every_link_still_converges() {
     assert!(d_faulty < 1e-3 * start, "{d_faulty} vs start {start}");
     // Slower than without loss at a mid-run instant.
     let mid = |o: &Outcome| {
-        let atts: Vec<[f64; 4]> = o.samples.iter().map(|s| s[200].attitude).collect();
+        let atts: Vec<[f64; 4]> = o.samples.iter().map(|s| sample_attitude(&s[200])).collect();
         disagreement(&atts)
     };
     assert!(mid(&faulty) > mid(&clean), "loss must slow convergence");

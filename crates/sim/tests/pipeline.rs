@@ -1,16 +1,24 @@
-//! The whole pipeline — scenario, runner, transport, observer, summary — driven by the
-//! simplest honest law: (3.47) with known inertia, written here from the core's
-//! half-angle error (test code only; the simulator's own law kinds call the core's laws).
+//! The whole pipeline — scenario, agent slices, transport, observer, summary — driven
+//! by the simplest honest law: (3.47) with known inertia, written here from the core's
+//! half-angle error (test code only; the simulator's own kinds call the core's laws).
 #![allow(clippy::unwrap_used, clippy::panic, clippy::unnecessary_wraps)] // test helpers
 
-use std::sync::Arc;
+mod sections;
+mod test_cores;
 
-use formation_sim::agent::AttitudeLaw;
-use formation_sim::runner::NoHooks;
-use formation_sim::{Runner, Scenario, SimError, Summary};
+use formation_law::{AgentLaw, Neighbor, Output};
+use formation_sim::agent::AgentCore;
+use formation_sim::kinds::rigid_body::SyncSpec;
+use formation_sim::runner::LogCollector;
+use formation_sim::sample::AgentSample;
+use formation_sim::session::{Exchange, Session};
+use formation_sim::summary::SummaryBuilder;
+use formation_sim::{Runner, Scenario, Summary};
+use formation_so3::SO3;
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error};
-use formation_so3::law::{Neighbor, RigidBodyState};
 use formation_so3::nalgebra::{Matrix3, Vector3};
+use formation_so3::rigid_body::RigidBodyState;
+use test_cores::{Body, Drive, Start, body_core, run_cores};
 
 /// (3.47): `u = −(JΩ)×Ω + J N + μ (M − Ω + Ω_d)` with `M = α Σ a e`, `N = α Σ a ė`.
 #[derive(Debug)]
@@ -21,84 +29,137 @@ struct KnownInertia {
     omega_d: Vector3<f64>,
 }
 
+type Heard = Neighbor<f64, RigidBodyState<f64>>;
+
 impl KnownInertia {
-    fn m_n(
-        &self,
-        own: &RigidBodyState<f64>,
-        nb: &[Neighbor<f64>],
-    ) -> (Vector3<f64>, Vector3<f64>, f64) {
-        let (mut m, mut n, mut psi) = (Vector3::zeros(), Vector3::zeros(), 0.0);
+    fn m_n(&self, own: &RigidBodyState<f64>, nb: &[Heard]) -> (Vector3<f64>, Vector3<f64>) {
+        let (mut m, mut n) = (Vector3::zeros(), Vector3::zeros());
         for x in nb {
             let e = half_angle_error(
                 &own.attitude,
-                &x.attitude,
+                &x.message.attitude,
                 &own.omega,
-                &x.omega,
+                &x.message.omega,
                 AntipodalPolicy::Printed,
             );
             m += e.vector * (self.alpha * x.weight);
             n += e.rate * (self.alpha * x.weight);
-            psi += x.weight * e.value;
         }
-        (m, n, psi)
+        (m, n)
     }
 }
 
-impl AttitudeLaw for KnownInertia {
-    fn name(&self) -> &'static str {
-        "test (3.47)"
-    }
-    fn estimate_len(&self) -> usize {
-        0
-    }
-    fn torque(
+impl AgentLaw<f64> for KnownInertia {
+    type State = RigidBodyState<f64>;
+    type Input = ();
+    type Estimate = Matrix3<f64>;
+    type Message = RigidBodyState<f64>;
+    type Command = Vector3<f64>;
+
+    fn output(
         &self,
         _t: f64,
         own: &RigidBodyState<f64>,
-        _e: &[f64],
-        nb: &[Neighbor<f64>],
-        _r: &mut [f64],
-    ) -> Vector3<f64> {
-        let (m, n, _) = self.m_n(own, nb);
+        _input: &(),
+        _estimate: &Matrix3<f64>,
+        nb: &[Heard],
+    ) -> Output<Vector3<f64>, Matrix3<f64>> {
+        let (m, n) = self.m_n(own, nb);
         let w = own.omega;
-        -(self.j * w).cross(&w) + self.j * n + (m - w + self.omega_d) * self.mu
-    }
-    fn lyapunov(
-        &self,
-        states: &[RigidBodyState<f64>],
-        inertias: &[Matrix3<f64>],
-        _e: &[Matrix3<f64>],
-        weight: &dyn Fn(usize, usize) -> f64,
-    ) -> f64 {
-        // (3.48) with the ½ on the potential: Σₖ [½ Σⱼ aₖⱼ Ψₖⱼ + ½ sₖᵀ Jₖ sₖ]
-        let mut v = 0.0;
-        for (k, own) in states.iter().enumerate() {
-            let nb: Vec<_> = states
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != k && weight(k, *j) != 0.0)
-                .map(|(j, s)| Neighbor {
-                    weight: weight(k, j),
-                    attitude: s.attitude,
-                    omega: s.omega,
-                })
-                .collect();
-            let (m, _, psi) = self.m_n(own, &nb);
-            let s = own.omega - self.omega_d - m;
-            v += 0.5 * psi + 0.5 * s.dot(&(inertias[k] * s));
+        Output {
+            command: -(self.j * w).cross(&w) + self.j * n + (m - w + self.omega_d) * self.mu,
+            estimate_rate: Matrix3::zeros(),
         }
-        v
+    }
+
+    fn broadcast(
+        &self,
+        own: &RigidBodyState<f64>,
+        _estimate: &Matrix3<f64>,
+    ) -> RigidBodyState<f64> {
+        *own
     }
 }
 
-fn factory(s: &Scenario, k: u32) -> Result<Arc<dyn AttitudeLaw>, SimError> {
-    let g = s.law.gains();
-    Ok(Arc::new(KnownInertia {
-        j: s.inertia(k),
+/// A free body: no torque.
+#[derive(Debug)]
+struct Free;
+
+impl AgentLaw<f64> for Free {
+    type State = RigidBodyState<f64>;
+    type Input = ();
+    type Estimate = Matrix3<f64>;
+    type Message = RigidBodyState<f64>;
+    type Command = Vector3<f64>;
+
+    fn output(
+        &self,
+        _t: f64,
+        _own: &RigidBodyState<f64>,
+        _input: &(),
+        _estimate: &Matrix3<f64>,
+        _nb: &[Heard],
+    ) -> Output<Vector3<f64>, Matrix3<f64>> {
+        Output {
+            command: Vector3::zeros(),
+            estimate_rate: Matrix3::zeros(),
+        }
+    }
+
+    fn broadcast(
+        &self,
+        own: &RigidBodyState<f64>,
+        _estimate: &Matrix3<f64>,
+    ) -> RigidBodyState<f64> {
+        *own
+    }
+}
+
+/// Agent `k` of `scenario` under `law`: its inertia, initial attitude and rate and its
+/// disturbance as the scenario gives them.
+fn agent_core<L>(
+    scenario: &Scenario,
+    k: u32,
+    law: impl Fn(Matrix3<f64>, &SyncSpec) -> L,
+) -> Box<dyn AgentCore>
+where
+    L: AgentLaw<
+            f64,
+            State = RigidBodyState<f64>,
+            Input = (),
+            Estimate = Matrix3<f64>,
+            Message = RigidBodyState<f64>,
+            Command = Vector3<f64>,
+        > + Send
+        + Sync
+        + std::fmt::Debug
+        + 'static,
+{
+    let sections = sections::RigidBody::of(scenario);
+    let agents = sections.agents();
+    let seed = scenario.seed;
+    let j = sections.inertia(scenario, k);
+    let start = Start {
+        inertia: j,
+        attitude: agents.attitude.of(seed, k),
+        rate: agents.rate.of(seed, k),
+        estimate: Matrix3::zeros(),
+    };
+    body_core(
+        Body::<L, SO3<f64>>::new(false, scenario.kind().message_schema()),
+        law(j, &sections.law),
+        &start,
+        sections.disturbance.for_agent(seed, k),
+    )
+}
+
+fn known_inertia(j: Matrix3<f64>, g: &SyncSpec) -> KnownInertia {
+    KnownInertia {
+        j,
         mu: g.mu,
         alpha: g.alpha,
         omega_d: Vector3::from(g.omega_d),
-    }))
+    }
 }
 
 const SCENARIO: &str = r#"
@@ -128,34 +189,27 @@ rate_tolerance = 0.05
 checkpoints = [1.0, 3.0]
 "#;
 
-fn summary_of(text: &str, threads: Option<usize>) -> Summary {
-    let scenario = Scenario::from_toml(text).unwrap();
-    let runner = Runner::with_laws(scenario, &factory).unwrap();
-    let run = match threads {
-        None => runner.run(&mut NoHooks).unwrap(),
-        Some(t) => runner.run_threaded(t).unwrap(),
-    };
-    Summary::new(
-        runner.scenario(),
-        runner.law_name(),
-        runner.graph().edge_count(),
-        &run,
-    )
+/// The summary of `text` run under the test's (3.47).
+fn summary_of(text: &str, drive: Drive) -> Summary {
+    let runner = Runner::new(Scenario::from_toml(text).unwrap()).unwrap();
+    let s = runner.scenario();
+    let mut summary = SummaryBuilder::new(s, runner.graph().edge_count());
+    let core = |k| agent_core(s, k, known_inertia);
+    let outcome = run_cores(&runner, drive, &core, &mut summary);
+    summary.finish(&outcome)
 }
 
 #[test]
 fn ring_synchronizes_under_the_known_inertia_law() {
     // GIVEN five rigid bodies with random attitudes on a ring, (3.47) with μ = 5, α = 1
     // WHEN run for 6 s
-    let s = summary_of(SCENARIO, None);
+    let s = summary_of(SCENARIO, Drive::InTurn);
+    let m = |name: &str| *s.metric(name).unwrap();
     // THEN the disagreement falls by orders of magnitude and Ω → Ω_d
-    assert!(s.initial.disagreement > 1.0, "{}", s.initial.disagreement);
-    assert!(
-        s.last.disagreement < 1e-3 * s.initial.disagreement,
-        "{:?}",
-        s.last
-    );
-    assert!(s.last.rate_error < 0.05, "{:?}", s.last);
+    let d = m("disagreement");
+    assert!(d.initial > 1.0, "{}", d.initial);
+    assert!(d.last < 1e-3 * d.initial, "{d:?}");
+    assert!(m("rate_error").last < 0.05, "{:?}", m("rate_error"));
     assert!(s.convergence.rate_time.is_some());
     assert_eq!(s.counts.agents, 5);
     assert_eq!(s.counts.edges, 5);
@@ -164,67 +218,44 @@ fn ring_synchronizes_under_the_known_inertia_law() {
     assert_eq!(s.checkpoints.len(), 2);
     assert_eq!(s.counts.samples, 61);
     // the Lyapunov function (3.48) decays overall
-    assert!(s.last.lyapunov < 0.01 * s.initial.lyapunov);
+    let v = m("lyapunov");
+    assert!(v.last < 0.01 * v.initial, "{v:?}");
 }
 
 #[test]
 fn same_seed_gives_identical_summaries() {
-    let a = summary_of(SCENARIO, None);
-    let b = summary_of(SCENARIO, None);
+    let a = summary_of(SCENARIO, Drive::InTurn);
+    let b = summary_of(SCENARIO, Drive::InTurn);
     assert_eq!(a.to_json(), b.to_json());
-    let c = summary_of(&SCENARIO.replace("seed = 42", "seed = 43"), None);
+    let c = summary_of(&SCENARIO.replace("seed = 42", "seed = 43"), Drive::InTurn);
     assert_ne!(a.to_json(), c.to_json());
 }
 
 #[test]
 fn threads_give_the_same_bits_as_one_thread() {
-    let a = summary_of(SCENARIO, None);
-    for t in [2, 5] {
-        assert_eq!(
-            a.to_json(),
-            summary_of(SCENARIO, Some(t)).to_json(),
-            "threads = {t}"
-        );
+    // the test's law, each agent on its own thread against all in turn
+    let a = summary_of(SCENARIO, Drive::InTurn);
+    assert_eq!(a.to_json(), summary_of(SCENARIO, Drive::Threads).to_json());
+    // the kind's own law, on the runner's threads
+    let scenario = Scenario::from_toml(SCENARIO).unwrap();
+    let one = Session::new(scenario.clone())
+        .unwrap()
+        .run(&Exchange::Inproc { threads: 1 })
+        .unwrap()
+        .summary;
+    for threads in [2, 5] {
+        let many = Session::new(scenario.clone())
+            .unwrap()
+            .run(&Exchange::Inproc { threads })
+            .unwrap()
+            .summary;
+        assert_eq!(one.to_json(), many.to_json(), "threads = {threads}");
     }
 }
 
 #[test]
 fn lie_group_rk4_is_fourth_order_on_a_free_rigid_body() {
     // A free asymmetric body (no neighbours, zero torque): compare h and h/2 against h/4.
-    #[derive(Debug)]
-    struct Free;
-    impl AttitudeLaw for Free {
-        fn name(&self) -> &'static str {
-            "free"
-        }
-        fn estimate_len(&self) -> usize {
-            0
-        }
-        fn torque(
-            &self,
-            _: f64,
-            _: &RigidBodyState<f64>,
-            _: &[f64],
-            _: &[Neighbor<f64>],
-            _: &mut [f64],
-        ) -> Vector3<f64> {
-            Vector3::zeros()
-        }
-        fn lyapunov(
-            &self,
-            _: &[RigidBodyState<f64>],
-            _: &[Matrix3<f64>],
-            _: &[Matrix3<f64>],
-            _: &dyn Fn(usize, usize) -> f64,
-        ) -> f64 {
-            0.0
-        }
-        fn needs_connected_graph(&self) -> bool {
-            false
-        }
-    }
-    let free =
-        |_: &Scenario, _: u32| -> Result<Arc<dyn AttitudeLaw>, SimError> { Ok(Arc::new(Free)) };
     let text = |h: f64| {
         format!(
             "name = \"free\"\nduration = 2.0\nstep = {h}\n[agents]\nkind = \"rigid_body\"\ncount = 1\n\
@@ -233,27 +264,44 @@ fn lie_group_rk4_is_fourth_order_on_a_free_rigid_body() {
         )
     };
     let end = |h: f64| {
-        let r = Runner::with_laws(Scenario::from_toml(&text(h)).unwrap(), &free).unwrap();
-        let run = r.run(&mut NoHooks).unwrap();
-        run.log.agents[0].last().unwrap().clone()
+        let runner = Runner::new(Scenario::from_toml(&text(h)).unwrap()).unwrap();
+        let s = runner.scenario();
+        let mut log = LogCollector::new(1);
+        let core = |k| agent_core(s, k, |_, _| Free);
+        run_cores(&runner, Drive::InTurn, &core, &mut log);
+        log.log.agents[0].last().unwrap().clone()
     };
     let (a, b, c) = (end(0.02), end(0.01), end(0.005));
-    let dist = |x: &formation_sim::sample::AgentSample, y: &formation_sim::sample::AgentSample| {
-        let q: f64 = x
-            .attitude
+    let dist = |x: &AgentSample, y: &AgentSample| {
+        x.state
             .iter()
-            .zip(y.attitude)
+            .zip(&y.state)
             .map(|(p, q)| (p - q).powi(2))
-            .sum();
-        let w: f64 = x
-            .omega
-            .iter()
-            .zip(y.omega)
-            .map(|(p, q)| (p - q).powi(2))
-            .sum();
-        (q + w).sqrt()
+            .sum::<f64>()
+            .sqrt()
     };
     let ratio = dist(&a, &c) / dist(&b, &c);
     // error(h)/error(h/2) → (2⁴ − 1)/(1 − 2⁻⁴)·… ≈ 17 for order 4 against h/4
     assert!(ratio > 12.0 && ratio < 22.0, "ratio {ratio}");
+}
+
+#[test]
+fn the_known_inertia_law_written_here_is_the_kinds_optimal_norm_law() {
+    // The same scenario under the kind's own (3.47): the same run to rounding.
+    let runner = Runner::new(Scenario::from_toml(SCENARIO).unwrap()).unwrap();
+    let s = runner.scenario();
+    let mut ours = LogCollector::new(5);
+    let core = |k| agent_core(s, k, known_inertia);
+    run_cores(&runner, Drive::InTurn, &core, &mut ours);
+    let kinds = runner.collect().unwrap();
+    for (a, b) in ours.log.agents.iter().zip(&kinds.log.agents) {
+        let (x, y) = (a.last().unwrap(), b.last().unwrap());
+        let d = x
+            .state
+            .iter()
+            .zip(&y.state)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-9, "agent {}: {d:e}", x.agent);
+    }
 }

@@ -12,7 +12,7 @@ mod record_support;
 use std::path::Path;
 
 use formation_sim::record::{self, RecordOptions, Recorder};
-use record_support::synthetic::{AGENTS, agent_sample, network_sample, synthetic_agents};
+use record_support::synthetic::{AGENTS, agent_sample, network_sample, synthetic_scenario};
 
 /// Asserts the file has a summary with statistics and chunk indexes, and returns the
 /// number of network samples read back.
@@ -30,6 +30,11 @@ fn assert_indexed(path: &Path) -> usize {
     log.network.len()
 }
 
+/// A recorder of the synthetic run at `path`.
+fn recorder(path: &Path) -> Recorder {
+    Recorder::for_scenario(path, &synthetic_scenario(), &RecordOptions::default()).unwrap()
+}
+
 fn record_steps(recorder: &mut Recorder, steps: u32) {
     for i in 0..steps {
         let agents: Vec<_> = (0..AGENTS).map(|k| agent_sample(k, i)).collect();
@@ -44,8 +49,7 @@ fn given_a_recorder_dropped_without_finish_then_the_file_is_indexed() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("dropped.mcap");
     {
-        let mut recorder =
-            Recorder::create(&path, &synthetic_agents(), &RecordOptions::default()).unwrap();
+        let mut recorder = recorder(&path);
         record_steps(&mut recorder, 40);
     }
     assert_eq!(assert_indexed(&path), 40);
@@ -56,8 +60,7 @@ fn given_a_panic_mid_run_then_the_file_is_indexed() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("panicked.mcap");
     let result = std::panic::catch_unwind(|| {
-        let mut recorder =
-            Recorder::create(&path, &synthetic_agents(), &RecordOptions::default()).unwrap();
+        let mut recorder = recorder(&path);
         record_steps(&mut recorder, 25);
         panic!("the run failed");
     });
@@ -85,8 +88,7 @@ fn interrupt_child() {
         return;
     };
     let stop = record::interrupt_flag().unwrap();
-    let mut recorder =
-        Recorder::create(&path, &synthetic_agents(), &RecordOptions::default()).unwrap();
+    let mut recorder = recorder(Path::new(&path));
     // Bounded: under a minute if no signal ever arrives.
     for i in 0..30_000 {
         if stop.load(Ordering::SeqCst) {

@@ -5,12 +5,15 @@
 
 use std::fmt::Write;
 
-use formation_sim::runner::NoHooks;
+use formation_sim::runner::LogCollector;
+use formation_sim::sample::RunLog;
 #[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::Domain;
 #[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::run::{IpcRun, run_threads};
 use formation_sim::{Runner, Scenario};
+use formation_so3::SO3;
+use formation_so3::nalgebra::Quaternion;
 
 const A: &str = "{ kind = \"edges\", edges = [[0, 1], [2, 3], [4, 5]] }";
 const B: &str = "{ kind = \"edges\", edges = [[1, 2], [3, 4], [5, 0]] }";
@@ -57,6 +60,20 @@ pairs = "all"
     t
 }
 
+/// The network disagreement at the first and the last instant of `log`.
+fn disagreement(runner: &Runner, log: &RunLog) -> (f64, f64) {
+    let i = runner.layout().metric("disagreement").unwrap();
+    let at = |n: Option<&formation_sim::sample::NetworkSample>| n.unwrap().values[i];
+    (at(log.network.first()), at(log.network.last()))
+}
+
+/// The attitude of a rigid body's sample (its first four state words).
+fn attitude_of(s: &formation_sim::sample::AgentSample) -> SO3<f64> {
+    SO3::from_unit_quaternion_unchecked(&Quaternion::new(
+        s.state[0], s.state[1], s.state[2], s.state[3],
+    ))
+}
+
 #[test]
 fn each_graph_alone_is_rejected_as_disconnected() {
     let err = Scenario::from_toml(&text(false)).unwrap_err().to_string();
@@ -66,20 +83,16 @@ fn each_graph_alone_is_rejected_as_disconnected() {
 #[test]
 fn jointly_connected_switching_graphs_synchronize() {
     let runner = Runner::new(Scenario::from_toml(&text(true)).unwrap()).unwrap();
-    let run = runner.run(&mut NoHooks).unwrap();
-    let start = run.log.network.first().unwrap().disagreement;
-    let end = run.log.network.last().unwrap().disagreement;
+    let run = runner.collect().unwrap();
+    let (start, end) = disagreement(&runner, &run.log);
     assert!(end < 1e-3 && end < start * 1e-3, "{start} -> {end}");
 
     // Only the current neighbours act: without the switches (graph A all along, the
     // validation bypassed by keeping one far-future switch) the pairs {0,1}, {2,3},
     // {4,5} never agree.
     let frozen = text(false) + &format!("\n[[topology]]\ntime = 20.0\ngraph = {B}\n");
-    let frozen = Runner::new(Scenario::from_toml(&frozen).unwrap())
-        .unwrap()
-        .run(&mut NoHooks)
-        .unwrap();
-    let stuck = frozen.log.network.last().unwrap().disagreement;
+    let frozen = Runner::new(Scenario::from_toml(&frozen).unwrap()).unwrap();
+    let (_, stuck) = disagreement(&frozen, &frozen.collect().unwrap().log);
     assert!(stuck > 1e-1, "{stuck}");
 
     let switches = run
@@ -89,15 +102,19 @@ fn jointly_connected_switching_graphs_synchronize() {
         .filter(|e| e.kind == "topology_switch")
         .count();
     assert_eq!(switches, 39);
+    assert_eq!(run.outcome.events, 39);
 
-    let threaded = runner.run_threaded(3).unwrap();
-    assert_eq!(threaded.log.agents, run.log.agents);
+    let mut threaded = LogCollector::new(6);
+    runner.run_threaded(3, &mut threaded).unwrap();
+    assert_eq!(threaded.log, run.log);
     #[cfg(feature = "iceoryx2")]
     {
         let domain = Domain::unique("fmt_topo").unwrap();
-        let ipc = run_threads(&runner, &IpcRun::new(domain)).unwrap();
+        let mut ipc = LogCollector::new(6);
+        run_threads(&runner, &IpcRun::new(domain), &mut ipc).unwrap();
         assert_eq!(ipc.log.agents, run.log.agents);
         assert_eq!(ipc.log.network, run.log.network);
+        assert_eq!(ipc.log.events, run.log.events);
     }
 }
 
@@ -111,15 +128,16 @@ fn jointly_connected_switching_graphs_synchronize() {
 #[test]
 fn uniform_attitudes_on_the_switching_cycle_can_settle_in_the_twisted_equilibrium() {
     let s = Scenario::from_toml(&with(true, "{ kind = \"uniform\" }", 40)).unwrap();
-    let run = Runner::new(s).unwrap().run(&mut NoHooks).unwrap();
+    let runner = Runner::new(s).unwrap();
+    let run = runner.collect().unwrap();
     let twisted = 6.0 * (2.0 * (2.0 - 3f64.sqrt()) + 2.0 + 2.0);
-    let end = run.log.network.last().unwrap().disagreement;
+    let (_, end) = disagreement(&runner, &run.log);
     assert!((end - twisted).abs() < 0.05 * twisted, "{end} vs {twisted}");
     let attitudes: Vec<_> = run
         .log
         .agents
         .iter()
-        .map(|a| formation_sim::agent::attitude_of(a.last().unwrap()))
+        .map(|a| attitude_of(a.last().unwrap()))
         .collect();
     let mut axes = Vec::new();
     let mut total = 0.0;

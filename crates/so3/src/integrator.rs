@@ -1,5 +1,7 @@
-//! Lie-group integrators for the kinematics `Ṙ = R hat(Ω)` (3.5), alone or coupled to
-//! rate dynamics such as (3.4).
+//! Lie-group integrators for the kinematics `Ṙ = R hat(Ω)` (3.5) with rotation
+//! matrices, alone or coupled to rate dynamics such as (3.4): the Lie–Euler step, and
+//! RKMK4 through the workspace's one integrator [`formation_law::integrator::rk4`] (with
+//! unit quaternions see [`crate::plant`]).
 //!
 //! Both steps move `R` by right-multiplying the exponential of a rotation vector, so the
 //! result is a rotation whatever the step size; the accumulated rounding of long
@@ -12,6 +14,9 @@
 //! panics.
 
 use nalgebra::Vector3;
+
+use formation_law::Manifold;
+use formation_law::integrator::rk4;
 
 use crate::{Real, SO3, hat};
 
@@ -39,6 +44,31 @@ pub fn exp_step<T: Real>(r: &SO3<T>, omega: &Vector3<T>, h: T) -> SO3<T> {
     (*r * SO3::exp(&(omega * h))).renormalize()
 }
 
+/// SO(3) as rotation matrices, for [`formation_law::integrator::rk4`] (RKMK4):
+/// `R ⊕ σ = R exp(σ)`, `dexp⁻¹_σ(w) = w + ½ σ×w + (1/12) σ×(σ×w)` (the inverse right
+/// Jacobian truncated after the `σ²` term, which order 4 needs). Products of many steps
+/// drift from orthogonality by rounding (a few ulps per step): call
+/// [`SO3::renormalize`] now and then, as [`rkmk4_step`] does after every step.
+impl<T: Real> Manifold<T> for SO3<T> {
+    type Tangent = Vector3<T>;
+
+    #[inline]
+    fn retract(&self, sigma: &Vector3<T>) -> Self {
+        *self * SO3::exp(sigma)
+    }
+
+    #[inline]
+    fn dexp_inv(sigma: &Vector3<T>, w: &Vector3<T>) -> Vector3<T> {
+        let tw = sigma.cross(w);
+        w + tw * T::lit(0.5) + sigma.cross(&tw) * T::lit(1.0 / 12.0)
+    }
+
+    #[inline]
+    fn is_finite(&self) -> bool {
+        self.matrix().iter().all(nalgebra::ComplexField::is_finite)
+    }
+}
+
 /// One fourth-order Runge–Kutta–Munthe-Kaas (RKMK4) step of the coupled system
 ///
 /// ```text
@@ -46,10 +76,9 @@ pub fn exp_step<T: Real>(r: &SO3<T>, omega: &Vector3<T>, h: T) -> SO3<T> {
 /// ```
 ///
 /// from `(r, omega)` at time `t` \[s\] over `h` \[s\]; `omega_dot` evaluates `f` (for
-/// example [`crate::dynamics::angular_acceleration`] with a control torque). The
-/// attitude is written `R = R_n exp(σ)`, the classical RK4 tableau is applied to
-/// `σ̇ = dexp⁻¹_σ(Ω)` (the inverse right Jacobian of SO(3), in closed form) and `Ω`, and
-/// `R_{n+1} = R_n exp(σ_{n+1})`. Four evaluations of `f` per step; global error `O(h⁴)`.
+/// example [`crate::dynamics::angular_acceleration`] with a control torque). This is
+/// [`formation_law::integrator::rk4`] on `SO(3) × ℝ³`, the rotation renormalized after
+/// the step. Four evaluations of `f` per step; global error `O(h⁴)`.
 ///
 /// # Examples
 /// ```
@@ -76,55 +105,32 @@ where
     T: Real,
     F: FnMut(T, &SO3<T>, &Vector3<T>) -> Vector3<T>,
 {
-    let half = h * T::lit(0.5);
-    let sixth = h / T::lit(6.0);
-    let two = T::lit(2.0);
-
-    let ks1 = *omega;
-    let kw1 = omega_dot(t, r, omega);
-
-    let s2 = ks1 * half;
-    let w2 = omega + kw1 * half;
-    let r2 = *r * SO3::exp(&s2);
-    let ks2 = dexp_inv(&s2, &w2);
-    let kw2 = omega_dot(t + half, &r2, &w2);
-
-    let s3 = ks2 * half;
-    let w3 = omega + kw2 * half;
-    let r3 = *r * SO3::exp(&s3);
-    let ks3 = dexp_inv(&s3, &w3);
-    let kw3 = omega_dot(t + half, &r3, &w3);
-
-    let s4 = ks3 * h;
-    let w4 = omega + kw3 * h;
-    let r4 = *r * SO3::exp(&s4);
-    let ks4 = dexp_inv(&s4, &w4);
-    let kw4 = omega_dot(t + h, &r4, &w4);
-
-    let sigma = (ks1 + (ks2 + ks3) * two + ks4) * sixth;
-    let omega_next = omega + (kw1 + (kw2 + kw3) * two + kw4) * sixth;
-    ((*r * SO3::exp(&sigma)).renormalize(), omega_next)
+    let (r, w) = rk4(&(*r, *omega), t, h, |t, (r, w): &(SO3<T>, Vector3<T>)| {
+        (*w, omega_dot(t, r, w))
+    });
+    (r.renormalize(), w)
 }
 
-/// `J_r(σ)⁻¹ ω`, the inverse right Jacobian of SO(3):
+/// `J_r(σ)⁻¹ ω`, the inverse right Jacobian of SO(3), in closed form:
 /// `ω + ½ σ×ω + c(θ) σ×(σ×ω)`, `c = 1/θ² − cot(θ/2)/(2θ)`, `θ = ‖σ‖ < 2π`.
 ///
-/// With `R = R₀ exp(σ)` and `Ṙ = R hat(Ω)` (3.5), `σ̇ = dexp_inv(σ, Ω)`: the rate of the
-/// Lie-algebra coordinate that [`rkmk4_step`] integrates. Exposed for integrators of
-/// coupled systems (several bodies, extra states) that need the same stage rule.
-/// Near `θ = 0` the series `c = 1/12 + θ²/720 + θ⁴/30240` is used.
+/// With `R = R₀ exp(σ)` and `Ṙ = R hat(Ω)` (3.5), `σ̇ = J_r(σ)⁻¹ Ω` is the rate of the
+/// Lie-algebra coordinate. The integrator needs only its expansion to `σ²`
+/// ([`Manifold::dexp_inv`] of [`SO3`]); the closed form is for Jacobians of larger
+/// increments (linearizations, filters). Near `θ = 0` the series
+/// `c = 1/12 + θ²/720 + θ⁴/30240` is used.
 ///
 /// # Examples
 /// ```
-/// use formation_so3::integrator::dexp_inv;
+/// use formation_so3::integrator::right_jacobian_inv;
 /// use nalgebra::Vector3;
 /// let w = Vector3::new(0.7, 0.1, -0.4_f64);
-/// assert_eq!(dexp_inv(&Vector3::zeros(), &w), w);
+/// assert_eq!(right_jacobian_inv(&Vector3::zeros(), &w), w);
 /// // Along the rotation axis the Jacobian is the identity.
 /// let axis = Vector3::new(0.0, 0.0, 1.3);
-/// assert!((dexp_inv(&axis, &axis) - axis).norm() < 1e-15);
+/// assert!((right_jacobian_inv(&axis, &axis) - axis).norm() < 1e-15);
 /// ```
-pub fn dexp_inv<T: Real>(sigma: &Vector3<T>, omega: &Vector3<T>) -> Vector3<T> {
+pub fn right_jacobian_inv<T: Real>(sigma: &Vector3<T>, omega: &Vector3<T>) -> Vector3<T> {
     let theta2 = sigma.norm_squared();
     let c = if theta2 < T::eps().sqrt() {
         // 1/12 + θ²/720 + θ⁴/30240
@@ -144,7 +150,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn dexp_inv_inverts_the_right_jacobian() {
+    fn right_jacobian_inv_inverts_the_right_jacobian() {
         // J_r(σ) = I − (1 − cos θ)/θ² hat(σ) + (θ − sin θ)/θ³ hat(σ)²
         for sigma in [
             Vector3::new(0.3, -0.2, 0.9_f64),
@@ -155,7 +161,7 @@ mod tests {
             let jr = nalgebra::Matrix3::identity() - k * (2.0 * (t / 2.0).sin().powi(2) / (t * t))
                 + k * k * ((t - t.sin()) / (t * t * t));
             let w = Vector3::new(0.7, 0.1, -0.4);
-            assert!((jr * dexp_inv(&sigma, &w) - w).norm() < 1e-12);
+            assert!((jr * right_jacobian_inv(&sigma, &w) - w).norm() < 1e-12);
         }
     }
 }

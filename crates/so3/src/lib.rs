@@ -14,7 +14,8 @@
 //! | [`integrator`] | Lie–Euler and RKMK4 steps on SO(3) |
 //! | [`attitude_error`] | trace error (3.37)–(3.38), half-angle error (3.41)–(3.43) |
 //! | [`weighted_error`] | the weighted errors `Ψ, e_R, e_ω` of (3.100)–(3.105), (3.120) |
-//! | [`law`] | the per-agent trait [`AgentLaw`](law::AgentLaw), states and messages |
+//! | [`rigid_body`] | the rigid body's state and message, the two attitude forms; the laws implement [`AgentLaw`](formation_law::AgentLaw) |
+//! | [`plant`] | the rigid body `JΩ̇ = (JΩ)×Ω + u` (3.4) and the time-varying-inertia body (3.90) as [`Plant`](formation_law::Plant)s |
 //! | [`sync`] | the synchronization laws of Sections 3.2–3.3, below |
 //! | [`tracking`] | tracking with time-varying inertia, Section 3.4: (3.108) with (3.116), (3.137), (3.154); input-dependent (3.161) |
 //!
@@ -58,8 +59,9 @@ pub mod dynamics;
 mod error;
 mod hat;
 pub mod integrator;
-pub mod law;
+pub mod plant;
 mod real;
+pub mod rigid_body;
 #[cfg(feature = "serde")]
 mod serde_array;
 mod so3;
@@ -74,6 +76,7 @@ pub use hat::{hat, vee};
 pub use real::Real;
 pub use so3::SO3;
 
+pub use formation_law;
 pub use nalgebra;
 
 /// The README's examples, compiled and run as doc tests.

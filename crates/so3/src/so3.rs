@@ -306,44 +306,7 @@ impl<T: Real> SO3<T> {
     /// ```
     #[inline]
     pub fn exp_quaternion(omega: &Vector3<T>) -> Quaternion<T> {
-        let one = T::one();
-        let t = omega.norm_squared();
-        // cos(θ/2) = Σ (−t/4)ᵏ/(2k)!, sin(θ/2)/θ = ½ Σ (−t/4)ᵏ/(2k+1)!.
-        let (w, s) = if t < T::lit(2.5e-5) {
-            // θ < 0.005: first omitted terms t³/46080 < 3.4e-19, t³/645120 < 2.5e-20.
-            (
-                one - t * T::lit(1.0 / 8.0) + t * t * T::lit(1.0 / 384.0),
-                T::lit(0.5) - t * T::lit(1.0 / 48.0) + t * t * T::lit(1.0 / 3840.0),
-            )
-        } else if t < T::lit(0.01) {
-            // θ < 0.1, Horner form: first omitted terms t⁵/3.7e9 < 2.7e-20 and smaller.
-            let u = t * T::lit(0.25);
-            (
-                one - u
-                    * T::lit(1.0 / 2.0)
-                    * (one
-                        - u * T::lit(1.0 / 12.0)
-                            * (one - u * T::lit(1.0 / 30.0) * (one - u * T::lit(1.0 / 56.0)))),
-                T::lit(0.5)
-                    * (one
-                        - u * T::lit(1.0 / 6.0)
-                            * (one
-                                - u * T::lit(1.0 / 20.0)
-                                    * (one
-                                        - u * T::lit(1.0 / 42.0)
-                                            * (one - u * T::lit(1.0 / 72.0))))),
-            )
-        } else {
-            let theta = if t.is_finite() {
-                t.sqrt()
-            } else {
-                let m = omega.amax();
-                (omega / m).norm() * m
-            };
-            let half = theta * T::lit(0.5);
-            (half.cos(), half.sin() / theta)
-        };
-        Quaternion::new(w, omega.x * s, omega.y * s, omega.z * s)
+        formation_law::space::quaternion_exp(omega)
     }
 
     /// [`SO3::exp`] for input that may be corrupt.

@@ -10,10 +10,10 @@
 mod harness;
 
 use formation_so3::attitude_error::AntipodalPolicy;
-use formation_so3::law::AgentLaw;
+use formation_so3::rigid_body::AgentLaw;
 use formation_so3::sync::{
     Adaptation, GainError, HalfAngleAdaptive, HalfAngleKnownInertia, Inertia, SyncGains,
-    half_angle_disagreement, lyapunov_3_48, lyapunov_3_68,
+    half_angle_adaptive_lyapunov, half_angle_disagreement, half_angle_lyapunov,
 };
 use formation_so3::{Real, SO3};
 use harness::*;
@@ -70,7 +70,7 @@ macro_rules! half_angle_tests {
                         policy: AntipodalPolicy::Printed,
                     })
                     .collect();
-                let v = |n: &Net<$t, ()>| lyapunov_3_48(&n.states(), &n.inertias(), n.weight(), &g, AntipodalPolicy::Printed);
+                let v = |n: &Net<$t, ()>| half_angle_lyapunov(&n.states(), &n.inertias(), n.weight(), &g, AntipodalPolicy::Printed);
                 let v0 = v(&net);
                 let mut prev = v0;
                 let h = <$t>::lit(0.005);
@@ -99,7 +99,7 @@ macro_rules! half_angle_tests {
                 let law = HalfAngleAdaptive { sync: g, adaptation: a, policy: AntipodalPolicy::Printed };
                 let laws = vec![law; 13];
                 let v = |n: &Net<$t, Matrix3<$t>>| {
-                    lyapunov_3_68(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a, AntipodalPolicy::Printed)
+                    half_angle_adaptive_lyapunov(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a, AntipodalPolicy::Printed)
                 };
                 let v0 = v(&net);
                 let mut prev = v0;
@@ -234,18 +234,18 @@ fn given_agents_exactly_pi_apart_when_policy_is_axis_then_both_get_the_same_axis
         policy: AntipodalPolicy::Axis,
     };
     let s = net.states();
-    let n0 = [formation_so3::law::Neighbor {
-        weight: 1.0,
-        attitude: s[1].attitude,
-        omega: s[1].omega,
-    }];
-    let n1 = [formation_so3::law::Neighbor {
-        weight: 1.0,
-        attitude: s[0].attitude,
-        omega: s[0].omega,
-    }];
-    let u0 = law.output(0.0, &s[0], &(), &n0).command;
-    let u1 = law.output(0.0, &s[1], &(), &n1).command;
+    let n0 = [formation_so3::rigid_body::neighbor(
+        1.0,
+        s[1].attitude,
+        s[1].omega,
+    )];
+    let n1 = [formation_so3::rigid_body::neighbor(
+        1.0,
+        s[0].attitude,
+        s[0].omega,
+    )];
+    let u0 = law.output(0.0, &s[0], &(), &(), &n0).command;
+    let u1 = law.output(0.0, &s[1], &(), &(), &n1).command;
     // μ α · (unit axis, largest component positive) on both: at a half-turn Q₁₂ = Q₂₁.
     assert_eq!(u0, Vector3::new(0.0, 0.0, 5.0));
     assert_eq!(u1, u0);
@@ -377,7 +377,7 @@ fn given_fig_3_10b_star_when_law_3_67_3_73_runs_then_v_3_68_never_increases_and_
         7
     ];
     let v = |n: &Net<f64, Matrix3<f64>>| {
-        lyapunov_3_68(
+        half_angle_adaptive_lyapunov(
             &n.states(),
             &n.inertias(),
             &n.estimates(),

@@ -13,7 +13,7 @@
 mod harness;
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error};
-use formation_so3::law::{AgentLaw, Neighbor, Output, RigidBodyState};
+use formation_so3::rigid_body::{AgentLaw, AttitudeNeighbor, Output, RigidBodyState};
 use formation_so3::sync::*;
 use harness::*;
 use nalgebra::{Matrix3, Vector3};
@@ -29,7 +29,8 @@ where
     L: AgentLaw<
             f64,
             State = RigidBodyState<f64>,
-            Message = Neighbor<f64>,
+            Input = (),
+            Message = RigidBodyState<f64>,
             Estimate = E,
             Command = Vector3<f64>,
         >,
@@ -103,7 +104,7 @@ fn given_a_nonsymmetric_estimate_when_law_3_13_3_20_acts_then_v_3_14_decreases_e
         4
     ];
     let v = |n: &Net<f64, Matrix3<f64>>| {
-        lyapunov_3_14(
+        trace_lyapunov(
             &n.states(),
             &n.inertias(),
             &n.estimates(),
@@ -130,17 +131,22 @@ fn given_a_nonsymmetric_estimate_when_law_3_13_3_20_acts_then_v_3_14_decreases_e
 struct Printed320(TraceAdaptive<f64>);
 impl AgentLaw<f64> for Printed320 {
     type State = RigidBodyState<f64>;
-    type Message = Neighbor<f64>;
+    type Input = ();
+    type Message = RigidBodyState<f64>;
     type Estimate = Matrix3<f64>;
     type Command = Vector3<f64>;
+    fn broadcast(&self, own: &RigidBodyState<f64>, _: &Matrix3<f64>) -> RigidBodyState<f64> {
+        *own
+    }
     fn output(
         &self,
         t: f64,
         own: &RigidBodyState<f64>,
+        _input: &(),
         e: &Matrix3<f64>,
-        n: &[Neighbor<f64>],
+        n: &[AttitudeNeighbor<f64>],
     ) -> Output<Vector3<f64>, Matrix3<f64>> {
-        let out = self.0.output(t, own, e, n);
+        let out = self.0.output(t, own, &(), e, n);
         Output {
             command: out.command,
             estimate_rate: out.estimate_rate.transpose(),
@@ -161,7 +167,7 @@ fn given_a_nonsymmetric_estimate_when_3_20_is_used_as_printed_then_the_rate_of_v
         4
     ];
     let v = |n: &Net<f64, Matrix3<f64>>| {
-        lyapunov_3_14(
+        trace_lyapunov(
             &n.states(),
             &n.inertias(),
             &n.estimates(),
@@ -195,7 +201,7 @@ fn given_known_inertia_when_law_3_47_acts_then_v_3_48_decreases_exactly_at_the_r
         })
         .collect();
     let v = |n: &Net<f64, ()>| {
-        lyapunov_3_48(
+        half_angle_lyapunov(
             &n.states(),
             &n.inertias(),
             n.weight(),
@@ -226,7 +232,7 @@ fn given_a_symmetric_estimate_when_law_3_67_3_73_acts_then_v_3_68_decreases_exac
         4
     ];
     let v = |n: &Net<f64, Matrix3<f64>>| {
-        lyapunov_3_68(
+        half_angle_adaptive_lyapunov(
             &n.states(),
             &n.inertias(),
             &n.estimates(),

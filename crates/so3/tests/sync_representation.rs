@@ -7,7 +7,7 @@ mod harness;
 
 use formation_so3::SO3;
 use formation_so3::attitude_error::AntipodalPolicy;
-use formation_so3::law::{AgentLaw, Neighbor, RigidBodyState};
+use formation_so3::rigid_body::{AgentLaw, AttitudeNeighbor, Neighbor, RigidBodyState, neighbor};
 use formation_so3::sync::*;
 use harness::*;
 use nalgebra::{Matrix3, Vector3};
@@ -26,7 +26,8 @@ where
     L: AgentLaw<
             f64,
             State = RigidBodyState<f64>,
-            Message = Neighbor<f64>,
+            Input = (),
+            Message = RigidBodyState<f64>,
             Estimate = E,
             Command = Vector3<f64>,
         >,

@@ -14,7 +14,8 @@ use formation_so3::Real;
 use formation_so3::attitude_error::AntipodalPolicy;
 use formation_so3::sync::{
     Adaptation, HalfAngleRobustSign, HalfAngleRobustSmooth, Inertia, SignRobust, SmoothRobust,
-    SyncGains, UltimateBound, half_angle_disagreement, lyapunov_3_48, lyapunov_3_68,
+    SyncGains, UltimateBound, half_angle_adaptive_lyapunov, half_angle_disagreement,
+    half_angle_lyapunov,
 };
 use harness::*;
 use nalgebra::{Matrix3, Vector3};
@@ -40,7 +41,7 @@ macro_rules! robust_tests {
                 let laws = vec![law; 13];
                 let residual = T::lit(13.0 * phi * 30.0 / 4.0);
                 let dist = |_: usize, t: T| Vector3::repeat(t.sin() * T::lit(10.0));
-                let v = |n: &Net<T, Matrix3<T>>| lyapunov_3_68(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a, AntipodalPolicy::Printed);
+                let v = |n: &Net<T, Matrix3<T>>| half_angle_adaptive_lyapunov(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a, AntipodalPolicy::Printed);
                 let v0 = v(&net);
                 let psi0 = half_angle_disagreement(&net.states(), net.weight());
                 let mut prev = v0;
@@ -75,7 +76,7 @@ macro_rules! robust_tests {
                 let bound = UltimateBound::try_new(&g, lambda2, jmax, T::lit(6.0 * eps)).unwrap();
                 let amp = 20.0 / 3.0_f64.sqrt() * 0.99;
                 let dist = move |k: usize, t: T| Vector3::repeat((t + T::lit(k as f64)).sin() * T::lit(amp));
-                let v = |n: &Net<T, ()>| lyapunov_3_48(&n.states(), &n.inertias(), n.weight(), &g, AntipodalPolicy::Printed);
+                let v = |n: &Net<T, ()>| half_angle_lyapunov(&n.states(), &n.inertias(), n.weight(), &g, AntipodalPolicy::Printed);
                 let v0 = v(&net);
                 let h = T::lit(0.002);
                 let mut tail = T::lit(0.0);

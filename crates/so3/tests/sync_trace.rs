@@ -12,7 +12,8 @@ mod harness;
 use formation_so3::Real;
 use formation_so3::sync::{
     Adaptation, SignRobust, SmoothRobust, SyncGains, TraceAdaptive, TraceRobustSign,
-    TraceRobustSmooth, lyapunov_3_14, trace_disagreement, trace_robust_bound, trace_robust_measure,
+    TraceRobustSmooth, trace_disagreement, trace_lyapunov, trace_robust_bound,
+    trace_robust_measure,
 };
 use harness::*;
 use nalgebra::{Matrix3, Vector3};
@@ -38,7 +39,7 @@ macro_rules! trace_tests {
                 let g = SyncGains::try_new(T::lit(5.0), T::lit(1.0), T::lit(1.0), omega_d.map(T::lit)).unwrap();
                 let a = Adaptation::try_new(T::lit(1.0), T::lit(0.0)).unwrap();
                 let laws = vec![TraceAdaptive { sync: g, adaptation: a }; 3];
-                let v = |n: &Net<T, Matrix3<T>>| lyapunov_3_14(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
+                let v = |n: &Net<T, Matrix3<T>>| trace_lyapunov(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
                 let v0 = v(&net);
                 let mut prev = v0;
                 let h = T::lit(0.005);
@@ -72,7 +73,7 @@ macro_rules! trace_tests {
                 let laws = vec![TraceRobustSmooth { sync: g, adaptation: a, robust: r }; 3];
                 let bound = trace_robust_bound(&g, &a, &r, T::lit(1.0), 3);
                 let dist = disturbance::<T>(10.0);
-                let v = |n: &Net<T, Matrix3<T>>| lyapunov_3_14(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
+                let v = |n: &Net<T, Matrix3<T>>| trace_lyapunov(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
                 let w = |n: &Net<T, Matrix3<T>>| trace_robust_measure(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
                 let v0 = v(&net);
                 let mut prev = v0;
@@ -122,7 +123,7 @@ macro_rules! trace_tests {
                 let laws = vec![TraceRobustSign { sync: g, adaptation: a, sign: sg }; 3];
                 let residual = T::lit(3.0 * phi * 30.0 / 4.0); // l m φ ΣΔᵢ / 4
                 let dist = disturbance::<T>(10.0);
-                let v = |n: &Net<T, Matrix3<T>>| lyapunov_3_14(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
+                let v = |n: &Net<T, Matrix3<T>>| trace_lyapunov(&n.states(), &n.inertias(), &n.estimates(), n.weight(), &g, &a);
                 let v0 = v(&net);
                 let mut prev = v0;
                 let h = T::lit(0.002);

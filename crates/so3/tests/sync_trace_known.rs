@@ -8,9 +8,9 @@ mod harness;
 
 use formation_so3::Real;
 use formation_so3::SO3;
-use formation_so3::law::{AgentLaw, RigidBodyState};
+use formation_so3::rigid_body::{AgentLaw, RigidBodyState};
 use formation_so3::sync::{
-    Adaptation, Inertia, SyncGains, TraceKnownInertia, lyapunov_3_14, trace_disagreement,
+    Adaptation, Inertia, SyncGains, TraceKnownInertia, trace_disagreement, trace_lyapunov,
 };
 use harness::*;
 use nalgebra::Vector3;
@@ -33,7 +33,7 @@ macro_rules! known_tests {
                     .map(|k| TraceKnownInertia { sync: g, inertia: Inertia::try_new(inertia::<T>(k)).unwrap() })
                     .collect();
                 // J̃ = 0: the estimates of (3.14) are the true inertias.
-                let v = |n: &Net<T, ()>| lyapunov_3_14(&n.states(), &n.inertias(), &n.inertias(), n.weight(), &g, &a);
+                let v = |n: &Net<T, ()>| trace_lyapunov(&n.states(), &n.inertias(), &n.inertias(), n.weight(), &g, &a);
                 let v0 = v(&net);
                 assert!(v0 > T::lit(0.1));
                 let mut prev = v0;
@@ -57,8 +57,8 @@ macro_rules! known_tests {
                 let law = TraceKnownInertia { sync: SyncGains::try_new(T::lit(5.0), T::lit(1.0), T::lit(1.0), w).unwrap(), inertia: Inertia::try_new(j).unwrap() };
                 let r = SO3::<T>::exp(&Vector3::new(0.3, 0.2, -0.4).map(T::lit));
                 let own = RigidBodyState { attitude: r, omega: w };
-                let n = [formation_so3::law::Neighbor { weight: T::lit(1.0), attitude: r, omega: w }];
-                let u = law.output(T::lit(0.0), &own, &(), &n).command;
+                let n = [formation_so3::rigid_body::neighbor(T::lit(1.0), r, w)];
+                let u = law.output(T::lit(0.0), &own, &(), &(), &n).command;
                 let expect = -(j * w).cross(&w);
                 assert!((u - expect).norm() < T::lit(1e-5), "u = {u}, expected {expect}");
             }

@@ -4,7 +4,7 @@
 //!
 //! Harness: fixed-step RK4 — Runge–Kutta–Munthe-Kaas for the attitudes `R` and `R_r`
 //! (local coordinates `u`, `R = R₀ exp(u)`, `u̇ = dexp⁻¹_u(ω)` from the core's
-//! `integrator::dexp_inv`, the rigid-body rates from `dynamics`) and classical RK4 for
+//! `integrator::right_jacobian_inv`, the rigid-body rates from `dynamics`) and classical RK4 for
 //! `ω, ψ, Î₀, Î₁`. The
 //! moment is re-solved at every stage (the inertia is input-dependent: `ψ̇₁ = ‖M‖`).
 
@@ -12,11 +12,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use formation_so3::dynamics::{Inertia, angular_acceleration_time_varying};
-use formation_so3::integrator::dexp_inv;
-use formation_so3::law::RigidBodyState;
+use formation_so3::integrator::right_jacobian_inv;
+use formation_so3::rigid_body::RigidBodyState;
 use formation_so3::tracking::{
-    Adaptation, Estimates, FuelTank, InertiaBounds, InertiaModel, InertiaSignals, MovingMass,
-    PerTerm, Reference, TrackingGains, clamp_to_ball, lyapunov, solve_linear, torque,
+    Estimates, FuelTank, InertiaBounds, InertiaModel, InertiaSignals, MovingMass, PerTerm,
+    Reference, TrackingAdaptation, TrackingGains, clamp_to_ball, lyapunov, solve_linear, torque,
     torque_input_dependent, tracking_terms,
 };
 use formation_so3::weighted_error::{ErrorWeight, weighted_error};
@@ -219,8 +219,8 @@ fn step<T: Real>(s: &Setup<T>, x: &State<T>, h: T) -> State<T> {
             &(x.rr * SO3::exp(&ur)),
             &f,
         );
-        ku[i] = dexp_inv(&u, &d.omega_body);
-        kur[i] = dexp_inv(&ur, &d.omega_ref);
+        ku[i] = right_jacobian_inv(&u, &d.omega_body);
+        kur[i] = right_jacobian_inv(&ur, &d.omega_ref);
         kf[i] = Some(d.flat);
     }
     let sixth = h / lit::<T>(6.0);
@@ -268,7 +268,7 @@ fn sample<T: Real>(s: &Setup<T>, x: &State<T>) -> Sample<T> {
     }
 }
 
-fn setup<T: Real>(law: Law, adaptation: Adaptation<T, 1>, disturbance: f64) -> Setup<T> {
+fn setup<T: Real>(law: Law, adaptation: TrackingAdaptation<T, 1>, disturbance: f64) -> Setup<T> {
     let tank = FuelTank::try_new(
         Matrix3::from_diagonal(&Vector3::new(lit(30.0), lit(35.0), lit(40.0))),
         lit(20.0),
@@ -295,7 +295,7 @@ fn setup<T: Real>(law: Law, adaptation: Adaptation<T, 1>, disturbance: f64) -> S
     let gains =
         TrackingGains::with_thesis_b2(weight, lit(B1), lit(D1), bounds, k, adaptation).unwrap();
     let clamp = match adaptation {
-        Adaptation::Projection { epsilon } => Some(epsilon),
+        TrackingAdaptation::Projection { epsilon } => Some(epsilon),
         _ => None,
     };
     Setup {
@@ -320,7 +320,7 @@ fn moving_signal<T: Real>(t: T) -> (T, T) {
 /// The fuel setup with the fuel replaced by a 5 kg mass moving along (0.6, 0.8, 0):
 /// `I₀ = I_dry + m₀α₁` (the tank is then just a fixed mass), `I₁ = m(dᵀd I − d dᵀ)`.
 fn setup_moving(law: Law) -> Setup<f64> {
-    let mut s = setup::<f64>(law, Adaptation::Gradient, 0.0);
+    let mut s = setup::<f64>(law, TrackingAdaptation::Gradient, 0.0);
     let mass = MovingMass {
         mass: 5.0,
         direction: Vector3::new(0.6, 0.8, 0.0),
@@ -344,7 +344,7 @@ fn setup_moving(law: Law) -> Setup<f64> {
         g.b2(),
         *g.bounds(),
         k,
-        Adaptation::Gradient,
+        TrackingAdaptation::Gradient,
     )
     .unwrap();
     s
@@ -430,7 +430,7 @@ fn on_reference(s: &Setup<f64>) -> State<f64> {
 /// falls below half of V(0), and with exact estimates it stays at 0 (≤ 1e-10 J).
 #[test]
 fn given_fuel_depletion_when_tracking_then_lyapunov_is_non_increasing() {
-    let s = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0);
+    let s = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, 0.0);
     let mut exact = on_reference(&s);
     exact.flat.est = s.model.parameters;
     let starts = [
@@ -463,9 +463,9 @@ fn given_fuel_depletion_when_tracking_then_lyapunov_is_non_increasing() {
 /// run) — the printed signs are misprints.
 #[test]
 fn given_printed_signs_when_tracking_then_lyapunov_increases() {
-    let derived = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0);
+    let derived = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, 0.0);
     let (trace_d, _) = run(&derived, on_reference(&derived), H, 20.0);
-    let printed = setup::<f64>(Law::Printed, Adaptation::Gradient, 0.0);
+    let printed = setup::<f64>(Law::Printed, TrackingAdaptation::Gradient, 0.0);
     let (trace_p, _) = run(&printed, on_reference(&printed), H, 20.0);
     let v0 = trace_p[0].v;
     let (inc_d, inc_p) = (max_increase(&trace_d), max_increase(&trace_p));
@@ -501,7 +501,7 @@ fn lambda_min_q(s: &Setup<f64>) -> f64 {
 /// Barbalat argument of Theorem 3.4 gives no rate.
 #[test]
 fn given_fuel_depletion_when_tracking_then_errors_converge() {
-    let s = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0);
+    let s = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, 0.0);
     let (trace, _) = run(&s, initial(wrong_estimates()), H, 300.0);
     let z2: f64 = trace
         .windows(2)
@@ -539,7 +539,7 @@ fn given_fuel_depletion_when_tracking_then_errors_converge() {
 /// and inside the bound ‖Îᵢ − Iᵢ‖²_F ≤ 2kᵢV(0) implied by V non-increasing.
 #[test]
 fn given_fuel_depletion_when_tracking_then_estimates_bounded_and_symmetric() {
-    let s = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0);
+    let s = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, 0.0);
     let (trace, _) = run(&s, initial(wrong_estimates()), H, 30.0);
     let v0 = trace[0].v;
     let k = s.gains.k();
@@ -561,12 +561,16 @@ fn given_fuel_depletion_when_tracking_then_estimates_bounded_and_symmetric() {
 /// (to rounding), V is non-increasing (Lemma 3.4) and the errors fall by 100× in 60 s.
 #[test]
 fn given_projection_when_tracking_then_estimates_stay_in_the_ball() {
-    let truth = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0)
+    let truth = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, 0.0)
         .model
         .parameters;
     // Balls 1.2× the true norms, so that the truth is inside (Lemma 3.4).
     let eps = truth.map(|m| 1.44 * m.norm_squared());
-    let s = setup::<f64>(Law::Derived, Adaptation::Projection { epsilon: eps }, 0.0);
+    let s = setup::<f64>(
+        Law::Derived,
+        TrackingAdaptation::Projection { epsilon: eps },
+        0.0,
+    );
     // Start on the rigid ball's boundary, pointing away from the truth.
     let est = PerTerm {
         rigid: Matrix3::identity() * (eps.rigid / 3.0).sqrt(),
@@ -597,12 +601,12 @@ fn given_projection_when_tracking_then_estimates_stay_in_the_ball() {
 /// (3.116) leaves the same estimate above `2M₀` (checked too).
 #[test]
 fn given_disturbance_when_sigma_modification_then_bounded() {
-    let truth = setup::<f64>(Law::Derived, Adaptation::Gradient, 0.0)
+    let truth = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, 0.0)
         .model
         .parameters;
     // M₀ᵢ = 1.2‖Iᵢ‖_F ≥ ‖Iᵢ‖_F, as (3.139) requires.
     let m0 = truth.map(|m| 1.2 * m.norm());
-    let adaptation = Adaptation::SigmaModification {
+    let adaptation = TrackingAdaptation::SigmaModification {
         sigma0: PerTerm::splat(0.5),
         m0,
     };
@@ -631,7 +635,7 @@ fn given_disturbance_when_sigma_modification_then_bounded() {
             x.angle
         );
     }
-    let g = setup::<f64>(Law::Derived, Adaptation::Gradient, DISTURBANCE);
+    let g = setup::<f64>(Law::Derived, TrackingAdaptation::Gradient, DISTURBANCE);
     let (trace_g, _) = run(&g, initial(est), H, 10.0);
     let end_g = trace_g.last().unwrap().est.rigid.norm();
     println!("gradient: ‖Î₀‖ after 10 s {end_g}");
@@ -643,7 +647,7 @@ fn given_disturbance_when_sigma_modification_then_bounded() {
 /// increases by more than 1e-4·V(0) per step (f32 rounding of V ≈ 300 is ≈ 3e-5).
 #[test]
 fn given_f32_when_tracking_then_converges() {
-    let s = setup::<f32>(Law::Derived, Adaptation::Gradient, 0.0);
+    let s = setup::<f32>(Law::Derived, TrackingAdaptation::Gradient, 0.0);
     let (trace, _) = run(&s, initial(wrong_estimates()), H, 60.0);
     let v0 = trace[0].v;
     let end = trace.last().unwrap();

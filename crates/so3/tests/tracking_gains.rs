@@ -4,7 +4,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use formation_so3::tracking::{
-    Adaptation, GainError, InertiaBounds, PerTerm, TrackingGains, check_b2, s_constant, thesis_b2,
+    InertiaBounds, PerTerm, TrackingAdaptation, TrackingGainError, TrackingGains, check_b2,
+    s_constant, thesis_b2,
 };
 use formation_so3::weighted_error::ErrorWeight;
 use nalgebra::{Matrix3, Vector3};
@@ -56,7 +57,7 @@ fn given_large_s_when_using_printed_gamma_then_q_fails() {
     let b2 = printed_b2(&big, 100.0, 200.0, &b);
     assert!(matches!(
         check_b2(&big, 100.0, 200.0, b2, &b),
-        Err(GainError::QNotPositiveDefinite { .. })
+        Err(TrackingGainError::QNotPositiveDefinite { .. })
     ));
     let small = weight([0.5, 0.6, 0.7]);
     assert!(s_constant(&small) < 18.0);
@@ -77,16 +78,17 @@ fn given_invalid_gains_when_constructing_then_typed_errors() {
         rigid: 1.0,
         terms: [1.0],
     };
-    let new =
-        |b1: f64,
-         b2: f64,
-         bounds: InertiaBounds<f64>,
-         kk: PerTerm<f64, 1>,
-         a: Adaptation<f64, 1>| { TrackingGains::try_new(k, b1, 200.0, b2, bounds, kk, a) };
-    let e = new(-1.0, 0.1, b, good_k, Adaptation::Gradient).unwrap_err();
+    let new = |b1: f64,
+               b2: f64,
+               bounds: InertiaBounds<f64>,
+               kk: PerTerm<f64, 1>,
+               a: TrackingAdaptation<f64, 1>| {
+        TrackingGains::try_new(k, b1, 200.0, b2, bounds, kk, a)
+    };
+    let e = new(-1.0, 0.1, b, good_k, TrackingAdaptation::Gradient).unwrap_err();
     assert_eq!(
         e,
-        GainError::NotPositive {
+        TrackingGainError::NotPositive {
             field: "b1",
             index: None,
             value: -1.0
@@ -101,12 +103,12 @@ fn given_invalid_gains_when_constructing_then_typed_errors() {
             rigid: 1.0,
             terms: [0.0],
         },
-        Adaptation::Gradient,
+        TrackingAdaptation::Gradient,
     )
     .unwrap_err();
     assert_eq!(
         e,
-        GainError::NotPositive {
+        TrackingGainError::NotPositive {
             field: "k",
             index: Some(1),
             value: 0.0
@@ -121,13 +123,16 @@ fn given_invalid_gains_when_constructing_then_typed_errors() {
             sigma_max: 65.0,
         },
         good_k,
-        Adaptation::Gradient,
+        TrackingAdaptation::Gradient,
     )
     .unwrap_err();
-    assert!(matches!(e, GainError::InertiaBounds { .. }));
-    let e = new(100.0, 5.0, b, good_k, Adaptation::Gradient).unwrap_err();
-    assert!(matches!(e, GainError::QNotPositiveDefinite { .. }), "{e}");
-    let sigma = Adaptation::SigmaModification {
+    assert!(matches!(e, TrackingGainError::InertiaBounds { .. }));
+    let e = new(100.0, 5.0, b, good_k, TrackingAdaptation::Gradient).unwrap_err();
+    assert!(
+        matches!(e, TrackingGainError::QNotPositiveDefinite { .. }),
+        "{e}"
+    );
+    let sigma = TrackingAdaptation::SigmaModification {
         sigma0: PerTerm::splat(1.0),
         m0: PerTerm {
             rigid: f64::NAN,
@@ -137,13 +142,13 @@ fn given_invalid_gains_when_constructing_then_typed_errors() {
     let e = new(100.0, 0.1, b, good_k, sigma).unwrap_err();
     assert!(matches!(
         e,
-        GainError::NotPositive {
+        TrackingGainError::NotPositive {
             field: "m0",
             index: Some(0),
             ..
         }
     ));
-    let proj = Adaptation::Projection {
+    let proj = TrackingAdaptation::Projection {
         epsilon: PerTerm {
             rigid: 1.0,
             terms: [-1.0],
@@ -152,13 +157,13 @@ fn given_invalid_gains_when_constructing_then_typed_errors() {
     let e = new(100.0, 0.1, b, good_k, proj).unwrap_err();
     assert!(matches!(
         e,
-        GainError::NotPositive {
+        TrackingGainError::NotPositive {
             field: "epsilon",
             index: Some(1),
             ..
         }
     ));
-    assert!(new(100.0, 0.1, b, good_k, Adaptation::Gradient).is_ok());
+    assert!(new(100.0, 0.1, b, good_k, TrackingAdaptation::Gradient).is_ok());
 }
 
 /// GIVEN a b₂ that satisfies (3.124) WHEN σ_min is so small that W of (3.107) is
@@ -177,6 +182,6 @@ fn given_tiny_sigma_min_when_checking_then_w_condition_fails() {
     };
     assert!(matches!(
         check_b2(&k, 100.0, 200.0, b2, &tiny),
-        Err(GainError::WNotPositiveDefinite { .. })
+        Err(TrackingGainError::WNotPositiveDefinite { .. })
     ));
 }

@@ -4,10 +4,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use formation_so3::SO3;
-use formation_so3::law::RigidBodyState;
+use formation_so3::rigid_body::RigidBodyState;
 use formation_so3::tracking::{
-    Adaptation, InertiaBounds, MomentError, PerTerm, Reference, TrackingGains, solve_linear,
-    solve_second_order, torque_input_dependent,
+    InertiaBounds, MomentError, PerTerm, Reference, TrackingAdaptation, TrackingGains,
+    solve_linear, solve_second_order, torque_input_dependent,
 };
 use formation_so3::weighted_error::ErrorWeight;
 use nalgebra::{Matrix3, Vector3};
@@ -28,7 +28,7 @@ fn gains<const N: usize>() -> TrackingGains<f64, N> {
             sigma_max: 65.0,
         },
         PerTerm::splat(1.0),
-        Adaptation::Gradient,
+        TrackingAdaptation::Gradient,
     )
     .unwrap()
 }

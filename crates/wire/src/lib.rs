@@ -2,7 +2,8 @@
 //! whether they travel in-process or through shared memory.
 //!
 //! Three messages exist:
-//! - [`StateMessage`]: what one agent broadcasts after each step.
+//! - [`StateMessage`]: what one agent broadcasts after each step: its kind's message
+//!   words, with the kind's tag and layout version.
 //! - [`StepCommand`]: what a supervisor tells the agent processes (start, stop).
 //! - [`FaultNotice`]: what an agent reports about a fault it saw (a dead neighbour, a
 //!   rejected message).
@@ -16,9 +17,9 @@
 //! # Examples
 //! ```
 //! use formation_wire::StateMessage;
-//! let msg = StateMessage { agent: 3, step: 7, sequence: 8, ..StateMessage::default() };
-//! assert_eq!(core::mem::size_of::<StateMessage>(), 280);
-//! assert_eq!(msg.attitude, [1.0, 0.0, 0.0, 0.0]);
+//! let msg = StateMessage { agent: 3, step: 7, sequence: 8, len: 7, ..StateMessage::default() };
+//! assert_eq!(core::mem::size_of::<StateMessage>(), 296);
+//! assert_eq!(msg.payload().map(<[f64]>::len), Some(7));
 //! ```
 #![no_std]
 #![cfg_attr(not(feature = "iceoryx2"), forbid(unsafe_code))]

@@ -6,50 +6,63 @@ use iceoryx2_bb_derive_macros::ZeroCopySend;
 #[cfg(feature = "iceoryx2")]
 use iceoryx2_bb_elementary_traits::zero_copy_send::ZeroCopySend;
 
-/// Capacity of [`StateMessage::payload`]: law-specific data (adaptive estimates,
-/// positions, consensus estimates) in `f64` words.
-pub const PAYLOAD_LEN: usize = 24;
+/// Capacity of [`StateMessage::words`] in `f64` words: what the largest agent kind
+/// broadcasts (a rigid body: its quaternion and body rate, 7 words; a consensus
+/// estimator: its estimate).
+pub const WORDS: usize = 32;
 
-/// What one agent broadcasts after each step: its state, stamped.
+/// What one agent broadcasts after each step: its kind's message words, stamped.
+///
+/// The words are the agent kind's message (a rigid body: `(w, x, y, z, Ω₁, Ω₂, Ω₃)`),
+/// tagged with the kind ([`StateMessage::kind`]) and the version of its layout
+/// ([`StateMessage::schema`]), so a receiver refuses a message of another kind or
+/// another layout instead of reading it as its own.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "iceoryx2", derive(ZeroCopySend))]
-#[cfg_attr(feature = "iceoryx2", type_name("formation::wire::StateMessage/v1"))]
+#[cfg_attr(feature = "iceoryx2", type_name("formation::wire::StateMessage/v2"))]
 pub struct StateMessage {
     /// Index of the sending agent in the scenario.
     pub agent: u32,
-    /// Number of meaningful words in [`StateMessage::payload`].
-    pub payload_len: u32,
+    /// The agent kind's tag (one per kind, see the simulator's kinds).
+    pub kind: u32,
+    /// The version of the kind's message layout.
+    pub schema: u32,
+    /// Number of meaningful words in [`StateMessage::words`].
+    pub len: u32,
     /// Step index of the exchange this message belongs to.
     pub step: u64,
     /// Sequence number, strictly increasing per sender.
     pub sequence: u64,
     /// Simulation time of the state \[s\].
     pub time: f64,
-    /// Attitude as a unit quaternion `(w, x, y, z)`.
-    pub attitude: [f64; 4],
-    /// Body rate `Ω` \[rad/s\].
-    pub omega: [f64; 3],
-    /// Law-specific data, the first `payload_len` words meaningful.
-    pub payload: [f64; PAYLOAD_LEN],
+    /// The kind's message, the first `len` words meaningful.
+    pub words: [f64; WORDS],
 }
 
 impl StateMessage {
     /// The versioned type name under which the message travels over shared memory.
-    pub const TYPE_NAME: &'static str = "formation::wire::StateMessage/v1";
+    pub const TYPE_NAME: &'static str = "formation::wire::StateMessage/v2";
+
+    /// The meaningful words, `None` if `len` exceeds the capacity.
+    pub fn payload(&self) -> Option<&[f64]> {
+        usize::try_from(self.len)
+            .ok()
+            .and_then(|len| self.words.get(..len))
+    }
 }
 
 impl Default for StateMessage {
     fn default() -> Self {
         Self {
             agent: 0,
-            payload_len: 0,
+            kind: 0,
+            schema: 0,
+            len: 0,
             step: 0,
             sequence: 0,
             time: 0.0,
-            attitude: [1.0, 0.0, 0.0, 0.0],
-            omega: [0.0; 3],
-            payload: [0.0; PAYLOAD_LEN],
+            words: [0.0; WORDS],
         }
     }
 }
@@ -181,16 +194,28 @@ mod tests {
 
     #[test]
     fn state_message_layout_is_pinned() {
-        assert_eq!(size_of::<StateMessage>(), 280);
+        assert_eq!(size_of::<StateMessage>(), 296);
         assert_eq!(align_of::<StateMessage>(), 8);
         assert_eq!(offset_of!(StateMessage, agent), 0);
-        assert_eq!(offset_of!(StateMessage, payload_len), 4);
-        assert_eq!(offset_of!(StateMessage, step), 8);
-        assert_eq!(offset_of!(StateMessage, sequence), 16);
-        assert_eq!(offset_of!(StateMessage, time), 24);
-        assert_eq!(offset_of!(StateMessage, attitude), 32);
-        assert_eq!(offset_of!(StateMessage, omega), 64);
-        assert_eq!(offset_of!(StateMessage, payload), 88);
+        assert_eq!(offset_of!(StateMessage, kind), 4);
+        assert_eq!(offset_of!(StateMessage, schema), 8);
+        assert_eq!(offset_of!(StateMessage, len), 12);
+        assert_eq!(offset_of!(StateMessage, step), 16);
+        assert_eq!(offset_of!(StateMessage, sequence), 24);
+        assert_eq!(offset_of!(StateMessage, time), 32);
+        assert_eq!(offset_of!(StateMessage, words), 40);
+    }
+
+    #[test]
+    fn payload_is_the_meaningful_words_or_none() {
+        let mut m = StateMessage {
+            len: 2,
+            ..StateMessage::default()
+        };
+        m.words[1] = 3.0;
+        assert_eq!(m.payload(), Some(&[0.0, 3.0][..]));
+        m.len = u32::try_from(WORDS).unwrap() + 1;
+        assert_eq!(m.payload(), None);
     }
 
     #[test]
@@ -257,7 +282,8 @@ mod tests {
                 FaultNotice::TYPE_NAME
             ]
         );
-        for name in names {
+        assert!(names[0].ends_with("/v2"), "{}", names[0]);
+        for name in &names[1..] {
             assert!(name.ends_with("/v1"), "{name}");
         }
     }

@@ -19,7 +19,8 @@ With ``Ωʳ = Ω − Ω_d`` and ``s = Ωʳ − F`` (or ``Ωʳ − G``):
 ========================  ===================  =====================================
 class                     equations            coupling, extra term
 ========================  ===================  =====================================
-TraceAdaptive             (3.13)+(3.20)        ``F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨``
+TraceKnownInertia         (3.13), ``Ĵ = J``    ``F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨``
+TraceAdaptive             (3.13)+(3.20)        as TraceKnownInertia, ``Ĵ`` adapted
 TraceRobustSmooth         (3.24)+(3.25)        + ``−Δ² s/(Δ‖s‖ + ε)``, σ-modification
 TraceRobustSign           (3.32)–(3.34)        + ``−Δᵢ sign(sᵢ)``
 HalfAngleKnownInertia     (3.47)               ``G = α Σ a v`` (half-angle vector)
@@ -54,6 +55,7 @@ __all__ = [
     "LawOutput",
     "SyncLaw",
     "TraceAdaptive",
+    "TraceKnownInertia",
     "TraceRobustSign",
     "TraceRobustSmooth",
     "half_angle_disagreement",
@@ -160,6 +162,40 @@ class SyncLaw:
 
 def _omega_d(omega_d: Optional[Vector]) -> Optional[np.ndarray]:
     return None if omega_d is None else np.asarray(omega_d, dtype=np.float64)
+
+
+class TraceKnownInertia(SyncLaw):
+    """Synchronization with the trace error and known inertia: (3.13) with ``Ĵ = J``.
+
+    ``F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨``, ``u = −(JΩ)×Ω + J Ḟ + μ (F − Ω + Ω_d)``;
+    Lyapunov function (3.14) with ``J̃ = 0``. The law Fig. 3.3 compares the optimal
+    (half-angle) norm law (3.47) against.
+
+    Parameters
+    ----------
+    mu, alpha, l, omega_d
+        As :class:`TraceAdaptive`.
+    inertia : (3, 3)
+        The agent's inertia ``J`` [kg·m²], symmetric positive definite.
+    """
+
+    def __init__(
+        self,
+        *,
+        mu: float,
+        alpha: float,
+        inertia: ArrayLike,
+        l: float = 1.0,  # noqa: E741 (the thesis's symbol)
+        omega_d: Optional[Vector] = None,
+    ) -> None:
+        self._law = _SyncLaw(
+            "TraceKnownInertia",
+            mu=mu,
+            alpha=alpha,
+            l=l,
+            omega_d=_omega_d(omega_d),
+            inertia=np.asarray(inertia, dtype=np.float64),
+        )
 
 
 class TraceAdaptive(SyncLaw):

@@ -1,31 +1,35 @@
 """The simulator from Python: runs and MCAP recordings as numpy arrays.
 
-Arrays are time-major: with T samples and A agents,
+Every agent kind (rigid bodies, bodies of time-varying inertia, single integrators,
+unicycles, …) records named vectors; with T sampling instants and A agents:
 
 ============== ============== ==============================================
 field          shape          meaning
 ============== ============== ==============================================
 t              (T,)           sample times [s]
-quaternion     (T, A, 4)      attitudes, scalar-first ``(w, x, y, z)``, ``w ≥ 0``
-attitude       (T, A, 3, 3)   attitudes as rotation matrices (body to inertial)
-omega          (T, A, 3)      body rates ``Ω`` [rad/s]
-torque         (T, A, 3)      control torques ``u`` [N·m], body axes
-estimates      (T, A, K)      each law's estimates, flattened (``Ĵ`` row-major)
+state          (T, A, S)      each agent's state words, named by ``state_names``
+command        (T, A, C)      the command applied (a torque, a velocity, a turning rate)
+estimates      (T, A, K)      the law's estimates (``Ĵ`` row-major, …), ``estimate_names``
+alive          (T, A)         False once an agent is gone (killed): its words are NaN
 t_network      (T',)          times of the network samples [s]
-disagreement   (T',)          the network's attitude disagreement (e.g. (3.46), (3.177))
-lyapunov       (T',)          the law's Lyapunov function
-rate_error     (T',)          ``max_k ‖Ω_k − Ω_d‖`` [rad/s]
+metrics        {name: (T',)}  the kind's network metrics (``metric_names``)
 ============== ============== ==============================================
 
-plus ``events`` (a list of dicts: time, agent, kind, detail), the agents' names and
-estimate names, and for a run the summary dict.
+plus ``kind``, ``law``, ``events`` (a list of dicts: time, agent, kind, detail), the
+agents' names and, for a run, the summary dict of ``formation run --summary``.
+
+A word or a metric is also an attribute: ``run.omega_z`` is ``(T, A)``,
+``run.disagreement`` is ``(T',)``. Groups of words have names of their own where the
+kind has them: ``quaternion`` ``(T, A, 4)`` (scalar-first, ``w ≥ 0``), ``attitude``
+``(T, A, 3, 3)`` (body to inertial), ``omega`` ``(T, A, 3)`` [rad/s], ``torque``
+``(T, A, 3)`` [N·m], ``position`` ``(T, A, 2 or 3)`` [m].
 """
 
 from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -45,31 +49,101 @@ Scenario = Union[str, "os.PathLike[str]", Dict[str, Any]]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
+_GROUPS: Dict[str, Tuple[Tuple[str, ...], ...]] = {
+    "quaternion": (("q_w", "q_x", "q_y", "q_z"),),
+    "omega": (("omega_x", "omega_y", "omega_z"),),
+    "torque": (("u_x", "u_y", "u_z"), ("M_x", "M_y", "M_z")),
+    "position": (("x", "y", "z"), ("x", "y")),
+}
+
+
+def _rotation_matrices(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (…, 3, 3) of unit quaternions (…, 4), scalar-first."""
+    w, x, y, z = (q[..., i] for i in range(4))
+    m = np.empty(q.shape[:-1] + (3, 3))
+    m[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    m[..., 0, 1] = 2 * (x * y - w * z)
+    m[..., 0, 2] = 2 * (x * z + w * y)
+    m[..., 1, 0] = 2 * (x * y + w * z)
+    m[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    m[..., 1, 2] = 2 * (y * z - w * x)
+    m[..., 2, 0] = 2 * (x * z - w * y)
+    m[..., 2, 1] = 2 * (y * z + w * x)
+    m[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return m
+
 
 @dataclass(frozen=True)
 class Run:
     """The arrays of a simulator run or of a recording (see the module docstring)."""
 
+    kind: str
     t: np.ndarray
-    quaternion: np.ndarray
-    attitude: np.ndarray
-    omega: np.ndarray
-    torque: np.ndarray
+    state: np.ndarray
+    command: np.ndarray
     estimates: np.ndarray
+    alive: np.ndarray
     t_network: np.ndarray
-    disagreement: np.ndarray
-    lyapunov: np.ndarray
-    rate_error: np.ndarray
+    metrics: Dict[str, np.ndarray]
+    state_names: List[str] = field(default_factory=list)
+    command_names: List[str] = field(default_factory=list)
+    estimate_names: List[str] = field(default_factory=list)
+    metric_names: List[str] = field(default_factory=list)
     events: List[Dict[str, Any]] = field(default_factory=list)
     agent_names: List[str] = field(default_factory=list)
-    estimate_names: List[List[str]] = field(default_factory=list)
     summary: Optional[Dict[str, Any]] = None
     law: Optional[str] = None
 
     @property
     def agents(self) -> int:
         """The number of agents A."""
-        return int(self.omega.shape[1])
+        return int(self.state.shape[1])
+
+    def word(self, name: str) -> np.ndarray:
+        """The word ``name`` of every agent, (T, A): a state, command or estimate word."""
+        for names, array in (
+            (self.state_names, self.state),
+            (self.command_names, self.command),
+            (self.estimate_names, self.estimates),
+        ):
+            if name in names:
+                return np.asarray(array[:, :, names.index(name)])
+        raise KeyError(
+            f"no word {name!r} in a {self.kind} run; its words are "
+            f"{self.state_names + self.command_names + self.estimate_names}"
+        )
+
+    def words(self, names: Sequence[str]) -> np.ndarray:
+        """Several words stacked on the last axis, (T, A, len(names))."""
+        return np.stack([self.word(n) for n in names], axis=-1)
+
+    def metric(self, name: str) -> np.ndarray:
+        """The network metric ``name``, (T',)."""
+        try:
+            return self.metrics[name]
+        except KeyError:
+            raise KeyError(f"no metric {name!r} in a {self.kind} run; its metrics are {self.metric_names}") from None
+
+    @property
+    def attitude(self) -> np.ndarray:
+        """The attitudes as rotation matrices (body to inertial), (T, A, 3, 3)."""
+        return _rotation_matrices(self.quaternion)
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if name in _GROUPS:
+            every = set(self.state_names) | set(self.command_names)
+            for names in _GROUPS[name]:
+                if set(names) <= every:
+                    return self.words(names)
+            raise AttributeError(f"a {self.kind} run has no {name!r}")
+        if name in self.metrics:
+            return self.metrics[name]
+        try:
+            return self.word(name)
+        except KeyError as e:
+            raise AttributeError(str(e)) from None
 
     @classmethod
     def _from_dict(cls, d: Dict[str, Any], summary: Optional[Dict[str, Any]] = None) -> "Run":
@@ -140,12 +214,21 @@ def validate(scenario: Scenario, /) -> None:
     _validate_scenario(_toml(scenario))
 
 
-def run(scenario: Scenario, /, *, record: Optional[PathLike] = None) -> Run:
+def run(
+    scenario: Scenario,
+    /,
+    *,
+    record: Optional[PathLike] = None,
+    transport: str = "inproc",
+    threads: int = 1,
+    domain: str = "formation",
+) -> Run:
     """Run a scenario and return its arrays and summary.
 
     The same run as ``formation run SCENARIO --summary … --record …`` on the command
-    line, bit for bit: the simulator's Rust runner is called directly (in-process
-    transport, lockstep), with the GIL released.
+    line, bit for bit: the simulator's Rust session is called directly, with the GIL
+    released. Ctrl-C stops the run between two steps and raises ``KeyboardInterrupt``
+    (a recording is finished as far as the run got).
 
     Parameters
     ----------
@@ -155,6 +238,13 @@ def run(scenario: Scenario, /, *, record: Optional[PathLike] = None) -> Run:
     record : path, optional
         Also write an MCAP recording there (readable by :func:`read_recording` and
         Foxglove).
+    transport : {"inproc", "iceoryx2"}, default "inproc"
+        Where the agents exchange their messages: in this process, or over iceoryx2
+        shared memory (one node per agent, agents as threads). The numbers are the same.
+    threads : int, default 1
+        Agent threads of the in-process transport.
+    domain : str, default "formation"
+        The iceoryx2 domain (prefix of the shared-memory resources).
 
     Returns
     -------
@@ -168,6 +258,32 @@ def run(scenario: Scenario, /, *, record: Optional[PathLike] = None) -> Run:
         (a ValueError) the scenario does not parse or fails validation.
     FileNotFoundError
         A path or name that is neither a file nor a bundled scenario.
+    ValueError
+        An unknown transport, or ``threads < 1``.
+    KeyboardInterrupt
+        Ctrl-C during the run.
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from formation import sim
+    >>> d = tomllib.loads(sim.scenario_text("consensus_ring6_single_integrators"))
+    >>> d["duration"] = 1.0
+    >>> r = sim.run(d)
+    >>> r.kind, r.position.shape[1:]
+    ('single_integrator', (6, 3))
+    >>> bool(r.disagreement[-1] < r.disagreement[0])
+    True
     """
-    d, summary = _run_scenario(_toml(scenario), None if record is None else os.fspath(record))
+    if transport not in ("inproc", "iceoryx2"):
+        raise ValueError(f"transport {transport!r}: expected 'inproc' or 'iceoryx2'")
+    if threads < 1:
+        raise ValueError(f"threads = {threads}: at least one thread runs the agents")
+    d, summary = _run_scenario(
+        _toml(scenario),
+        None if record is None else os.fspath(record),
+        transport=transport,
+        threads=threads,
+        domain=domain,
+    )
     return Run._from_dict(d, json.loads(summary))

@@ -12,10 +12,9 @@ use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use formation_sim::plot::{self, PlotOptions};
-use formation_sim::record::{AgentChannel, RecordOptions, Recorder};
-use formation_sim::runner::{Run, RunHooks};
-use formation_sim::sample::{AgentSample, NetworkSample};
+use formation_sim::runner::RunHooks;
 use formation_sim::scenario::{ALIASES, BUNDLED, bundled};
+use formation_sim::session::{Exchange, Session};
 #[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::Domain;
 #[cfg(feature = "iceoryx2")]
@@ -27,7 +26,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 #[command(
     name = "formation",
     version,
-    about = "Attitude-formation scenarios: run, validate, list, sweep"
+    about = "Formation-control scenarios: run, validate, list, sweep"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -130,6 +129,12 @@ impl From<SimError> for Failure {
     }
 }
 
+impl From<formation_sim::record::RecordError> for Failure {
+    fn from(e: formation_sim::record::RecordError) -> Self {
+        fail(1, e.to_string())
+    }
+}
+
 fn fail(code: u8, message: impl Into<String>) -> Failure {
     Failure {
         code,
@@ -163,7 +168,7 @@ fn main() -> ExitCode {
                 plot: plot.as_deref(),
                 summary: summary.as_deref(),
             },
-            &Exchange {
+            &ExchangeArgs {
                 transport,
                 processes,
                 domain,
@@ -244,8 +249,9 @@ fn validate(source: &str) -> Result<(), Failure> {
     let runner = prepare(source, scenario)?;
     let s = runner.scenario();
     println!(
-        "{source}: ok — {} agents, {} edges, law {}, {} steps of {} s",
+        "{source}: ok — {} {} agents, {} edges, law {}, {} steps of {} s",
         s.agent_count(),
+        s.kind().name(),
         runner.graph().edge_count(),
         runner.law_name(),
         s.steps(),
@@ -254,35 +260,15 @@ fn validate(source: &str) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Progress on stderr for runs longer than a second, only on a terminal; Ctrl-C stops
-/// the run cleanly (the summary says `interrupted`).
-struct CliHooks {
-    recorder: Option<Recorder>,
-    record_error: Option<String>,
+/// Progress on stderr for runs longer than a second, only on a terminal.
+struct Progress {
     bar: ProgressBar,
     shown: bool,
     start: Instant,
     interactive: bool,
-    stop: Arc<AtomicBool>,
 }
 
-impl RunHooks for CliHooks {
-    fn sample(&mut self, agents: &[AgentSample], network: &NetworkSample) {
-        let Some(rec) = self.recorder.as_mut() else {
-            return;
-        };
-        if self.record_error.is_some() {
-            return;
-        }
-        let result = agents
-            .iter()
-            .try_for_each(|a| rec.record_agent(a))
-            .and_then(|()| rec.record_network(network));
-        if let Err(e) = result {
-            self.record_error = Some(e.to_string());
-        }
-    }
-
+impl RunHooks for Progress {
     fn progress(&mut self, done: u64, total: u64) {
         if !self.interactive || (!done.is_multiple_of(64) && done != total) {
             return;
@@ -294,14 +280,10 @@ impl RunHooks for CliHooks {
         }
         self.bar.set_position(done);
     }
-
-    fn cancelled(&self) -> bool {
-        self.stop.load(Ordering::Relaxed)
-    }
 }
 
-/// How the agents of a run exchange messages.
-struct Exchange {
+/// How the agents of a run exchange messages, as asked on the command line.
+struct ExchangeArgs {
     transport: TransportKind,
     #[cfg_attr(not(feature = "iceoryx2"), allow(dead_code))]
     processes: bool,
@@ -361,47 +343,69 @@ fn available(transport: TransportKind) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Without the `iceoryx2` feature: always an error.
-#[cfg(not(feature = "iceoryx2"))]
-fn run_ipc(_source: &str, _runner: &Runner, _exchange: &Exchange) -> Result<Run, Failure> {
-    Err(fail(2, NO_IPC))
-}
-
-/// A run over iceoryx2, as threads or as one supervised process per agent.
+/// The exchange of a run: in-process (threads), or iceoryx2 threads or processes.
 #[cfg(feature = "iceoryx2")]
-fn run_ipc(source: &str, runner: &Runner, exchange: &Exchange) -> Result<Run, Failure> {
+fn exchange_of(
+    source: &str,
+    exchange: &ExchangeArgs,
+) -> Result<(Exchange, Option<PathBuf>), Failure> {
+    if !matches!(exchange.transport, TransportKind::Iceoryx2) {
+        return Ok((
+            Exchange::Inproc {
+                threads: exchange.threads,
+            },
+            None,
+        ));
+    }
     let ipc = ipc_run(&exchange.domain)?;
     let cleaned = ipc.domain.cleanup_stale().map_err(SimError::from)?;
     if cleaned > 0 {
         eprintln!("removed the stale resources of {cleaned} dead iceoryx2 node(s)");
     }
     if !exchange.processes {
-        return Ok(ipc_runs::run_threads(runner, &ipc)?);
+        return Ok((Exchange::Iceoryx2Threads { ipc }, None));
     }
     let exe = std::env::current_exe().map_err(|e| fail(1, e.to_string()))?;
     let dir = tempfile_dir()?;
-    let (run, exits) = ipc_runs::run_processes(
-        runner,
-        &ipc,
-        &dir,
-        Duration::from_secs(24 * 3600),
-        |k, log| {
-            let mut c = std::process::Command::new(&exe);
-            c.arg("agent")
-                .arg(source)
-                .args(["--agent", &k.to_string()])
-                .args(["--domain", ipc.domain.prefix()])
-                .args(["--run", &ipc.run])
-                .arg("--log")
-                .arg(log);
-            c
+    let (source, prefix, run) = (
+        source.to_owned(),
+        ipc.domain.prefix().to_owned(),
+        ipc.run.clone(),
+    );
+    Ok((
+        Exchange::Iceoryx2Processes {
+            ipc,
+            dir: dir.clone(),
+            timeout: Duration::from_secs(24 * 3600),
+            command: Box::new(move |k, log| {
+                let mut c = std::process::Command::new(&exe);
+                c.arg("agent")
+                    .arg(&source)
+                    .args(["--agent", &k.to_string()])
+                    .args(["--domain", &prefix])
+                    .args(["--run", &run])
+                    .arg("--log")
+                    .arg(log);
+                c
+            }),
         },
-    )?;
-    let _ = std::fs::remove_dir(&dir);
-    for e in exits.iter().filter(|e| !e.succeeded()) {
-        eprintln!("agent {} process ended abnormally: {:?}", e.agent, e.status);
-    }
-    Ok(run)
+        Some(dir),
+    ))
+}
+
+/// The exchange of a run without the `iceoryx2` feature: in-process only.
+#[cfg(not(feature = "iceoryx2"))]
+fn exchange_of(
+    _source: &str,
+    exchange: &ExchangeArgs,
+) -> Result<(Exchange, Option<PathBuf>), Failure> {
+    available(exchange.transport)?;
+    Ok((
+        Exchange::Inproc {
+            threads: exchange.threads,
+        },
+        None,
+    ))
 }
 
 #[cfg(feature = "iceoryx2")]
@@ -418,133 +422,114 @@ struct Outputs<'a> {
     summary: Option<&'a Path>,
 }
 
-/// Runs on `threads` agent threads; with more than one, replays the log into the
-/// recorder afterwards (in the order the sequential run records: agents, then network).
-/// Ctrl-C stops either between steps.
-fn execute(
-    runner: &Runner,
-    hooks: &mut CliHooks,
-    threads: u32,
-) -> Result<formation_sim::runner::Run, Failure> {
-    if threads <= 1 {
-        return Ok(runner.run(hooks)?);
-    }
-    let result =
-        runner.run_threaded_until(usize::try_from(threads).unwrap_or(usize::MAX), &hooks.stop)?;
-    let log = &result.log;
-    for (i, net) in log.network.iter().enumerate() {
-        let agents: Vec<AgentSample> = log
-            .agents
-            .iter()
-            .filter_map(|a| a.get(i).cloned())
-            .collect();
-        hooks.sample(&agents, net);
-    }
-    Ok(result)
-}
-
-fn run(source: &str, out: &Outputs<'_>, exchange: &Exchange) -> Result<(), Failure> {
-    let (record, plot, summary) = (out.record, out.plot, out.summary);
+fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), Failure> {
+    let (record, plot_path, summary) = (out.record, out.plot, out.summary);
     available(exchange.transport)?;
+    if let Some(p) = plot_path {
+        plot::check_path(p).map_err(|e| fail(2, e.to_string()))?;
+    }
     let scenario = load(source)?;
-    let runner = prepare(source, scenario)?;
+    let mut session = Session::new(scenario).map_err(|e| {
+        let f = Failure::from(e);
+        Failure {
+            code: f.code,
+            message: format!("{source}: {}", f.message),
+        }
+    })?;
     // Ctrl-C stops the run between steps; the recording is then finished and indexed.
     let stop = formation_sim::record::interrupt_flag()
         .unwrap_or_else(|_| Arc::new(AtomicBool::new(false)));
-    let recorder = match record {
-        Some(path) => {
-            let channels: Vec<_> = (0..runner.scenario().agent_count())
-                .map(|k| {
-                    AgentChannel::new(format!("agent_{k}")).with_estimates(runner.estimate_names())
-                })
-                .collect();
-            Some(
-                Recorder::create(path, &channels, &RecordOptions::default())
-                    .map_err(|e| fail(1, e.to_string()))?,
-            )
-        }
-        None => None,
-    };
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} steps ({eta})")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut hooks = CliHooks {
-        recorder,
-        record_error: None,
+    let mut progress = Progress {
         bar,
         shown: false,
         start: Instant::now(),
         interactive: std::io::stderr().is_terminal(),
-        stop,
     };
+    let (ex, tmp) = exchange_of(source, exchange)?;
+    let scenario = session.runner().scenario().clone();
+    let law = session.runner().law_name();
+    if let Some(path) = record {
+        session = session.record(path);
+    }
     let started = Instant::now();
-    let result = match exchange.transport {
-        TransportKind::Inproc => execute(&runner, &mut hooks, exchange.threads)?,
-        TransportKind::Iceoryx2 => {
-            let result = run_ipc(source, &runner, exchange)?;
-            if let Some(rec) = hooks.recorder.as_mut() {
-                rec.record_log(&result.log)
-                    .map_err(|e| fail(1, e.to_string()))?;
-            }
-            result
-        }
-    };
-    hooks.bar.finish_and_clear();
+    let result = session
+        .plot(plot_path.is_some())
+        .cancel_on(stop)
+        .hooks(&mut progress)
+        .run(&ex);
+    if let Some(dir) = tmp {
+        let _ = std::fs::remove_dir(&dir);
+    }
+    let result = result?;
+    progress.bar.finish_and_clear();
+    for e in result.exits.iter().filter(|e| !e.succeeded()) {
+        eprintln!("agent {} process ended abnormally: {:?}", e.agent, e.status);
+    }
     let elapsed = started.elapsed();
-    let s = runner.scenario();
-    let sum = Summary::new(s, runner.law_name(), runner.graph().edge_count(), &result);
+    let s = &scenario;
+    let sum = &result.summary;
     #[allow(clippy::cast_precision_loss)]
-    let rate = (result.steps * u64::from(s.agent_count())) as f64 / elapsed.as_secs_f64().max(1e-9);
+    let rate = (result.outcome.steps * u64::from(s.agent_count())) as f64
+        / elapsed.as_secs_f64().max(1e-9);
     eprintln!(
         "{}: {} steps × {} agents in {:.3} s ({rate:.3e} agent-steps/s)",
         s.name,
-        result.steps,
+        result.outcome.steps,
         s.agent_count(),
         elapsed.as_secs_f64()
     );
-    let (attitude, rate) = if formation_sim::tracking::spec_of(s).is_some() {
-        ("tracking error Ψ", "‖e_ω‖")
-    } else {
-        ("disagreement", "rate error")
-    };
-    println!(
-        "{}: {attitude} {:.6e} → {:.6e}, {rate} {:.6e} → {:.6e} rad/s, settled (rate ≤ {}) at {}",
-        s.name,
-        sum.initial.disagreement,
-        sum.last.disagreement,
-        sum.initial.rate_error,
-        sum.last.rate_error,
-        sum.convergence.rate_tolerance,
-        sum.convergence
-            .rate_time
-            .map_or_else(|| "never".to_owned(), |t| format!("{t} s")),
-    );
+    print_summary(s, sum);
     if let Some(path) = summary {
         std::fs::write(path, sum.to_json() + "\n")
             .map_err(|e| fail(1, format!("{}: {e}", path.display())))?;
     }
-    if let Some(rec) = hooks.recorder.take() {
-        let path = rec.path().display().to_string();
-        let stats = rec.finish().map_err(|e| fail(1, e.to_string()))?;
-        if let Some(e) = hooks.record_error.take() {
-            return Err(fail(1, e));
-        }
-        eprintln!("{path}: {} messages", stats.messages);
+    if let (Some(path), Some(stats)) = (record, result.record) {
+        eprintln!("{}: {} messages", path.display(), stats.messages);
     }
-    if let Some(path) = plot {
+    if let (Some(path), Some(data)) = (plot_path, result.plot.as_ref()) {
         let options = PlotOptions {
-            title: Some(format!("{} — {}", s.name, runner.law_name())),
-            ..PlotOptions::for_scenario(s)
+            title: Some(format!("{} — {law}", s.name)),
+            ..PlotOptions::default()
         };
-        plot::render(&result.log, path, &options).map_err(|e| fail(1, e.to_string()))?;
+        plot::render(data, path, &options).map_err(|e| fail(1, e.to_string()))?;
         eprintln!("{}: plot written", path.display());
     }
-    if result.interrupted {
+    if result.outcome.interrupted {
         return Err(fail(130, "interrupted"));
     }
     Ok(())
+}
+
+/// One line on stdout: the kind's disagreement and rate error (where it has them),
+/// first and last, and when the rate error settled.
+fn print_summary(s: &Scenario, sum: &Summary) {
+    let layout = s.kind().layout();
+    let named = |name: &str| {
+        let i = layout.metric(name)?;
+        let m = sum.metric(name)?;
+        Some((layout.metrics.get(i)?.title.clone(), m))
+    };
+    let mut parts = Vec::new();
+    for name in ["disagreement", "rate_error"] {
+        if let Some((title, m)) = named(name) {
+            parts.push(format!("{title} {:.6e} → {:.6e}", m.initial, m.last));
+        }
+    }
+    if layout.metric("rate_error").is_some() {
+        parts.push(format!(
+            "settled (rate ≤ {}) at {}",
+            sum.convergence.rate_tolerance,
+            sum.convergence
+                .rate_time
+                .map_or_else(|| "never".to_owned(), |t| format!("{t} s"))
+        ));
+    }
+    println!("{}: {}", s.name, parts.join(", "));
 }
 
 /// One seed's outcome in a sweep.
@@ -577,18 +562,15 @@ fn sweep(source: &str, seeds: u64, threads: Option<usize>) -> Result<(), Failure
                         }
                         let mut s = base.clone();
                         s.seed = base.seed.wrapping_add(i);
-                        let runner = Runner::new(s)?;
-                        let run = runner.run(&mut formation_sim::runner::NoHooks)?;
-                        let sum = Summary::new(
-                            runner.scenario(),
-                            runner.law_name(),
-                            runner.graph().edge_count(),
-                            &run,
-                        );
+                        let seed = s.seed;
+                        let sum = Session::new(s)?
+                            .run(&Exchange::Inproc { threads: 1 })?
+                            .summary;
+                        let d = sum.metric("disagreement").copied();
                         out.push(Outcome {
-                            seed: runner.scenario().seed,
-                            initial: sum.initial.disagreement,
-                            last: sum.last.disagreement,
+                            seed,
+                            initial: d.map_or(0.0, |m| m.initial),
+                            last: d.map_or(0.0, |m| m.last),
                             rate_time: sum.convergence.rate_time,
                             dis_time: sum.convergence.disagreement_time,
                         });

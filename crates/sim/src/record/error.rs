@@ -42,23 +42,23 @@ pub enum RecordErrorKind {
         /// Number of agents the recorder was created with.
         count: usize,
     },
-    /// A sample's estimates do not match the agent's estimate names.
-    #[error(
-        "agent {agent}: sample has {got} estimate(s), expected {expected} (one per estimate name)"
-    )]
-    EstimateCount {
+    /// A sample's words do not match the layout's names.
+    #[error("agent {agent}: sample has {got} {part} word(s), expected {expected} (one per name)")]
+    WordCount {
         /// The agent.
         agent: u32,
-        /// Estimates in the sample.
+        /// `"state"`, `"command"`, `"estimate"` or `"metric"`.
+        part: &'static str,
+        /// Words in the sample.
         got: usize,
-        /// Estimate names the agent was declared with.
+        /// Names in the layout.
         expected: usize,
     },
-    /// An agent declares an estimate name twice or an empty one.
-    #[error("agent {agent}: estimate name {name:?} is empty or repeated")]
-    BadEstimateName {
-        /// The agent.
-        agent: u32,
+    /// The layout names a word twice, or with an empty name.
+    #[error("{part} name {name:?} is empty or repeated")]
+    BadName {
+        /// `"state"`, `"command"`, `"estimate"` or `"metric"`.
+        part: &'static str,
         /// The offending name.
         name: String,
     },

@@ -88,19 +88,14 @@ pub struct Quat {
 }
 
 impl Quat {
-    /// From the `(w, x, y, z)` order of [`crate::sample::AgentSample::attitude`].
+    /// From the `(w, x, y, z)` order.
     pub fn from_wxyz([w, x, y, z]: [f64; 4]) -> Self {
         Self { x, y, z, w }
     }
-
-    /// To the `(w, x, y, z)` order of [`crate::sample::AgentSample::attitude`].
-    pub fn to_wxyz(self) -> [f64; 4] {
-        [self.w, self.x, self.y, self.z]
-    }
 }
 
-/// One agent's state message.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+/// One agent's state message as read back: its named words.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 pub struct AgentState {
     /// Simulation time as a time stamp.
     pub timestamp: Stamp,
@@ -109,12 +104,10 @@ pub struct AgentState {
     pub time: f64,
     /// Agent index.
     pub agent: u32,
-    /// Attitude `R` (body to world) as a unit quaternion.
-    pub attitude: Quat,
-    /// Body rate `Ω` \[rad/s\].
-    pub omega: Vec3,
-    /// Control torque `u` \[N·m\].
-    pub torque: Vec3,
+    /// The plant's state words by name.
+    pub state: BTreeMap<String, Option<f64>>,
+    /// The command words by name.
+    pub command: BTreeMap<String, Option<f64>>,
     /// The law's estimates by name.
     pub estimates: BTreeMap<String, Option<f64>>,
 }
@@ -128,12 +121,10 @@ pub struct AgentStateOut<'a> {
     pub time: f64,
     /// Agent index.
     pub agent: u32,
-    /// Attitude `R` (body to world) as a unit quaternion.
-    pub attitude: Quat,
-    /// Body rate `Ω` \[rad/s\].
-    pub omega: Vec3,
-    /// Control torque `u` \[N·m\].
-    pub torque: Vec3,
+    /// The plant's state words by name.
+    pub state: NamedValues<'a>,
+    /// The command words by name.
+    pub command: NamedValues<'a>,
     /// The law's estimates by name.
     pub estimates: NamedValues<'a>,
 }
@@ -157,23 +148,41 @@ impl Serialize for NamedValues<'_> {
     }
 }
 
-/// The network metrics message.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+/// The network metrics message as written: the time, then one field per metric.
+pub struct NetworkOut<'a> {
+    /// Simulation time as a time stamp.
+    pub timestamp: Stamp,
+    /// Simulation time \[s\], exact.
+    pub time: f64,
+    /// The metrics.
+    pub values: NamedValues<'a>,
+}
+
+impl Serialize for NetworkOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let n = self.values.names.len();
+        let mut map = serializer.serialize_map(Some(n + 2))?;
+        map.serialize_entry("timestamp", &self.timestamp)?;
+        map.serialize_entry("time", &self.time)?;
+        for (name, value) in self.values.names.iter().zip(self.values.values) {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
+
+/// The network metrics message as read back.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 pub struct Network {
     /// Simulation time as a time stamp.
     pub timestamp: Stamp,
     /// Simulation time \[s\], exact.
     #[serde(deserialize_with = "number")]
     pub time: f64,
-    /// Attitude disagreement.
-    #[serde(deserialize_with = "number")]
-    pub disagreement: f64,
-    /// Lyapunov function value.
-    #[serde(deserialize_with = "number")]
-    pub lyapunov: f64,
-    /// Largest rate error \[rad/s\].
-    #[serde(deserialize_with = "number")]
-    pub rate_error: f64,
+    /// The metrics by name.
+    #[serde(flatten)]
+    pub values: BTreeMap<String, Option<f64>>,
 }
 
 /// An event message.
@@ -266,45 +275,47 @@ fn quat_schema(description: &str) -> Value {
     })
 }
 
-/// The JSON schema of one agent's state, listing its estimate fields.
-pub fn agent_state_schema(estimate_names: &[String]) -> Value {
-    let estimates: serde_json::Map<String, Value> = estimate_names
+fn numbers(names: &[String], description: &str) -> Value {
+    let properties: serde_json::Map<String, Value> = names
         .iter()
         .map(|name| (name.clone(), json!({ "type": "number" })))
         .collect();
+    json!({ "type": "object", "description": description, "properties": properties })
+}
+
+/// The JSON schema of one agent's state, listing its named words.
+pub fn agent_state_schema(state: &[String], command: &[String], estimates: &[String]) -> Value {
     json!({
         "title": AGENT_STATE_SCHEMA,
-        "description": "State of one agent: attitude, body rate, control torque and the law's estimates",
+        "description": "State of one agent: its plant's state, its command and the law's estimates, by name",
         "type": "object",
         "properties": {
             "timestamp": stamp_schema("Simulation time"),
             "time": { "type": "number", "description": "Simulation time [s]" },
             "agent": { "type": "integer", "minimum": 0, "description": "Agent index" },
-            "attitude": quat_schema("Attitude R (body to world) as a unit quaternion"),
-            "omega": vec3_schema("Body rate [rad/s]"),
-            "torque": vec3_schema("Control torque, body axes [N m]"),
-            "estimates": {
-                "type": "object",
-                "description": "The law's estimates by name",
-                "properties": estimates
-            }
+            "state": numbers(state, "The plant's state words"),
+            "command": numbers(command, "The command applied"),
+            "estimates": numbers(estimates, "The law's estimates")
         }
     })
 }
 
-/// The JSON schema of the network metrics.
-pub fn network_schema() -> Value {
+/// The JSON schema of the network metrics, one number per metric.
+pub fn network_schema(metrics: &[String]) -> Value {
+    let mut properties = serde_json::Map::new();
+    properties.insert("timestamp".to_owned(), stamp_schema("Simulation time"));
+    properties.insert(
+        "time".to_owned(),
+        json!({ "type": "number", "description": "Simulation time [s]" }),
+    );
+    for m in metrics {
+        properties.insert(m.clone(), json!({ "type": "number" }));
+    }
     json!({
         "title": NETWORK_SCHEMA,
         "description": "Network-wide metrics computed by the observer",
         "type": "object",
-        "properties": {
-            "timestamp": stamp_schema("Simulation time"),
-            "time": { "type": "number", "description": "Simulation time [s]" },
-            "disagreement": { "type": "number", "description": "Attitude disagreement of the network" },
-            "lyapunov": { "type": "number", "description": "Value of the law's Lyapunov function" },
-            "rate_error": { "type": "number", "description": "Largest rate error over the agents [rad/s]" }
-        }
+        "properties": properties
     })
 }
 
@@ -403,16 +414,16 @@ mod tests {
         let q = Quat::from_wxyz([0.5, 0.1, 0.2, 0.3]);
         let s = serde_json::to_string(&q).unwrap();
         assert_eq!(s, r#"{"x":0.1,"y":0.2,"z":0.3,"w":0.5}"#);
-        assert_eq!(q.to_wxyz(), [0.5, 0.1, 0.2, 0.3]);
+        assert_eq!([q.w, q.x, q.y, q.z], [0.5, 0.1, 0.2, 0.3]);
     }
 
     #[test]
     fn schemas_are_titled_with_their_names() {
         assert_eq!(frame_transform_schema()["title"], FRAME_TRANSFORM_SCHEMA);
-        assert_eq!(network_schema()["title"], NETWORK_SCHEMA);
+        assert_eq!(network_schema(&["v".to_owned()])["title"], NETWORK_SCHEMA);
         assert_eq!(event_schema()["title"], EVENT_SCHEMA);
         assert_eq!(log_schema()["title"], LOG_SCHEMA);
-        let s = agent_state_schema(&["J11".to_owned()]);
+        let s = agent_state_schema(&[], &[], &["J11".to_owned()]);
         assert_eq!(s["title"], AGENT_STATE_SCHEMA);
         assert_eq!(
             s["properties"]["estimates"]["properties"]["J11"]["type"],

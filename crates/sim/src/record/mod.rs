@@ -1,20 +1,24 @@
 //! MCAP recordings of a run, readable by Foxglove and the `mcap` readers.
 //!
-//! A [`Recorder`] writes, as the run produces them:
+//! [`RunHooks`]: crate::runner::RunHooks
+//!
+//! A [`Recorder`] writes, as the run produces them (it is the run's [`RunHooks`]):
 //!
 //! | topic | schema | one message per |
 //! |---|---|---|
-//! | `/agent_<k>/state` | `formation.AgentState` | agent and sample: attitude, rate, torque, estimates |
-//! | `/network` | `formation.NetworkMetrics` | sample: disagreement, Lyapunov value, rate error |
+//! | `/agent_<k>/state` | `formation.AgentState` | agent and sample: its state, command and estimates, by name |
+//! | `/network` | `formation.NetworkMetrics` | sample: the kind's metrics, by name |
 //! | `/events` | `formation.Event` | event |
-//! | `/tf` | `foxglove.FrameTransform` | agent and sample: frame `agent_<k>` in `world` |
+//! | `/tf` | `foxglove.FrameTransform` | agent and sample: frame `agent_<k>` in `world`, placed by its kind |
 //! | `/log` | `foxglove.Log` | event, as a warning line for Foxglove's log panel |
 //!
 //! Messages are JSON (`message_encoding = "json"`) with their JSON schema embedded
 //! (`schema encoding = "jsonschema"`). The log time and publish time of a message are the
 //! simulation time in nanoseconds; the exact simulation time \[s\] is also in its `time`
 //! field. Each state channel's metadata holds the agent's index (`agent`), its name
-//! (`name`) and its estimate names in order (`estimate_names`, a JSON array).
+//! (`name`), the kind (`kind`) and the names of its words in order (`state_names`,
+//! `command_names`, `estimate_names`, JSON arrays); the network channel's, the metric
+//! names (`metric_names`).
 //!
 //! The file is finished (summary, indexes, statistics) by [`Recorder::finish`] or, if
 //! that is never called, when the recorder is dropped — also while unwinding from a
@@ -24,31 +28,23 @@
 //!
 //! # Examples
 //! ```
-//! use formation_sim::record::{self, AgentChannel, RecordOptions, Recorder};
-//! use formation_sim::sample::{AgentSample, NetworkSample};
+//! use formation_sim::record::{self, RecordOptions, Recorder};
+//! use formation_sim::runner::Runner;
+//! use formation_sim::scenario::{Scenario, bundled};
 //!
+//! let mut scenario = Scenario::from_toml(bundled("tree13").unwrap())?;
+//! scenario.duration = 0.1;
+//! let runner = Runner::new(scenario)?;
 //! let dir = tempfile::tempdir()?;
 //! let path = dir.path().join("run.mcap");
-//! let agents = [AgentChannel::new("leader"), AgentChannel::new("follower")];
-//! let mut recorder = Recorder::create(&path, &agents, &RecordOptions::default())?;
-//! for step in 0..10 {
-//!     let time = 0.1 * f64::from(step);
-//!     for agent in 0..2 {
-//!         recorder.record_agent(&AgentSample {
-//!             agent,
-//!             time,
-//!             attitude: [1.0, 0.0, 0.0, 0.0],
-//!             ..AgentSample::default()
-//!         })?;
-//!     }
-//!     recorder.record_network(&NetworkSample { time, ..NetworkSample::default() })?;
-//! }
+//! let mut recorder = Recorder::for_scenario(&path, runner.scenario(), &RecordOptions::default())?;
+//! let outcome = runner.run(&mut recorder)?;
 //! let stats = recorder.finish()?;
-//! assert_eq!(stats.messages, 50); // 20 states, 20 frame transforms, 10 network samples
+//! assert_eq!(stats.network, outcome.instants);
 //!
 //! let log = record::read(&path)?;
-//! assert_eq!(log.agents.len(), 2);
-//! assert_eq!(log.network.len(), 10);
+//! assert_eq!(log.agents.len(), 13);
+//! assert_eq!(log.network.len() as u64, outcome.instants);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -64,7 +60,9 @@ pub use message::{
     AGENT_STATE_SCHEMA, EVENT_SCHEMA, FRAME_TRANSFORM_SCHEMA, LOG_SCHEMA, NETWORK_SCHEMA,
 };
 pub use read::{Recording, read, read_recording};
-pub use recorder::{AgentChannel, Compression, RecordOptions, RecordStats, Recorder, write};
+pub use recorder::{
+    Compression, PoseFn, RecordLayout, RecordOptions, RecordStats, Recorder, write,
+};
 
 /// Topic of the network metrics.
 pub const NETWORK_TOPIC: &str = "/network";

@@ -2,15 +2,19 @@
 
 use std::path::Path;
 
+use std::collections::BTreeMap;
+
 use super::message::{self, AGENT_STATE_SCHEMA, EVENT_SCHEMA, NETWORK_SCHEMA};
-use super::{AgentChannel, RecordError, RecordErrorKind};
+use super::{RecordError, RecordErrorKind, RecordLayout};
+use crate::kinds::{Layout, Metric};
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
 
-/// A recording read back: the agents it declares and the samples.
+/// A recording read back: what it declares (kind, names, agents) and the samples.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Recording {
-    /// Agent `k`'s declaration (name, estimate names); `position` is `None`.
-    pub agents: Vec<AgentChannel>,
+    /// The kind, the word and metric names (metric titles are the names; no panels),
+    /// and the agents' names.
+    pub layout: RecordLayout,
     /// The samples, per agent, network and events, in file order.
     pub log: RunLog,
 }
@@ -44,15 +48,15 @@ fn malformed(topic: &str, detail: impl Into<String>) -> RecordErrorKind {
 }
 
 /// The agent state channels of a summary, sorted by agent index: (agent, channel id,
-/// declaration); the indices must be `0..n`.
+/// name), with the kind and the names they declare; the indices must be `0..n`.
+#[allow(clippy::type_complexity)]
 fn declared_agents(
     summary: &mcap::Summary,
-) -> Result<Vec<(u32, u16, AgentChannel)>, RecordErrorKind> {
-    let mut declared: Vec<(u32, u16, AgentChannel)> = Vec::new();
+) -> Result<(Vec<(u32, u16, String)>, String, Layout), RecordErrorKind> {
+    let mut declared: Vec<(u32, u16, String)> = Vec::new();
+    let mut kind = String::new();
+    let mut layout = Layout::default();
     for channel in summary.channels.values() {
-        if channel.schema.as_ref().map(|s| s.name.as_str()) != Some(AGENT_STATE_SCHEMA) {
-            continue;
-        }
         let topic = &channel.topic;
         let meta = |key: &str| {
             channel
@@ -60,19 +64,23 @@ fn declared_agents(
                 .get(key)
                 .ok_or_else(|| malformed(topic, format!("no `{key}` in the channel metadata")))
         };
-        let agent: u32 = meta("agent")?
-            .parse()
-            .map_err(|_| malformed(topic, "`agent` is not an index"))?;
-        let estimate_names: Vec<String> = serde_json::from_str(meta("estimate_names")?)?;
-        declared.push((
-            agent,
-            channel.id,
-            AgentChannel {
-                name: meta("name")?.clone(),
-                estimate_names,
-                position: None,
-            },
-        ));
+        match channel.schema.as_ref().map(|s| s.name.as_str()) {
+            Some(AGENT_STATE_SCHEMA) => {
+                let agent: u32 = meta("agent")?
+                    .parse()
+                    .map_err(|_| malformed(topic, "`agent` is not an index"))?;
+                kind.clone_from(meta("kind")?);
+                layout.state = serde_json::from_str(meta("state_names")?)?;
+                layout.command = serde_json::from_str(meta("command_names")?)?;
+                layout.estimates = serde_json::from_str(meta("estimate_names")?)?;
+                declared.push((agent, channel.id, meta("name")?.clone()));
+            }
+            Some(NETWORK_SCHEMA) => {
+                let names: Vec<String> = serde_json::from_str(meta("metric_names")?)?;
+                layout.metrics = names.iter().map(|n| Metric::new(n, n, "")).collect();
+            }
+            _ => {}
+        }
     }
     declared.sort_by_key(|d| d.0);
     for (k, d) in (0u32..).zip(&declared) {
@@ -83,13 +91,29 @@ fn declared_agents(
             ));
         }
     }
-    Ok(declared)
+    Ok((declared, kind, layout))
+}
+
+/// The named words `names` of `map`, in order.
+fn words(
+    map: &BTreeMap<String, Option<f64>>,
+    names: &[String],
+    topic: &str,
+) -> Result<Vec<f64>, RecordErrorKind> {
+    names
+        .iter()
+        .map(|name| match map.get(name) {
+            Some(v) => Ok(v.unwrap_or(f64::NAN)),
+            None => Err(malformed(topic, format!("word `{name}` missing"))),
+        })
+        .collect()
 }
 
 fn read_inner(path: &Path) -> Result<Recording, RecordErrorKind> {
     let bytes = std::fs::read(path)?;
     let summary = mcap::Summary::read(&bytes)?.ok_or(RecordErrorKind::NotFinished)?;
-    let declared = declared_agents(&summary)?;
+    let (declared, kind, layout) = declared_agents(&summary)?;
+    let metric_names = layout.metric_names();
     let mut log = RunLog {
         agents: vec![Vec::new(); declared.len()],
         ..RunLog::default()
@@ -103,13 +127,12 @@ fn read_inner(path: &Path) -> Result<Recording, RecordErrorKind> {
         match schema.name.as_str() {
             AGENT_STATE_SCHEMA => {
                 let state: message::AgentState = serde_json::from_slice(&message.data)?;
-                let (k, slot) = declared
+                let (agent, slot) = declared
                     .iter()
                     .zip(log.agents.iter_mut())
                     .find(|((_, id, _), _)| *id == message.channel.id)
-                    .map(|((k, _, decl), slot)| ((*k, decl), slot))
+                    .map(|((k, _, _), slot)| (*k, slot))
                     .ok_or_else(|| malformed(topic, "channel missing from the summary"))?;
-                let (agent, decl) = k;
                 if state.agent != agent {
                     return Err(malformed(
                         topic,
@@ -119,30 +142,19 @@ fn read_inner(path: &Path) -> Result<Recording, RecordErrorKind> {
                         ),
                     ));
                 }
-                let estimates = decl
-                    .estimate_names
-                    .iter()
-                    .map(|name| match state.estimates.get(name) {
-                        Some(v) => Ok(v.unwrap_or(f64::NAN)),
-                        None => Err(malformed(topic, format!("estimate `{name}` missing"))),
-                    })
-                    .collect::<Result<Vec<f64>, _>>()?;
                 slot.push(AgentSample {
                     agent,
                     time: state.time,
-                    attitude: state.attitude.to_wxyz(),
-                    omega: state.omega.into(),
-                    torque: state.torque.into(),
-                    estimates,
+                    state: words(&state.state, &layout.state, topic)?,
+                    command: words(&state.command, &layout.command, topic)?,
+                    estimates: words(&state.estimates, &layout.estimates, topic)?,
                 });
             }
             NETWORK_SCHEMA => {
                 let n: message::Network = serde_json::from_slice(&message.data)?;
                 log.network.push(NetworkSample {
                     time: n.time,
-                    disagreement: n.disagreement,
-                    lyapunov: n.lyapunov,
-                    rate_error: n.rate_error,
+                    values: words(&n.values, &metric_names, topic)?,
                 });
             }
             EVENT_SCHEMA => {
@@ -158,7 +170,11 @@ fn read_inner(path: &Path) -> Result<Recording, RecordErrorKind> {
         }
     }
     Ok(Recording {
-        agents: declared.into_iter().map(|d| d.2).collect(),
+        layout: RecordLayout {
+            kind,
+            layout,
+            agents: declared.into_iter().map(|d| d.2).collect(),
+        },
         log,
     })
 }

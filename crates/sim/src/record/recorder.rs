@@ -14,7 +14,10 @@ use super::{
     EVENTS_TOPIC, LOG_TOPIC, NETWORK_TOPIC, RecordError, RecordErrorKind, Result, TF_TOPIC,
     WORLD_FRAME, agent_frame, agent_topic,
 };
+use crate::kinds::{Layout, Pose};
+use crate::runner::RunHooks;
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
+use crate::scenario::Scenario;
 
 /// Compression of the recording's chunks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -34,9 +37,6 @@ pub struct RecordOptions {
     pub compression: Compression,
     /// Target uncompressed chunk size \[bytes\].
     pub chunk_size: u64,
-    /// Distance between neighbouring agents' frames when they have no
-    /// [`AgentChannel::position`]: agent `k` sits at `(k · spacing, 0, 0)` \[m\].
-    pub frame_spacing: f64,
 }
 
 impl Default for RecordOptions {
@@ -44,52 +44,36 @@ impl Default for RecordOptions {
         Self {
             compression: Compression::Zstd,
             chunk_size: 1024 * 1024,
-            frame_spacing: 2.0,
         }
     }
 }
 
-/// What the recording says about one agent: its name, its estimates' names, where its
-/// frame is drawn.
+/// What a recording declares: the agent kind, the names of its words and metrics, and
+/// the agents' names.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct AgentChannel {
-    /// Display name (in the channel metadata).
-    pub name: String,
-    /// Names of the entries of [`AgentSample::estimates`], in order.
-    pub estimate_names: Vec<String>,
-    /// Where the agent's frame is drawn in `world` \[m\]; `None` lays the agents out along
-    /// `x` at [`RecordOptions::frame_spacing`].
-    pub position: Option<[f64; 3]>,
+pub struct RecordLayout {
+    /// The agent kind (`"rigid_body"`, …).
+    pub kind: String,
+    /// The names of the words and metrics.
+    pub layout: Layout,
+    /// Agent `k`'s display name (in its channel's metadata).
+    pub agents: Vec<String>,
 }
 
-impl AgentChannel {
-    /// An agent with no estimates.
-    pub fn new(name: impl Into<String>) -> Self {
+impl RecordLayout {
+    /// The layout of a run of `scenario`, agent `k` named `agent_<k>`.
+    pub fn of(scenario: &Scenario) -> Self {
+        let kind = scenario.kind();
         Self {
-            name: name.into(),
-            ..Self::default()
+            kind: kind.name().to_owned(),
+            layout: kind.layout().clone(),
+            agents: (0..kind.agent_count()).map(agent_frame).collect(),
         }
     }
-
-    /// Agent `k` named `agent_<k>` with `count` estimates named `e0`, `e1`, ….
-    pub fn numbered(agent: u32, count: usize) -> Self {
-        Self::new(agent_frame(agent)).with_estimates((0..count).map(|i| format!("e{i}")))
-    }
-
-    /// Sets the estimate names.
-    #[must_use]
-    pub fn with_estimates<S: Into<String>>(mut self, names: impl IntoIterator<Item = S>) -> Self {
-        self.estimate_names = names.into_iter().map(Into::into).collect();
-        self
-    }
-
-    /// Sets where the frame is drawn \[m\].
-    #[must_use]
-    pub fn with_position(mut self, position: [f64; 3]) -> Self {
-        self.position = Some(position);
-        self
-    }
 }
+
+/// Where agent `k` is drawn at a sample (its frame in `world`).
+pub type PoseFn = Box<dyn Fn(u32, &AgentSample) -> Pose + Send>;
 
 /// Messages written, per kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -111,9 +95,7 @@ pub struct RecordStats {
 struct AgentOut {
     channel: u16,
     sequence: u32,
-    estimate_names: Vec<String>,
     frame: String,
-    translation: [f64; 3],
 }
 
 type McapWriter = mcap::Writer<BufWriter<File>>;
@@ -122,6 +104,9 @@ type McapWriter = mcap::Writer<BufWriter<File>>;
 pub struct Recorder {
     path: PathBuf,
     writer: Option<McapWriter>,
+    layout: Layout,
+    pose: PoseFn,
+    error: Option<RecordError>,
     agents: Vec<AgentOut>,
     network: (u16, u32),
     events: (u16, u32),
@@ -163,21 +148,29 @@ fn stamp(ns: u64) -> Result<message::Stamp, RecordErrorKind> {
     })
 }
 
-/// Checks the agent declarations a recorder is created with.
-fn validate(agents: &[AgentChannel]) -> Result<(), RecordErrorKind> {
+/// Checks the names a recorder is created with.
+fn validate(layout: &RecordLayout) -> Result<(), RecordErrorKind> {
     const MAX_AGENTS: usize = 65_000;
-    if agents.len() > MAX_AGENTS {
+    if layout.agents.len() > MAX_AGENTS {
         return Err(RecordErrorKind::TooManyAgents {
-            count: agents.len(),
+            count: layout.agents.len(),
             max: MAX_AGENTS,
         });
     }
-    for (k, agent) in (0u32..).zip(agents) {
+    let l = &layout.layout;
+    let metrics = l.metric_names();
+    for (part, names) in [
+        ("state", &l.state),
+        ("command", &l.command),
+        ("estimate", &l.estimates),
+        ("metric", &metrics),
+    ] {
         let mut seen = BTreeSet::new();
-        for name in &agent.estimate_names {
-            if name.is_empty() || !seen.insert(name.as_str()) {
-                return Err(RecordErrorKind::BadEstimateName {
-                    agent: k,
+        for name in names {
+            let reserved = part == "metric" && (name == "time" || name == "timestamp");
+            if name.is_empty() || reserved || !seen.insert(name.as_str()) {
+                return Err(RecordErrorKind::BadName {
+                    part,
                     name: name.clone(),
                 });
             }
@@ -187,28 +180,48 @@ fn validate(agents: &[AgentChannel]) -> Result<(), RecordErrorKind> {
 }
 
 impl Recorder {
-    /// Creates (truncates) the file at `path` and writes the schemas and channels for
-    /// `agents` (agent `k` is `agents[k]`).
+    /// Creates (truncates) the file at `path` and writes the schemas and channels of
+    /// `layout`; `pose` places each agent's frame.
     ///
     /// # Errors
     /// [`RecordErrorKind::Io`] if the file cannot be created, [`RecordErrorKind::Mcap`] if
-    /// the header cannot be written, [`RecordErrorKind::BadEstimateName`] for an empty or
-    /// repeated estimate name, [`RecordErrorKind::TooManyAgents`] past 65 000 agents.
+    /// the header cannot be written, [`RecordErrorKind::BadName`] for an empty or
+    /// repeated name, [`RecordErrorKind::TooManyAgents`] past 65 000 agents.
     pub fn create(
         path: impl AsRef<Path>,
-        agents: &[AgentChannel],
+        layout: &RecordLayout,
+        pose: PoseFn,
         options: &RecordOptions,
     ) -> Result<Self> {
         let path = path.as_ref();
-        Self::create_inner(path, agents, options).map_err(|kind| RecordError::new(path, kind))
+        Self::create_inner(path, layout, pose, options).map_err(|kind| RecordError::new(path, kind))
+    }
+
+    /// A recorder of a run of `scenario`: its kind's names, its kind's poses.
+    ///
+    /// # Errors
+    /// As [`Recorder::create`].
+    pub fn for_scenario(
+        path: impl AsRef<Path>,
+        scenario: &Scenario,
+        options: &RecordOptions,
+    ) -> Result<Self> {
+        let s = scenario.clone();
+        Self::create(
+            path,
+            &RecordLayout::of(scenario),
+            Box::new(move |k, sample| s.kind().pose(k, sample)),
+            options,
+        )
     }
 
     fn create_inner(
         path: &Path,
-        agents: &[AgentChannel],
+        layout: &RecordLayout,
+        pose: PoseFn,
         options: &RecordOptions,
     ) -> Result<Self, RecordErrorKind> {
-        validate(agents)?;
+        validate(layout)?;
         let compression = match options.compression {
             Compression::None => None,
             Compression::Zstd => Some(mcap::Compression::Zstd),
@@ -232,42 +245,43 @@ impl Recorder {
             Ok(writer.add_channel(schema_id, topic, "json", metadata)?)
         };
 
-        let mut outs = Vec::with_capacity(agents.len());
-        for (k, agent) in (0u32..).zip(agents) {
+        let l = &layout.layout;
+        let names = |v: &[String]| serde_json::to_string(v);
+        let state_schema = message::agent_state_schema(&l.state, &l.command, &l.estimates);
+        let mut outs = Vec::with_capacity(layout.agents.len());
+        for (k, name) in (0u32..).zip(&layout.agents) {
             let metadata = BTreeMap::from([
                 ("agent".to_owned(), k.to_string()),
-                ("name".to_owned(), agent.name.clone()),
-                (
-                    "estimate_names".to_owned(),
-                    serde_json::to_string(&agent.estimate_names)?,
-                ),
+                ("name".to_owned(), name.clone()),
+                ("kind".to_owned(), layout.kind.clone()),
+                ("state_names".to_owned(), names(&l.state)?),
+                ("command_names".to_owned(), names(&l.command)?),
+                ("estimate_names".to_owned(), names(&l.estimates)?),
             ]);
             let channel = json_channel(
                 &mut writer,
                 AGENT_STATE_SCHEMA,
-                &message::agent_state_schema(&agent.estimate_names),
+                &state_schema,
                 &agent_topic(k),
                 &metadata,
             )?;
             outs.push(AgentOut {
                 channel,
                 sequence: 0,
-                estimate_names: agent.estimate_names.clone(),
                 frame: agent_frame(k),
-                translation: agent.position.unwrap_or([
-                    f64::from(k) * options.frame_spacing,
-                    0.0,
-                    0.0,
-                ]),
             });
         }
         let none = BTreeMap::new();
+        let metric_names = l.metric_names();
         let network = json_channel(
             &mut writer,
             NETWORK_SCHEMA,
-            &message::network_schema(),
+            &message::network_schema(&metric_names),
             NETWORK_TOPIC,
-            &none,
+            &BTreeMap::from([
+                ("kind".to_owned(), layout.kind.clone()),
+                ("metric_names".to_owned(), names(&metric_names)?),
+            ]),
         )?;
         let events = json_channel(
             &mut writer,
@@ -293,6 +307,9 @@ impl Recorder {
         Ok(Self {
             path: path.to_path_buf(),
             writer: Some(writer),
+            layout: l.clone(),
+            pose,
+            error: None,
             agents: outs,
             network: (network, 0),
             events: (events, 0),
@@ -359,34 +376,47 @@ impl Recorder {
                 agent: sample.agent,
                 count,
             })?;
-        if sample.estimates.len() != out.estimate_names.len() {
-            return Err(RecordErrorKind::EstimateCount {
-                agent: sample.agent,
-                got: sample.estimates.len(),
-                expected: out.estimate_names.len(),
-            });
+        let l = &self.layout;
+        for (part, got, names) in [
+            ("state", sample.state.len(), &l.state),
+            ("command", sample.command.len(), &l.command),
+            ("estimate", sample.estimates.len(), &l.estimates),
+        ] {
+            if got != names.len() {
+                return Err(RecordErrorKind::WordCount {
+                    agent: sample.agent,
+                    part,
+                    got,
+                    expected: names.len(),
+                });
+            }
         }
         let ns = log_time(sample.time)?;
         let timestamp = stamp(ns)?;
-        let attitude = message::Quat::from_wxyz(sample.attitude);
         let state = message::AgentStateOut {
             timestamp,
             time: sample.time,
             agent: sample.agent,
-            attitude,
-            omega: sample.omega.into(),
-            torque: sample.torque.into(),
+            state: message::NamedValues {
+                names: &l.state,
+                values: &sample.state,
+            },
+            command: message::NamedValues {
+                names: &l.command,
+                values: &sample.command,
+            },
             estimates: message::NamedValues {
-                names: &out.estimate_names,
+                names: &l.estimates,
                 values: &sample.estimates,
             },
         };
+        let pose = (self.pose)(sample.agent, sample);
         let transform = message::FrameTransform {
             timestamp,
             parent_frame_id: WORLD_FRAME.to_owned(),
             child_frame_id: out.frame.clone(),
-            translation: out.translation.into(),
-            rotation: attitude,
+            translation: pose.translation.into(),
+            rotation: message::Quat::from_wxyz(pose.rotation),
         };
         let mut channel = (out.channel, out.sequence);
         Self::write_json(&mut self.writer, &mut channel, ns, &state)?;
@@ -404,14 +434,24 @@ impl Recorder {
     /// [`RecordErrorKind::InvalidTime`] for a bad time, [`RecordErrorKind::Mcap`] if
     /// writing fails.
     pub fn record_network(&mut self, sample: &NetworkSample) -> Result<()> {
+        let names = self.layout.metric_names();
         let result = (|| {
+            if sample.values.len() != names.len() {
+                return Err(RecordErrorKind::WordCount {
+                    agent: 0,
+                    part: "metric",
+                    got: sample.values.len(),
+                    expected: names.len(),
+                });
+            }
             let ns = log_time(sample.time)?;
-            let message = message::Network {
+            let message = message::NetworkOut {
                 timestamp: stamp(ns)?,
                 time: sample.time,
-                disagreement: sample.disagreement,
-                lyapunov: sample.lyapunov,
-                rate_error: sample.rate_error,
+                values: message::NamedValues {
+                    names: &names,
+                    values: &sample.values,
+                },
             };
             Self::write_json(&mut self.writer, &mut self.network, ns, &message)
         })();
@@ -511,7 +551,16 @@ impl Recorder {
     /// [`RecordErrorKind::Mcap`] or [`RecordErrorKind::Io`] if the tail cannot be written.
     pub fn finish(mut self) -> Result<RecordStats> {
         self.finish_inner().map_err(|kind| self.err(kind))?;
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
         Ok(self.stats)
+    }
+
+    /// The first error met while recording as the run's hooks (later samples are not
+    /// written once one failed); [`Recorder::finish`] reports it too.
+    pub fn error(&self) -> Option<&RecordError> {
+        self.error.as_ref()
     }
 
     fn finish_inner(&mut self) -> Result<(), RecordErrorKind> {
@@ -533,38 +582,64 @@ impl Drop for Recorder {
     }
 }
 
-/// Writes a whole [`RunLog`] to `path` (see [`Recorder::record_log`]). With `agents`
-/// empty, agent `k` is [`AgentChannel::numbered`] with as many estimates as its first
-/// sample.
+/// Writes a whole [`RunLog`] of a run of `scenario` to `path` (see
+/// [`Recorder::record_log`]).
 ///
 /// # Errors
 /// As [`Recorder::create`], [`Recorder::record_log`] and [`Recorder::finish`].
 pub fn write(
     path: impl AsRef<Path>,
     log: &RunLog,
-    agents: &[AgentChannel],
+    scenario: &Scenario,
     options: &RecordOptions,
 ) -> Result<RecordStats> {
-    let numbered: Vec<AgentChannel>;
-    let agents = if agents.is_empty() {
-        numbered = (0u32..)
-            .zip(&log.agents)
-            .map(|(k, samples)| {
-                AgentChannel::numbered(k, samples.first().map_or(0, |s| s.estimates.len()))
-            })
-            .collect();
-        &numbered
-    } else {
-        agents
-    };
-    let mut recorder = Recorder::create(path, agents, options)?;
+    let mut recorder = Recorder::for_scenario(path, scenario, options)?;
     recorder.record_log(log)?;
     recorder.finish()
+}
+
+impl RunHooks for Recorder {
+    fn instant(&mut self, agents: &[AgentSample], network: &NetworkSample) {
+        if self.error.is_none()
+            && let Err(e) = self.record_instant(agents, network)
+        {
+            self.error = Some(e);
+        }
+    }
+
+    fn event(&mut self, event: &Event) {
+        if self.error.is_none()
+            && let Err(e) = self.record_event(event)
+        {
+            self.error = Some(e);
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn layout(estimates: &[&str]) -> RecordLayout {
+        RecordLayout {
+            kind: "test".to_owned(),
+            layout: Layout {
+                state: vec!["x".to_owned()],
+                command: vec!["u".to_owned()],
+                estimates: estimates.iter().map(|s| (*s).to_owned()).collect(),
+                metrics: vec![crate::kinds::Metric::new("v", "v", "v")],
+                panels: Vec::new(),
+            },
+            agents: vec!["a".to_owned()],
+        }
+    }
+
+    fn origin() -> PoseFn {
+        Box::new(|_, _| Pose {
+            translation: [0.0; 3],
+            rotation: [1.0, 0.0, 0.0, 0.0],
+        })
+    }
 
     #[test]
     fn log_time_is_nanoseconds_and_rejects_bad_times() {
@@ -583,8 +658,8 @@ mod tests {
     fn bad_samples_name_the_file_and_the_problem() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.mcap");
-        let agents = [AgentChannel::new("a").with_estimates(["x"])];
-        let mut rec = Recorder::create(&path, &agents, &RecordOptions::default()).unwrap();
+        let mut rec =
+            Recorder::create(&path, &layout(&["e"]), origin(), &RecordOptions::default()).unwrap();
         let e = rec
             .record_agent(&AgentSample {
                 agent: 3,
@@ -599,7 +674,8 @@ mod tests {
         let e = rec.record_agent(&AgentSample::default()).unwrap_err();
         assert!(matches!(
             e.kind,
-            RecordErrorKind::EstimateCount {
+            RecordErrorKind::WordCount {
+                part: "state",
                 got: 0,
                 expected: 1,
                 ..
@@ -608,7 +684,7 @@ mod tests {
         let e = rec
             .record_network(&NetworkSample {
                 time: -1.0,
-                ..NetworkSample::default()
+                values: vec![0.0],
             })
             .unwrap_err();
         assert!(e.to_string().contains("time = -1 s"), "{e}");
@@ -616,23 +692,24 @@ mod tests {
     }
 
     #[test]
-    fn repeated_estimate_names_are_refused() {
+    fn repeated_names_are_refused() {
         let dir = tempfile::tempdir().unwrap();
-        let agents = [AgentChannel::new("a").with_estimates(["x", "x"])];
         let e = Recorder::create(
             dir.path().join("r.mcap"),
-            &agents,
+            &layout(&["x1", "x1"]),
+            origin(),
             &RecordOptions::default(),
         )
         .unwrap_err();
-        assert!(matches!(e.kind, RecordErrorKind::BadEstimateName { .. }));
+        assert!(matches!(e.kind, RecordErrorKind::BadName { .. }));
     }
 
     #[test]
     fn create_in_a_missing_directory_names_the_path() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("missing").join("r.mcap");
-        let e = Recorder::create(&path, &[], &RecordOptions::default()).unwrap_err();
+        let e =
+            Recorder::create(&path, &layout(&[]), origin(), &RecordOptions::default()).unwrap_err();
         assert!(matches!(e.kind, RecordErrorKind::Io(_)));
         assert!(e.to_string().contains("missing"), "{e}");
     }

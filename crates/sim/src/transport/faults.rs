@@ -127,11 +127,6 @@ impl<T: Transport> LinkFaults<T> {
         &self.inner
     }
 
-    /// Messages lost on every incoming link so far.
-    pub fn dropped_total(&self) -> u64 {
-        self.links.iter().map(|l| l.dropped).sum()
-    }
-
     /// Messages lost on the link from `neighbor` so far.
     pub fn dropped(&self, neighbor: u32) -> u64 {
         self.links
@@ -144,6 +139,15 @@ impl<T: Transport> LinkFaults<T> {
 impl<T: Transport> Transport for LinkFaults<T> {
     fn agent(&self) -> u32 {
         self.inner.agent()
+    }
+
+    fn die(&mut self) {
+        self.inner.die();
+    }
+
+    /// Messages lost on every incoming link so far.
+    fn dropped_total(&self) -> u64 {
+        self.links.iter().map(|l| l.dropped).sum()
     }
 
     fn publish(&mut self, msg: &StateMessage) -> Result<(), TransportError> {

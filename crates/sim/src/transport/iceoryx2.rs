@@ -24,7 +24,8 @@
 //! the barrier paces the agent on its own clock and `latest` returns the newest sample.
 //!
 //! # Faults
-//! Every received message passes [`validate::validate`]; a rejection is counted and
+//! Every received message passes [`validate::validate`] with the agent kind's schema
+//! ([`IpcOptions::schema`]); a rejection is counted and
 //! reported as an event ([`Transport::take_events`]), the message never stored. A
 //! neighbour is declared dead when its iceoryx2 node is dead or gone (checked while a
 //! barrier waits, every [`IpcOptions::liveness_poll`]) or when it stays silent past
@@ -33,7 +34,7 @@
 
 pub use crate::transport::faults;
 pub mod run;
-pub mod validate;
+pub use crate::transport::validate;
 
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
@@ -47,9 +48,10 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2_bb_posix::shared_memory::SharedMemory;
 
-use self::validate::{Expectation, validate};
 use super::{Transport, TransportError};
+use crate::kinds::MessageSchema;
 use crate::sample::Event;
+use crate::transport::validate::{Expectation, validate};
 
 /// The iceoryx2 service flavour used: ports are `Send`, so an endpoint can move to the
 /// thread that runs its agent.
@@ -350,6 +352,8 @@ pub struct IpcOptions {
     /// In free-running mode: how many steps ahead of this agent a neighbour may be
     /// before its messages are rejected as from the future.
     pub max_lead: u64,
+    /// The agent kind's messages: tag, layout version, length and content check.
+    pub schema: MessageSchema,
 }
 
 impl IpcOptions {
@@ -363,8 +367,9 @@ impl IpcOptions {
     /// Yielding lets the neighbours run, and the waiter sees their message on its next
     /// turn without being woken; only a wait longer than [`IpcOptions::yield_for`]
     /// blocks. Raise [`IpcOptions::spin`] only when every agent has a core of its own.
-    pub fn lockstep(domain: Domain, run: &str) -> Self {
+    pub fn lockstep(domain: Domain, run: &str, schema: MessageSchema) -> Self {
         Self {
+            schema,
             domain,
             run: run.to_owned(),
             mode: SyncMode::Lockstep,
@@ -499,17 +504,34 @@ fn rendezvous(
     }
 }
 
+/// What a drain of the subscribers checks the messages against, and when.
+#[derive(Clone, Copy)]
+struct Drain {
+    /// Messages kept per link.
+    history_len: usize,
+    /// The latest step a message may carry.
+    max_step: u64,
+    /// The kind's layout.
+    schema: MessageSchema,
+    /// The instant of the drain (a message's arrival).
+    now: Instant,
+    /// The receiving agent.
+    agent: u32,
+    /// Its simulation time (the time of a rejection event).
+    own_time: f64,
+}
+
 /// Drains one subscriber, validating each message: accepted ones go to the link's
 /// history, rejected ones are counted and reported in `events`.
-fn drain(
-    link: &mut Inbound,
-    history_len: usize,
-    max_step: u64,
-    now: Instant,
-    agent: u32,
-    own_time: f64,
-    events: &mut Vec<Event>,
-) -> Result<(), TransportError> {
+fn drain(link: &mut Inbound, d: Drain, events: &mut Vec<Event>) -> Result<(), TransportError> {
+    let Drain {
+        history_len,
+        max_step,
+        schema,
+        now,
+        agent,
+        own_time,
+    } = d;
     while let Some(sample) = link.subscriber.receive().map_err(backend)? {
         let msg = *sample.payload();
         drop(sample);
@@ -520,6 +542,7 @@ fn drain(
             sender: link.agent,
             last_sequence: link.last_sequence,
             max_step,
+            schema,
         };
         link.last_heard = Some(now);
         match validate(&msg, &expect) {
@@ -693,20 +716,23 @@ impl IceoryxTransport {
         }
     }
 
+    /// What a drain starting now checks against.
+    fn drain_now(&self) -> Drain {
+        Drain {
+            history_len: self.history_len,
+            max_step: self.max_step(),
+            schema: self.options.schema,
+            now: Instant::now(),
+            agent: self.agent,
+            own_time: self.own_time,
+        }
+    }
+
     /// Drains every subscriber, validating each message.
     fn pump(&mut self) -> Result<(), TransportError> {
-        let max_step = self.max_step();
-        let now = Instant::now();
+        let d = self.drain_now();
         for link in &mut self.inbound {
-            drain(
-                link,
-                self.history_len,
-                max_step,
-                now,
-                self.agent,
-                self.own_time,
-                &mut self.events,
-            )?;
+            drain(link, d, &mut self.events)?;
         }
         Ok(())
     }
@@ -714,19 +740,10 @@ impl IceoryxTransport {
     /// Drains the subscribers of the links `indices` only (a barrier polling the
     /// neighbours it still waits for).
     fn pump_some(&mut self, indices: &[usize]) -> Result<(), TransportError> {
-        let max_step = self.max_step();
-        let now = Instant::now();
+        let d = self.drain_now();
         for &i in indices {
             if let Some(link) = self.inbound.get_mut(i) {
-                drain(
-                    link,
-                    self.history_len,
-                    max_step,
-                    now,
-                    self.agent,
-                    self.own_time,
-                    &mut self.events,
-                )?;
+                drain(link, d, &mut self.events)?;
             }
         }
         Ok(())

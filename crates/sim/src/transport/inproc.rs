@@ -19,15 +19,15 @@ use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering, fence};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
-use formation_wire::{PAYLOAD_LEN, StateMessage};
+use formation_wire::{StateMessage, WORDS as MESSAGE_WORDS};
 
 use super::{Transport, TransportError};
 use crate::sample::Event;
 
-/// Words of a slot: agent and payload length, step, sequence, time, attitude (4),
-/// rate (3), payload.
-const HEADER: usize = 11;
-const WORDS: usize = HEADER + PAYLOAD_LEN;
+/// Words of a slot: agent and kind, schema and length, step, sequence, time, then the
+/// message words.
+const HEADER: usize = 5;
+const WORDS: usize = HEADER + MESSAGE_WORDS;
 
 /// One message in atomic words under a sequence lock: `seq` is 0 before the first
 /// write, odd while a write is under way, even once it is done.
@@ -47,30 +47,24 @@ impl Default for Slot {
 }
 
 impl Slot {
-    /// Writes `msg`, stamped with `agent` and `sequence` (only its `payload_len` payload
-    /// words; a reader sees zeros after them).
+    /// Writes `msg`, stamped with `agent` and `sequence` (only its `len` words; a reader
+    /// sees zeros after them).
     fn write(&self, msg: &StateMessage, agent: u32, sequence: u64) {
         let seq = self.seq.load(Ordering::Relaxed);
         self.seq.store(seq.wrapping_add(1), Ordering::Relaxed);
         fence(Ordering::Release);
         let head = [
-            u64::from(agent) | u64::from(msg.payload_len) << 32,
+            u64::from(agent) | u64::from(msg.kind) << 32,
+            u64::from(msg.schema) | u64::from(msg.len) << 32,
             msg.step,
             sequence,
             msg.time.to_bits(),
-            msg.attitude[0].to_bits(),
-            msg.attitude[1].to_bits(),
-            msg.attitude[2].to_bits(),
-            msg.attitude[3].to_bits(),
-            msg.omega[0].to_bits(),
-            msg.omega[1].to_bits(),
-            msg.omega[2].to_bits(),
         ];
         let (head_words, payload_words) = self.words.split_at(HEADER);
         for (word, value) in head_words.iter().zip(head) {
             word.store(value, Ordering::Relaxed);
         }
-        let payload = msg.payload.get(..payload_len(msg)).unwrap_or(&[]);
+        let payload = msg.words.get(..words_of(msg.len)).unwrap_or(&[]);
         for (word, x) in payload_words.iter().zip(payload) {
             word.store(x.to_bits(), Ordering::Relaxed);
         }
@@ -108,7 +102,7 @@ impl Slot {
     #[inline]
     fn holds(&self, step: u64) -> bool {
         let seq = self.seq.load(Ordering::Acquire);
-        let found = self.word(1);
+        let found = self.word(2);
         fence(Ordering::Acquire);
         seq != 0
             && seq.is_multiple_of(2)
@@ -128,34 +122,31 @@ impl Slot {
 
     #[inline]
     fn decode_into(&self, msg: &mut StateMessage) {
-        let first = self.word(0);
         #[allow(clippy::cast_possible_truncation)] // the two halves of one word
-        let (agent, payload_len) = (first as u32, (first >> 32) as u32);
-        let (old, len) = (payload_len_of(msg.payload_len), payload_len_of(payload_len));
+        let split = |w: u64| (w as u32, (w >> 32) as u32);
+        let (agent, kind) = split(self.word(0));
+        let (schema, len) = split(self.word(1));
+        let (old, new) = (words_of(msg.len), words_of(len));
         msg.agent = agent;
-        msg.payload_len = payload_len;
-        msg.step = self.word(1);
-        msg.sequence = self.word(2);
-        msg.time = self.real(3);
-        msg.attitude = [self.real(4), self.real(5), self.real(6), self.real(7)];
-        msg.omega = [self.real(8), self.real(9), self.real(10)];
-        let words = self.words.get(HEADER..HEADER + len).unwrap_or(&[]);
-        for (x, w) in msg.payload.iter_mut().zip(words) {
+        msg.kind = kind;
+        msg.schema = schema;
+        msg.len = len;
+        msg.step = self.word(2);
+        msg.sequence = self.word(3);
+        msg.time = self.real(4);
+        let words = self.words.get(HEADER..HEADER + new).unwrap_or(&[]);
+        for (x, w) in msg.words.iter_mut().zip(words) {
             *x = f64::from_bits(w.load(Ordering::Relaxed));
         }
-        if let Some(stale) = msg.payload.get_mut(len..old) {
+        if let Some(stale) = msg.words.get_mut(new..old) {
             stale.fill(0.0);
         }
     }
 }
 
-/// The payload words of a message that are copied (its `payload_len`, at most the array).
-fn payload_len(msg: &StateMessage) -> usize {
-    payload_len_of(msg.payload_len)
-}
-
-fn payload_len_of(len: u32) -> usize {
-    usize::try_from(len).map_or(PAYLOAD_LEN, |n| n.min(PAYLOAD_LEN))
+/// The words of a message that are copied: its `len`, at most the array.
+fn words_of(len: u32) -> usize {
+    usize::try_from(len).map_or(MESSAGE_WORDS, |n| n.min(MESSAGE_WORDS))
 }
 
 /// One sender's mailbox: its messages of the last two exchanges, by step parity.
@@ -237,7 +228,6 @@ impl InprocBus {
             sequence: 0,
             reported: Vec::new(),
             events: Vec::new(),
-            scratch: StateMessage::default(),
         }
     }
 
@@ -261,8 +251,6 @@ pub struct InprocEndpoint {
     /// Dead neighbours already reported.
     reported: Vec<u32>,
     events: Vec<Event>,
-    /// The message a read decodes into (so a read copies only the words it must).
-    scratch: StateMessage,
 }
 
 impl InprocEndpoint {
@@ -412,7 +400,9 @@ impl Transport for InprocEndpoint {
         read: &mut dyn FnMut(&StateMessage),
     ) -> Result<bool, TransportError> {
         let mailbox = self.bus.mailbox(neighbor)?;
-        let msg = &mut self.scratch;
+        // Decoded on the stack (hot in cache; only the header and the `len` words are
+        // read from the slot).
+        let msg = &mut StateMessage::default();
         let got = mailbox
             .slots
             .get(parity(step))
@@ -490,6 +480,10 @@ impl Transport for InprocEndpoint {
 
     fn take_events(&mut self) -> Vec<Event> {
         std::mem::take(&mut self.events)
+    }
+
+    fn die(&mut self) {
+        InprocEndpoint::die(self);
     }
 }
 

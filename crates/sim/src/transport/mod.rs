@@ -26,6 +26,7 @@
 
 pub mod faults;
 pub mod inproc;
+pub mod validate;
 
 use formation_wire::StateMessage;
 
@@ -120,5 +121,16 @@ pub trait Transport: Send {
     /// the default, which returns nothing.
     fn take_events(&mut self) -> Vec<crate::sample::Event> {
         Vec::new()
+    }
+
+    /// Stops this agent for good (its scenario kill): it publishes nothing more, and
+    /// its neighbours see it gone. The default does nothing (an endpoint whose agent
+    /// stops by leaving: a thread or a process).
+    fn die(&mut self) {}
+
+    /// Messages lost so far to the scenario's drop faults on this agent's incoming
+    /// links (0 for an endpoint without faults).
+    fn dropped_total(&self) -> u64 {
+        0
     }
 }

@@ -2,11 +2,14 @@
 //! kinematic attitude-consensus agent, graphs and metrics.
 #![allow(dead_code, clippy::unwrap_used, clippy::cast_precision_loss)]
 
-use std::sync::{Arc, Barrier, Mutex};
+use std::sync::{Arc, Barrier, Mutex, OnceLock};
 
+use formation_sim::Scenario;
+use formation_sim::kinds::MessageSchema;
 use formation_sim::sample::AgentSample;
+use formation_sim::scenario::bundled;
 use formation_sim::supervisor::StepAgent;
-use formation_sim::transport::iceoryx2::Domain;
+use formation_sim::transport::iceoryx2::{Domain, IpcOptions};
 use formation_sim::transport::{Transport, TransportError};
 use formation_so3::SO3;
 use formation_so3::nalgebra::{Quaternion, Vector3};
@@ -15,6 +18,23 @@ use formation_wire::StateMessage;
 /// Step size \[s\] and gain of the test agent.
 pub const DT: f64 = 0.01;
 pub const GAIN: f64 = 1.0;
+
+/// The wire layout of the test agents' messages: the kind `rigid_body`'s
+/// (`q_w, q_x, q_y, q_z, Ω₁, Ω₂, Ω₃`, unit quaternion checked).
+pub fn schema() -> MessageSchema {
+    static SCHEMA: OnceLock<MessageSchema> = OnceLock::new();
+    *SCHEMA.get_or_init(|| {
+        Scenario::from_toml(bundled("tree13").unwrap())
+            .unwrap()
+            .kind()
+            .message_schema()
+    })
+}
+
+/// Lockstep options of run `run` in `domain` for the test agents' messages.
+pub fn lockstep(domain: Domain, run: &str) -> IpcOptions {
+    IpcOptions::lockstep(domain, run, schema())
+}
 
 /// The 13-agent tree of 1 + 3 + 9 nodes.
 pub fn tree13() -> Vec<(u32, u32)> {
@@ -72,32 +92,42 @@ impl ConsensusAgent {
 
     fn message(&self, step: u64, omega: Vector3<f64>) -> StateMessage {
         let q = self.attitude.quaternion();
+        let schema = schema();
         #[allow(clippy::cast_precision_loss)]
         let time = step as f64 * DT;
         let mut msg = StateMessage {
             agent: self.index,
+            kind: schema.kind,
+            schema: schema.version,
+            len: schema.len,
             step,
             sequence: step + 1,
             time,
-            attitude: [q.w, q.i, q.j, q.k],
-            omega: [omega.x, omega.y, omega.z],
             ..StateMessage::default()
         };
+        msg.words[..7].copy_from_slice(&[q.w, q.i, q.j, q.k, omega.x, omega.y, omega.z]);
         if self.garbage {
             match step % 4 {
-                0 => msg.attitude = [f64::NAN; 4],
-                1 => msg.attitude = [3.0, 0.0, 0.0, 0.0],
-                2 => msg.omega[1] = f64::INFINITY,
-                _ => msg.payload_len = 1000,
+                0 => msg.words[..4].copy_from_slice(&[f64::NAN; 4]),
+                1 => msg.words[..4].copy_from_slice(&[3.0, 0.0, 0.0, 0.0]),
+                2 => msg.words[5] = f64::INFINITY,
+                _ => msg.len = 1000,
             }
         }
         msg
     }
 }
 
+/// The attitude of a message of the test agents (its first four words).
 pub fn attitude_of(msg: &StateMessage) -> SO3<f64> {
-    let [w, x, y, z] = msg.attitude;
+    let [w, x, y, z] = [msg.words[0], msg.words[1], msg.words[2], msg.words[3]];
     SO3::from_unit_quaternion_unchecked(&Quaternion::new(w, x, y, z))
+}
+
+/// The attitude `(w, x, y, z)` of a sample of the test agents (its first four state
+/// words).
+pub fn sample_attitude(s: &AgentSample) -> [f64; 4] {
+    [s.state[0], s.state[1], s.state[2], s.state[3]]
 }
 
 impl StepAgent for ConsensusAgent {
@@ -121,9 +151,8 @@ impl StepAgent for ConsensusAgent {
         let sample = AgentSample {
             agent: self.index,
             time: msg.time,
-            attitude: [q.w, q.i, q.j, q.k],
-            omega: [omega.x, omega.y, omega.z],
-            torque: [0.0; 3],
+            state: vec![q.w, q.i, q.j, q.k, omega.x, omega.y, omega.z],
+            command: vec![0.0; 3],
             estimates: Vec::new(),
         };
         (msg, sample)

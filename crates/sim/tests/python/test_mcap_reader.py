@@ -11,6 +11,10 @@ from mcap.reader import make_reader
 AGENTS = 3
 SAMPLES = 100
 DT_NS = 50_000_000
+STATE_NAMES = ["q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z"]
+COMMAND_NAMES = ["u_x", "u_y", "u_z"]
+ESTIMATE_NAMES = [f"J_hat_{i}{j}" for i in range(1, 4) for j in range(1, 4)]
+METRIC_NAMES = ["disagreement", "lyapunov", "rate_error", "rate_error_x", "rate_error_y", "rate_error_z"]
 
 
 def test_summary_counts_messages_per_channel(sample_mcap: Path) -> None:
@@ -83,14 +87,17 @@ def test_frame_transforms_put_each_agent_frame_in_world(sample_mcap: Path) -> No
                 states[(f"agent_{body['agent']}", message.log_time)] = body
     assert {frame for frame, _ in frames} == {f"agent_{k}" for k in range(AGENTS)}
     assert all(tf["parent_frame_id"] == "world" for tf in frames.values())
-    for key, state in states.items():
+    assert states
+    for key, body in states.items():
         rotation = frames[key]["rotation"]
         assert list(rotation) == ["x", "y", "z", "w"]
-        assert rotation == state["attitude"]
+        state = body["state"]
+        assert rotation == {"x": state["q_x"], "y": state["q_y"], "z": state["q_z"], "w": state["q_w"]}
         assert abs(sum(v * v for v in rotation.values()) - 1.0) < 1e-12
+        assert frames[key]["translation"] == {"x": 2.0 * body["agent"], "y": 0.0, "z": 0.0}
 
 
-def test_agent_channels_declare_their_estimates(sample_mcap: Path) -> None:
+def test_channels_declare_the_kind_and_the_names_of_their_words(sample_mcap: Path) -> None:
     with sample_mcap.open("rb") as f:
         reader = make_reader(f)
         summary = reader.get_summary()
@@ -99,10 +106,22 @@ def test_agent_channels_declare_their_estimates(sample_mcap: Path) -> None:
         for k in range(AGENTS):
             meta = by_topic[f"/agent_{k}/state"].metadata
             assert meta["agent"] == str(k)
-            names = json.loads(meta["estimate_names"])
-            assert len(names) == (0 if k == 0 else k + 1)
+            assert meta["name"] == f"agent_{k}"
+            assert meta["kind"] == "rigid_body"
+            assert json.loads(meta["state_names"]) == STATE_NAMES
+            assert json.loads(meta["command_names"]) == COMMAND_NAMES
+            assert json.loads(meta["estimate_names"]) == ESTIMATE_NAMES
+        network = by_topic["/network"].metadata
+        assert network["kind"] == "rigid_body"
+        assert json.loads(network["metric_names"]) == METRIC_NAMES
         _, _, first = next(reader.iter_messages(topics=["/agent_2/state"]))
-    assert set(json.loads(first.data)["estimates"]) == {"J_hat_0", "J_hat_1", "J_hat_2"}
+        _, _, metrics = next(reader.iter_messages(topics=["/network"]))
+    body = json.loads(first.data)
+    assert (body["agent"], body["time"]) == (2, 0.0)
+    assert list(body["state"]) == STATE_NAMES
+    assert list(body["command"]) == COMMAND_NAMES
+    assert list(body["estimates"]) == ESTIMATE_NAMES
+    assert list(json.loads(metrics.data)) == ["timestamp", "time", *METRIC_NAMES]
 
 
 def test_events_are_recorded(sample_mcap: Path) -> None:

@@ -60,6 +60,14 @@ pub enum GainError {
         /// The computed `β`.
         beta: f64,
     },
+    /// A gain block the law needs was not given (a [`SyncLaw`](super::SyncLaw) built
+    /// from [`SyncParameters`](super::SyncParameters)).
+    Missing {
+        /// The missing gain (`"inertia"`, `"delta"`, `"epsilon"`).
+        gain: &'static str,
+        /// The law that needs it (its scenario name).
+        law: &'static str,
+    },
 }
 
 impl fmt::Display for GainError {
@@ -88,6 +96,9 @@ impl fmt::Display for GainError {
                 f,
                 "ultimate bound (3.87) has decay rate β = {beta} ≤ 0: it needs μ l > 1/(2α)"
             ),
+            Self::Missing { gain, law } => {
+                write!(f, "gain `{gain}` is missing: law \"{law}\" needs it")
+            }
         }
     }
 }

@@ -152,6 +152,15 @@ impl<T: Real> Adaptation<T> {
         non_negative("sigma", sigma)?;
         Ok(Self { d, sigma })
     }
+
+    /// `d = 1`, `σ = 0`.
+    pub fn unit() -> Self {
+        Self {
+            d: T::one(),
+            sigma: T::zero(),
+        }
+    }
+
     /// `d`.
     pub fn d(&self) -> T {
         self.d

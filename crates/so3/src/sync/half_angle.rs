@@ -3,6 +3,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use formation_law::Output;
+
 use super::trace::impl_adaptive_law;
 use super::{
     Adaptation, Inertia, SignRobust, SmoothRobust, SyncGains, adaptive_output, backstepping,
@@ -10,7 +12,7 @@ use super::{
 };
 use crate::Real;
 use crate::attitude_error::AntipodalPolicy;
-use crate::law::{AgentLaw, Attitude, Neighbor, Output, RigidBodyState};
+use crate::rigid_body::{Attitude, AttitudeLaw, AttitudeNeighbor, RigidBodyState};
 
 /// Attitude synchronization with the optimal norm and known inertia: control law
 /// (3.47), Theorem 3.1, Lyapunov function (3.48).
@@ -35,7 +37,7 @@ use crate::law::{AgentLaw, Attitude, Neighbor, Output, RigidBodyState};
 ///
 /// # Examples
 /// ```
-/// use formation_so3::law::{Neighbor, RigidBodyState};
+/// use formation_so3::rigid_body::{RigidBodyState, neighbor};
 /// use formation_so3::sync::{HalfAngleKnownInertia, Inertia, SyncGains};
 /// use formation_so3::{SO3, attitude_error::AntipodalPolicy};
 /// use nalgebra::{Matrix3, Vector3};
@@ -45,7 +47,7 @@ use crate::law::{AgentLaw, Attitude, Neighbor, Output, RigidBodyState};
 ///     policy: AntipodalPolicy::Printed,
 /// };
 /// let own = RigidBodyState { attitude: SO3::identity(), omega: Vector3::z() };
-/// let n = [Neighbor { weight: 1.0, attitude: SO3::exp(&Vector3::new(0.0, 3.0, 0.0)), omega: Vector3::z() }];
+/// let n = [neighbor(1.0, SO3::exp(&Vector3::new(0.0, 3.0, 0.0)), Vector3::z())];
 /// let u = law.torque(&own, &n).command;
 /// assert!(u.y > 0.0);
 /// ```
@@ -65,7 +67,7 @@ impl<T: Real> HalfAngleKnownInertia<T> {
     pub fn torque<A: Attitude<T>>(
         &self,
         own: &RigidBodyState<T, A>,
-        neighbours: &[Neighbor<T, A>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, ()> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         let s = sliding(own, &c, &self.sync);
@@ -108,7 +110,7 @@ impl<T: Real> HalfAngleAdaptive<T> {
         &self,
         own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T, A>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, true, |_| {
@@ -147,7 +149,7 @@ impl<T: Real> HalfAngleRobustSign<T> {
         &self,
         own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T, A>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
@@ -183,7 +185,7 @@ impl<T: Real> HalfAngleRobustSmooth<T> {
     pub fn torque<A: Attitude<T>>(
         &self,
         own: &RigidBodyState<T, A>,
-        neighbours: &[Neighbor<T, A>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, ()> {
         let c = half_angle_coupling(own, neighbours, self.sync.alpha(), self.policy);
         let s = sliding(own, &c, &self.sync);
@@ -196,24 +198,24 @@ impl<T: Real> HalfAngleRobustSmooth<T> {
     }
 }
 
+/// Implements [`AttitudeLaw`] (and so [`AgentLaw`](formation_law::AgentLaw)) for the
+/// known-inertia laws: no estimate.
 macro_rules! impl_known_law {
     ($($ty:ident),*) => {$(
-        impl<T: Real> AgentLaw<T> for $ty<T> {
-            type State = RigidBodyState<T>;
-            type Message = Neighbor<T>;
+        impl<T: Real> AttitudeLaw<T> for $ty<T> {
             type Estimate = ();
-            type Command = Vector3<T>;
             #[inline]
-            fn output(
+            fn output_with<A: Attitude<T>>(
                 &self,
                 _t: T,
-                own: &RigidBodyState<T>,
+                own: &RigidBodyState<T, A>,
                 _estimate: &(),
-                neighbours: &[Neighbor<T>],
+                neighbours: &[AttitudeNeighbor<T, A>],
             ) -> Output<Vector3<T>, ()> {
                 self.torque(own, neighbours)
             }
         }
+        crate::rigid_body::impl_agent_law!($ty);
     )*};
 }
 

@@ -1,55 +1,189 @@
 //! Network-level certificates: disagreement measures, the Lyapunov functions (3.14),
 //! (3.48), (3.68), the ultimate set (3.178)–(3.180) and the bound (3.87).
 //!
-//! These take the whole network (an observer's view, not an agent's): slices of
-//! states, inertias and estimates indexed by agent, and the adjacency as a closure
-//! `weight(k, j) = aₖⱼ` (assumed symmetric, `a_kk` ignored). Nothing allocates; slices
-//! of different lengths are truncated to the shortest. Cost `O(m²)` closure calls.
+//! These take the whole network (an observer's view, not an agent's). The Lyapunov
+//! functions are written once, as running sums over the agents and their edges
+//! ([`SyncSums`], [`accumulate`]), which the [`Certificate`](formation_law::Certificate)
+//! of [`SyncLaw`](super::SyncLaw) evaluates in `O(agents + edges)` over a graph. The
+//! free functions below evaluate the same sums over slices of states, inertias and
+//! estimates indexed by agent and an adjacency closure `weight(k, j) = aₖⱼ` (assumed
+//! symmetric, `a_kk` ignored), visiting every pair: `O(m²)` closure calls. Nothing
+//! allocates; slices of different lengths are truncated to the shortest.
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::gains::to_f64;
-use super::{
-    Adaptation, Coupling, GainError, SmoothRobust, SyncGains, half_angle_coupling, trace_coupling,
-};
+use super::{Adaptation, GainError, SmoothRobust, SyncGains, half_angle_coupling, trace_coupling};
 use crate::Real;
 use crate::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
-use crate::law::{Neighbor, RigidBodyState};
+use crate::rigid_body::{ObservedBody, RigidBodyState, neighbor};
 
-/// The neighbours of agent `k` as agent `k` would receive them.
-fn neighbours_of<'a, T: Real, W: Fn(usize, usize) -> T>(
-    states: &'a [RigidBodyState<T>],
-    k: usize,
-    weight: &'a W,
-) -> impl Iterator<Item = Neighbor<T>> + 'a {
-    states
-        .iter()
-        .enumerate()
-        .filter(move |(j, _)| *j != k)
-        .map(move |(j, s)| Neighbor {
-            weight: weight(k, j),
-            attitude: s.attitude,
-            omega: s.omega,
-        })
-        .filter(|n| n.weight != T::zero())
+/// Which potential a synchronization law's Lyapunov function uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Potential {
+    /// The trace error `½ tr(I − RₖᵀRⱼ)` per ordered pair (3.14), with the coupling `F`.
+    Trace,
+    /// The half-angle error `2 − √(1 + tr RₖᵀRⱼ)` per ordered pair, halved (3.48), with
+    /// the coupling `G` under the antipodal policy.
+    HalfAngle(AntipodalPolicy),
+}
+
+/// The running sums of a synchronization law's Lyapunov function over agents `k` and
+/// their neighbours `j`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SyncSums<T> {
+    /// `Σₖ Σⱼ aₖⱼ φ(Rₖ, Rⱼ)` with the law's pair potential `φ`.
+    pub potential: T,
+    /// `Σₖ sₖᵀ Jₖ sₖ`, `sₖ = Ωₖ − Ω_d − coupling(k)`.
+    pub kinetic: T,
+    /// `Σₖ ‖Jₖ − Ĵₖ‖²_F`.
+    pub estimation: T,
+}
+
+/// `Σⱼ aₖⱼ φ(Rₖ, Rⱼ)` of agent `own` added to `sum`, over its neighbours
+/// `(a_kj, state j)` in index order (weight 0 skipped).
+fn add_potential<T, I>(sum: &mut T, own: &RigidBodyState<T>, neighbours: I, potential: Potential)
+where
+    T: Real,
+    I: Iterator<Item = (T, RigidBodyState<T>)>,
+{
+    let z = Vector3::zeros();
+    for (a, other) in neighbours.filter(|(a, _)| *a != T::zero()) {
+        let phi = match potential {
+            Potential::Trace => trace_error(&own.attitude, &other.attitude, &z, &z).value,
+            Potential::HalfAngle(_) => {
+                half_angle_error(
+                    &own.attitude,
+                    &other.attitude,
+                    &z,
+                    &z,
+                    AntipodalPolicy::Printed,
+                )
+                .value
+            }
+        };
+        *sum += a * phi;
+    }
+}
+
+/// Adds agent `own`'s potential terms to `sums` and, where `inertia` is given, its
+/// kinetic term and, where `estimate` is also given, its estimation term.
+fn add_agent<T, I>(
+    sums: &mut SyncSums<T>,
+    own: &RigidBodyState<T>,
+    inertia: Option<&Matrix3<T>>,
+    estimate: Option<&Matrix3<T>>,
+    neighbours: I,
+    potential: Potential,
+    sync: &SyncGains<T>,
+) where
+    T: Real,
+    I: Iterator<Item = (T, RigidBodyState<T>)> + Clone,
+{
+    add_potential(&mut sums.potential, own, neighbours.clone(), potential);
+    let Some(j) = inertia else {
+        return;
+    };
+    let heard = neighbours
+        .filter(|(a, _)| *a != T::zero())
+        .map(|(a, other)| neighbor(a, other.attitude, other.omega));
+    let c = match potential {
+        Potential::Trace => trace_coupling(own, heard, sync.alpha()),
+        Potential::HalfAngle(policy) => half_angle_coupling(own, heard, sync.alpha(), policy),
+    };
+    let s = own.omega - sync.omega_d() - c.value;
+    sums.kinetic += s.dot(&(j * s));
+    if let Some(jh) = estimate {
+        sums.estimation += (j - jh).norm_squared();
+    }
+}
+
+/// Adds agent `own`'s terms of the Lyapunov function to `sums`, given its neighbours
+/// `(a_kj, state j)` in index order (weight 0 skipped): `O(neighbours)`.
+pub fn accumulate<T, I>(
+    sums: &mut SyncSums<T>,
+    own: &ObservedBody<T>,
+    neighbours: I,
+    potential: Potential,
+    sync: &SyncGains<T>,
+) where
+    T: Real,
+    I: Iterator<Item = (T, RigidBodyState<T>)> + Clone,
+{
+    add_agent(
+        sums,
+        &own.state,
+        Some(&own.inertia),
+        Some(&own.estimate),
+        neighbours,
+        potential,
+        sync,
+    );
+}
+
+/// The Lyapunov value of the sums: `V = Vₚ + (l/2) Σ sᵀJs (+ Σ‖J̃‖²_F/(2d))`, with
+/// `Vₚ` the potential sum (trace) or half of it (half-angle); the estimation term only
+/// with an `adaptation`.
+pub fn lyapunov_of<T: Real>(
+    sums: &SyncSums<T>,
+    potential: Potential,
+    sync: &SyncGains<T>,
+    adaptation: Option<&Adaptation<T>>,
+) -> T {
+    let vp = match potential {
+        Potential::Trace => sums.potential,
+        Potential::HalfAngle(_) => sums.potential * T::lit(0.5),
+    };
+    let vk = sums.kinetic * sync.l() * T::lit(0.5);
+    match adaptation {
+        Some(a) => vp + vk + sums.estimation / (T::lit(2.0) * a.d()),
+        None => vp + vk,
+    }
+}
+
+/// The sums over every pair of the slices (the dense form of [`accumulate`]).
+fn dense_sums<T: Real, W: Fn(usize, usize) -> T>(
+    states: &[RigidBodyState<T>],
+    inertias: &[Matrix3<T>],
+    estimates: &[Matrix3<T>],
+    weight: &W,
+    potential: Potential,
+    sync: &SyncGains<T>,
+) -> SyncSums<T> {
+    let mut sums = SyncSums::default();
+    for (k, own) in states.iter().enumerate() {
+        let others = states
+            .iter()
+            .enumerate()
+            .filter(move |(j, _)| *j != k)
+            .map(move |(j, s)| (weight(k, j), *s));
+        add_agent(
+            &mut sums,
+            own,
+            inertias.get(k),
+            estimates.get(k),
+            others,
+            potential,
+            sync,
+        );
+    }
+    sums
 }
 
 /// `Σᵢ Σⱼ aᵢⱼ φ(Rᵢ, Rⱼ)` over ordered pairs.
 fn pair_sum<T: Real, W: Fn(usize, usize) -> T>(
     states: &[RigidBodyState<T>],
     weight: &W,
-    phi: impl Fn(&RigidBodyState<T>, &RigidBodyState<T>) -> T,
+    potential: Potential,
 ) -> T {
     let mut sum = T::zero();
-    for (k, sk) in states.iter().enumerate() {
-        for (j, sj) in states.iter().enumerate() {
-            if j != k {
-                let a = weight(k, j);
-                if a != T::zero() {
-                    sum += a * phi(sk, sj);
-                }
-            }
-        }
+    for (k, own) in states.iter().enumerate() {
+        let others = states
+            .iter()
+            .enumerate()
+            .filter(move |(j, _)| *j != k)
+            .map(move |(j, s)| (weight(k, j), *s));
+        add_potential(&mut sum, own, others, potential);
     }
     sum
 }
@@ -59,7 +193,7 @@ fn pair_sum<T: Real, W: Fn(usize, usize) -> T>(
 ///
 /// # Examples
 /// ```
-/// use formation_so3::{SO3, law::RigidBodyState, sync::trace_disagreement};
+/// use formation_so3::{SO3, rigid_body::RigidBodyState, sync::trace_disagreement};
 /// use nalgebra::Vector3;
 /// let s = [RigidBodyState::<f64>::default(), RigidBodyState { attitude: SO3::exp(&Vector3::new(0.0, 0.0, 1.0)), omega: Vector3::zeros() }];
 /// let psi = trace_disagreement(&s, |_, _| 1.0);
@@ -69,10 +203,7 @@ pub fn trace_disagreement<T: Real, W: Fn(usize, usize) -> T>(
     states: &[RigidBodyState<T>],
     weight: W,
 ) -> T {
-    let z = Vector3::zeros();
-    pair_sum(states, &weight, |a, b| {
-        T::lit(2.0) * trace_error(&a.attitude, &b.attitude, &z, &z).value
-    })
+    T::lit(2.0) * pair_sum(states, &weight, Potential::Trace)
 }
 
 /// The half-angle disagreement (3.46), the `Ψ₂` of Section 3.5:
@@ -80,7 +211,7 @@ pub fn trace_disagreement<T: Real, W: Fn(usize, usize) -> T>(
 ///
 /// # Examples
 /// ```
-/// use formation_so3::{SO3, law::RigidBodyState, sync::half_angle_disagreement};
+/// use formation_so3::{SO3, rigid_body::RigidBodyState, sync::half_angle_disagreement};
 /// use nalgebra::Vector3;
 /// let s = [RigidBodyState::<f64>::default(), RigidBodyState { attitude: SO3::exp(&Vector3::new(0.0, 0.0, 1.0)), omega: Vector3::zeros() }];
 /// let psi = half_angle_disagreement(&s, |_, _| 1.0);
@@ -90,34 +221,11 @@ pub fn half_angle_disagreement<T: Real, W: Fn(usize, usize) -> T>(
     states: &[RigidBodyState<T>],
     weight: W,
 ) -> T {
-    let z = Vector3::zeros();
-    pair_sum(states, &weight, |a, b| {
-        half_angle_error(&a.attitude, &b.attitude, &z, &z, AntipodalPolicy::Printed).value
-    })
-}
-
-/// `(l/2) Σₖ sₖᵀ Jₖ sₖ` and `Σₖ ‖J̃ₖ‖²_F / (2d)` with `sₖ = Ωₖ − Ω_d − coupling(k)`.
-fn kinetic<T: Real>(
-    states: &[RigidBodyState<T>],
-    inertias: &[Matrix3<T>],
-    sync: &SyncGains<T>,
-    coupling: impl Fn(usize, &RigidBodyState<T>) -> Coupling<T>,
-) -> T {
-    let mut sum = T::zero();
-    for (k, (st, j)) in states.iter().zip(inertias).enumerate() {
-        let c = coupling(k, st);
-        let s = st.omega - sync.omega_d() - c.value;
-        sum += s.dot(&(j * s));
-    }
-    sum * sync.l() * T::lit(0.5)
-}
-
-fn estimation<T: Real>(inertias: &[Matrix3<T>], estimates: &[Matrix3<T>], a: &Adaptation<T>) -> T {
-    let mut sum = T::zero();
-    for (j, jh) in inertias.iter().zip(estimates) {
-        sum += (j - jh).norm_squared();
-    }
-    sum / (T::lit(2.0) * a.d())
+    pair_sum(
+        states,
+        &weight,
+        Potential::HalfAngle(AntipodalPolicy::Printed),
+    )
 }
 
 /// The Lyapunov function (3.14) of the trace-error laws (3.13), (3.24), (3.32):
@@ -126,7 +234,7 @@ fn estimation<T: Real>(inertias: &[Matrix3<T>], estimates: &[Matrix3<T>], a: &Ad
 /// ```
 /// The potential is (3.14)'s `−½ΣΣ a tr(RₖᵀRⱼ)` shifted by the constant `3/2 ΣΣ a`, so
 /// `V ≥ 0` with equality at synchronization with exact estimates.
-pub fn lyapunov_3_14<T: Real, W: Fn(usize, usize) -> T>(
+pub fn trace_lyapunov<T: Real, W: Fn(usize, usize) -> T>(
     states: &[RigidBodyState<T>],
     inertias: &[Matrix3<T>],
     estimates: &[Matrix3<T>],
@@ -134,14 +242,9 @@ pub fn lyapunov_3_14<T: Real, W: Fn(usize, usize) -> T>(
     sync: &SyncGains<T>,
     adaptation: &Adaptation<T>,
 ) -> T {
-    let z = Vector3::zeros();
-    let vp = pair_sum(states, &weight, |a, b| {
-        trace_error(&a.attitude, &b.attitude, &z, &z).value
-    });
-    let vk = kinetic(states, inertias, sync, |k, st| {
-        trace_coupling(st, neighbours_of(states, k, &weight), sync.alpha())
-    });
-    vp + vk + estimation(inertias, estimates, adaptation)
+    let p = Potential::Trace;
+    let sums = dense_sums(states, inertias, estimates, &weight, p, sync);
+    lyapunov_of(&sums, p, sync, Some(adaptation))
 }
 
 /// The Lyapunov function (3.48) of the known-inertia laws (3.47), (3.82):
@@ -149,23 +252,21 @@ pub fn lyapunov_3_14<T: Real, W: Fn(usize, usize) -> T>(
 /// V = ½ΣₖΣⱼ aₖⱼ (2 − √(1 + tr RₖᵀRⱼ)) + (l/2) Σₖ sₖᵀ Jₖ sₖ,   s = Ωʳ − G
 /// ```
 /// (with the `½` of (3.68), which the derivation (3.49)–(3.56) needs).
-pub fn lyapunov_3_48<T: Real, W: Fn(usize, usize) -> T>(
+pub fn half_angle_lyapunov<T: Real, W: Fn(usize, usize) -> T>(
     states: &[RigidBodyState<T>],
     inertias: &[Matrix3<T>],
     weight: W,
     sync: &SyncGains<T>,
     policy: AntipodalPolicy,
 ) -> T {
-    let vp = half_angle_disagreement(states, &weight) * T::lit(0.5);
-    let vk = kinetic(states, inertias, sync, |k, st| {
-        half_angle_coupling(st, neighbours_of(states, k, &weight), sync.alpha(), policy)
-    });
-    vp + vk
+    let p = Potential::HalfAngle(policy);
+    let sums = dense_sums(states, inertias, &[], &weight, p, sync);
+    lyapunov_of(&sums, p, sync, None)
 }
 
 /// The Lyapunov function (3.68) of the adaptive laws (3.67), (3.77): (3.48) plus
 /// `Σₖ ‖Jₖ − Ĵₖ‖²_F/(2d)`.
-pub fn lyapunov_3_68<T: Real, W: Fn(usize, usize) -> T>(
+pub fn half_angle_adaptive_lyapunov<T: Real, W: Fn(usize, usize) -> T>(
     states: &[RigidBodyState<T>],
     inertias: &[Matrix3<T>],
     estimates: &[Matrix3<T>],
@@ -174,8 +275,9 @@ pub fn lyapunov_3_68<T: Real, W: Fn(usize, usize) -> T>(
     adaptation: &Adaptation<T>,
     policy: AntipodalPolicy,
 ) -> T {
-    lyapunov_3_48(states, inertias, weight, sync, policy)
-        + estimation(inertias, estimates, adaptation)
+    let p = Potential::HalfAngle(policy);
+    let sums = dense_sums(states, inertias, estimates, &weight, p, sync);
+    lyapunov_of(&sums, p, sync, Some(adaptation))
 }
 
 /// The left side of the ultimate set (3.178)–(3.180) of the robust law (3.24)+(3.25):
@@ -196,7 +298,13 @@ pub fn trace_robust_measure<T: Real, W: Fn(usize, usize) -> T>(
     let cs = sync.mu() * sync.l() - half_inv_alpha;
     let mut sum = T::zero();
     for (k, ((st, j), jh)) in states.iter().zip(inertias).zip(estimates).enumerate() {
-        let c = trace_coupling(st, neighbours_of(states, k, &weight), sync.alpha());
+        let heard = states
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != k)
+            .map(|(i, s)| neighbor(weight(k, i), s.attitude, s.omega))
+            .filter(|n| n.weight != T::zero());
+        let c = trace_coupling(st, heard, sync.alpha());
         let or = st.omega - sync.omega_d();
         let s = or - c.value;
         sum += cs * s.norm_squared()

@@ -2,7 +2,7 @@
 //!
 //! Agent `k` knows its attitude `Rₖ`, body rate `Ωₖ` \[rad/s\], its inertia `Jₖ` or an
 //! estimate `Ĵₖ`, and from each neighbour `j` the message `(aₖⱼ, Rⱼ, Ωⱼ)`
-//! ([`Neighbor`]). Every law is a pure function of these: no
+//! ([`AttitudeNeighbor`](crate::rigid_body::AttitudeNeighbor)). Every law is a pure function of these: no
 //! heap, no panic, `f32` and `f64`, gains validated once in blocks ([`SyncGains`],
 //! [`Inertia`], [`Adaptation`], [`SmoothRobust`], [`SignRobust`]).
 //!
@@ -61,6 +61,7 @@
 //!   `l Σ εₖ`; and `β = 1/(2α)` in (3.87) is only right for `α = 1`, `l λ_max(J)`
 //!   small enough: see [`UltimateBound`].
 
+mod any;
 mod error;
 mod gains;
 mod half_angle;
@@ -73,14 +74,16 @@ mod trace_known;
 /// [`InertiaError`](crate::dynamics::InertiaError), which converts into [`GainError`] with `?`
 /// or `GainError::from`.
 pub use crate::dynamics::Inertia;
+pub use any::{SyncLaw, SyncLawKind, SyncParameters};
 pub use error::GainError;
 pub use gains::{Adaptation, SignRobust, SmoothRobust, SyncGains};
 pub use half_angle::{
     HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign, HalfAngleRobustSmooth,
 };
 pub use lyapunov::{
-    UltimateBound, half_angle_disagreement, lyapunov_3_14, lyapunov_3_48, lyapunov_3_68,
-    trace_disagreement, trace_robust_bound, trace_robust_measure,
+    Potential, SyncSums, UltimateBound, accumulate, half_angle_adaptive_lyapunov,
+    half_angle_disagreement, half_angle_lyapunov, lyapunov_of, trace_disagreement, trace_lyapunov,
+    trace_robust_bound, trace_robust_measure,
 };
 pub use trace::{TraceAdaptive, TraceRobustSign, TraceRobustSmooth};
 pub use trace_known::TraceKnownInertia;
@@ -90,7 +93,7 @@ use core::borrow::Borrow;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::attitude_error::{AntipodalPolicy, half_angle_error};
-use crate::law::{Attitude, Neighbor, RigidBodyState};
+use crate::rigid_body::{Attitude, AttitudeNeighbor, RigidBodyState};
 use crate::{Real, SO3};
 
 /// A virtual rate (`F` or `G`) and its analytic time derivative (`Ḟ` or `N`).
@@ -100,30 +103,39 @@ pub(crate) struct Coupling<T: Real> {
     pub(crate) rate: Vector3<T>,
 }
 
-/// `F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨ = 2α Σ a e` and `Ḟ` with `e` the trace error vector.
+/// `F = α Σ a (RₖᵀRⱼ − RⱼᵀRₖ)^∨ = 2α Σ a e` and `Ḟ` with `e` the trace error vector
+/// (attitudes in either form, read as matrices).
 #[inline]
-pub(crate) fn trace_coupling<T: Real, B: Borrow<Neighbor<T>>, I: IntoIterator<Item = B>>(
-    own: &RigidBodyState<T>,
+pub(crate) fn trace_coupling<T, A, B, I>(
+    own: &RigidBodyState<T, A>,
     neighbours: I,
     alpha: T,
-) -> Coupling<T> {
+) -> Coupling<T>
+where
+    T: Real,
+    A: Attitude<T>,
+    B: Borrow<AttitudeNeighbor<T, A>>,
+    I: IntoIterator<Item = B>,
+{
     let mut value = Vector3::zeros();
     let mut rate = Vector3::zeros();
     let half = T::lit(0.5);
+    let own_r = own.attitude.to_so3();
     for n in neighbours {
         let n = n.borrow();
+        let (weight, other) = (n.weight, &n.message);
         // The vector and rate of `trace_error`, term for term (so bit-identical), without
         // the potential's value, which the laws do not need.
-        let q = own.attitude.matrix().tr_mul(n.attitude.matrix());
-        let om = n.omega - q.tr_mul(&own.omega);
+        let q = own_r.matrix().tr_mul(other.attitude.to_so3().matrix());
+        let om = other.omega - q.tr_mul(&own.omega);
         let v = Vector3::new(
             (q.m32 - q.m23) * half,
             (q.m13 - q.m31) * half,
             (q.m21 - q.m12) * half,
         );
         let r = (Matrix3::identity() * q.trace() - q.transpose()) * om * half;
-        add_weighted(&mut value, &v, n.weight);
-        add_weighted(&mut rate, &r, n.weight);
+        add_weighted(&mut value, &v, weight);
+        add_weighted(&mut rate, &r, weight);
     }
     let k = alpha * T::lit(2.0);
     Coupling {
@@ -143,16 +155,16 @@ pub(crate) fn half_angle_coupling<T, A, B, I>(
 where
     T: Real,
     A: Attitude<T>,
-    B: Borrow<Neighbor<T, A>>,
+    B: Borrow<AttitudeNeighbor<T, A>>,
     I: IntoIterator<Item = B>,
 {
     let mut value = Vector3::zeros();
     let mut rate = Vector3::zeros();
     for n in neighbours {
         let n = n.borrow();
-        let (v, r) = own
-            .attitude
-            .half_angle_pair(&n.attitude, &own.omega, &n.omega, policy);
+        let (v, r) =
+            own.attitude
+                .half_angle_pair(&n.message.attitude, &own.omega, &n.message.omega, policy);
         add_weighted(&mut value, &v, n.weight);
         add_weighted(&mut rate, &r, n.weight);
     }
@@ -324,7 +336,7 @@ pub(crate) fn adaptive_output<T: Real, A>(
     adaptation: &Adaptation<T>,
     symmetric: bool,
     robust: impl FnOnce(&Vector3<T>) -> Vector3<T>,
-) -> crate::law::Output<Vector3<T>, Matrix3<T>> {
+) -> formation_law::Output<Vector3<T>, Matrix3<T>> {
     let s = sliding(own, c, sync);
     let u = backstepping(j_hat, &own.omega, c, &s, sync.mu()) + robust(&s);
     let rate = adaptation_rate(
@@ -336,7 +348,7 @@ pub(crate) fn adaptive_output<T: Real, A>(
         sync.l(),
         symmetric,
     );
-    crate::law::Output {
+    formation_law::Output {
         command: u,
         estimate_rate: rate,
     }
@@ -402,15 +414,16 @@ mod tests {
     /// The fast path's `(v, v̇)` and the general function's evaluation of one pair.
     fn fast_and_general(
         own: &RigidBodyState<f64>,
-        n: &Neighbor<f64>,
+        n: &AttitudeNeighbor<f64>,
     ) -> (
         (Vector3<f64>, Vector3<f64>),
         crate::attitude_error::ErrorEval<f64>,
     ) {
         let p = AntipodalPolicy::Printed;
+        let m = &n.message;
         (
-            half_angle_vector_rate(&own.attitude, &n.attitude, &own.omega, &n.omega, p),
-            half_angle_error(&own.attitude, &n.attitude, &own.omega, &n.omega, p),
+            half_angle_vector_rate(&own.attitude, &m.attitude, &own.omega, &m.omega, p),
+            half_angle_error(&own.attitude, &m.attitude, &own.omega, &m.omega, p),
         )
     }
 
@@ -438,13 +451,14 @@ mod tests {
         {
             #[allow(clippy::cast_precision_loss)]
             let axis = Vector3::new(1.0, -0.5 + i as f64 * 0.1, 0.25).normalize();
-            let n = Neighbor {
-                weight: 1.0,
-                attitude: own.attitude * SO3::exp(&(axis * angle)),
-                omega: Vector3::new(-0.3, 0.4, 0.9),
-            };
+            let n = crate::rigid_body::neighbor(
+                1.0,
+                own.attitude * SO3::exp(&(axis * angle)),
+                Vector3::new(-0.3, 0.4, 0.9),
+            );
             let c = trace_coupling(&own, [n], 0.5);
-            let e = trace_error(&own.attitude, &n.attitude, &own.omega, &n.omega);
+            let m = &n.message;
+            let e = trace_error(&own.attitude, &m.attitude, &own.omega, &m.omega);
             // F = 2α Σ a e with α = 0.5: exactly e and ė.
             assert_eq!(c.value, e.vector, "angle {angle}");
             assert_eq!(c.rate, e.rate, "angle {angle}");
@@ -460,11 +474,11 @@ mod tests {
                 attitude: SO3::exp(&Vector3::new(next(), next(), next())),
                 omega: Vector3::new(next(), next(), next()),
             };
-            let n = Neighbor {
-                weight: 1.0,
-                attitude: SO3::exp(&Vector3::new(next(), next(), next())),
-                omega: Vector3::new(next(), next(), next()),
-            };
+            let n = crate::rigid_body::neighbor(
+                1.0,
+                SO3::exp(&Vector3::new(next(), next(), next())),
+                Vector3::new(next(), next(), next()),
+            );
             let ((v, r), e) = fast_and_general(&own, &n);
             assert!((v - e.vector).norm() <= 1e-14, "{v} vs {}", e.vector);
             assert!(
@@ -472,7 +486,7 @@ mod tests {
                 "{r} vs {}",
                 e.rate
             );
-            if own.attitude.angle_to(&n.attitude) < 2.0 {
+            if own.attitude.angle_to(&n.message.attitude) < 2.0 {
                 fast += 1;
             }
         }
@@ -566,11 +580,11 @@ mod tests {
         let bound = 2.0 * 0.25_f64.acos();
         for i in 0..=400 {
             let theta = 2.0 + f64::from(i) * (bound + 0.05 - 2.0) / 400.0;
-            let n = Neighbor {
-                weight: 1.0,
-                attitude: own.attitude * SO3::exp(&(axis * theta)),
-                omega: Vector3::new(-0.3, 0.4, 0.9),
-            };
+            let n = crate::rigid_body::neighbor(
+                1.0,
+                own.attitude * SO3::exp(&(axis * theta)),
+                Vector3::new(-0.3, 0.4, 0.9),
+            );
             let ((v, r), e) = fast_and_general(&own, &n);
             let exact = axis * (theta / 2.0).sin();
             assert!((v - exact).norm() <= 4e-15, "θ = {theta}: {v} vs {exact}");

@@ -3,9 +3,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use formation_law::Output;
+
 use super::{Adaptation, SignRobust, SmoothRobust, SyncGains, adaptive_output, trace_coupling};
 use crate::Real;
-use crate::law::{AgentLaw, Neighbor, Output, RigidBodyState};
+use crate::rigid_body::{Attitude, AttitudeLaw, AttitudeNeighbor, RigidBodyState};
 
 /// Adaptive attitude synchronization with the trace error: control law (3.13) with
 /// adaptation law (3.20), Lyapunov function (3.14).
@@ -25,7 +27,7 @@ use crate::law::{AgentLaw, Neighbor, Output, RigidBodyState};
 ///
 /// # Examples
 /// ```
-/// use formation_so3::law::{Neighbor, RigidBodyState};
+/// use formation_so3::rigid_body::{RigidBodyState, neighbor};
 /// use formation_so3::sync::{Adaptation, SyncGains, TraceAdaptive};
 /// use formation_so3::SO3;
 /// use nalgebra::{Matrix3, Vector3};
@@ -34,7 +36,7 @@ use crate::law::{AgentLaw, Neighbor, Output, RigidBodyState};
 ///     adaptation: Adaptation::try_new(1.0, 0.0).unwrap(),
 /// };
 /// let own = RigidBodyState { attitude: SO3::identity(), omega: Vector3::z() };
-/// let n = [Neighbor { weight: 1.0, attitude: SO3::identity(), omega: Vector3::z() }];
+/// let n = [neighbor(1.0, SO3::identity(), Vector3::z())];
 /// let out = law.torque(&own, &Matrix3::identity(), &n);
 /// assert!(out.command.norm() < 1e-15 && out.estimate_rate.norm() < 1e-15);
 /// ```
@@ -49,11 +51,11 @@ pub struct TraceAdaptive<T: Real> {
 impl<T: Real> TraceAdaptive<T> {
     /// Torque `u` \[N·m\] and `Ĵ̇` for agent `own` with inertia estimate `j_hat`.
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
+        own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = trace_coupling(own, neighbours, self.sync.alpha());
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |_| {
@@ -88,11 +90,11 @@ pub struct TraceRobustSmooth<T: Real> {
 impl<T: Real> TraceRobustSmooth<T> {
     /// Torque `u` \[N·m\] and `Ĵ̇`.
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
+        own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = trace_coupling(own, neighbours, self.sync.alpha());
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
@@ -125,11 +127,11 @@ pub struct TraceRobustSign<T: Real> {
 impl<T: Real> TraceRobustSign<T> {
     /// Torque `u` \[N·m\] and `Ĵ̇`.
     #[inline]
-    pub fn torque(
+    pub fn torque<A: Attitude<T>>(
         &self,
-        own: &RigidBodyState<T>,
+        own: &RigidBodyState<T, A>,
         j_hat: &Matrix3<T>,
-        neighbours: &[Neighbor<T>],
+        neighbours: &[AttitudeNeighbor<T, A>],
     ) -> Output<Vector3<T>, Matrix3<T>> {
         let c = trace_coupling(own, neighbours, self.sync.alpha());
         adaptive_output(own, j_hat, &c, &self.sync, &self.adaptation, false, |s| {
@@ -138,24 +140,24 @@ impl<T: Real> TraceRobustSign<T> {
     }
 }
 
+/// Implements [`AttitudeLaw`] (and so [`AgentLaw`](formation_law::AgentLaw)) for the
+/// adaptive laws: the estimate is `Ĵ`.
 macro_rules! impl_adaptive_law {
     ($($ty:ident),*) => {$(
-        impl<T: Real> AgentLaw<T> for $ty<T> {
-            type State = RigidBodyState<T>;
-            type Message = Neighbor<T>;
+        impl<T: Real> AttitudeLaw<T> for $ty<T> {
             type Estimate = Matrix3<T>;
-            type Command = Vector3<T>;
             #[inline]
-            fn output(
+            fn output_with<A: Attitude<T>>(
                 &self,
                 _t: T,
-                own: &RigidBodyState<T>,
+                own: &RigidBodyState<T, A>,
                 estimate: &Matrix3<T>,
-                neighbours: &[Neighbor<T>],
+                neighbours: &[AttitudeNeighbor<T, A>],
             ) -> Output<Vector3<T>, Matrix3<T>> {
                 self.torque(own, estimate, neighbours)
             }
         }
+        crate::rigid_body::impl_agent_law!($ty);
     )*};
 }
 pub(crate) use impl_adaptive_law;

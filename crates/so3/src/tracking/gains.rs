@@ -12,7 +12,7 @@ use crate::weighted_error::{ErrorWeight, to_f64};
 /// Why a set of tracking gains was refused.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
-pub enum GainError {
+pub enum TrackingGainError {
     /// A gain is NaN, infinite or not positive.
     NotPositive {
         /// The field, e.g. `"b1"`, `"k"`, `"sigma0"`, `"epsilon"`.
@@ -45,7 +45,7 @@ pub enum GainError {
     },
 }
 
-impl fmt::Display for GainError {
+impl fmt::Display for TrackingGainError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NotPositive {
@@ -81,7 +81,7 @@ impl fmt::Display for GainError {
     }
 }
 
-impl core::error::Error for GainError {}
+impl core::error::Error for TrackingGainError {}
 
 /// Known bounds `σ_min I ≤ I(t) ≤ σ_max I` on the true inertia \[kg·m²\], used by
 /// (3.107) and (3.123)–(3.126).
@@ -95,7 +95,7 @@ pub struct InertiaBounds<T: Real> {
 }
 
 impl<T: Real> InertiaBounds<T> {
-    fn validate(&self) -> Result<(), GainError> {
+    fn validate(&self) -> Result<(), TrackingGainError> {
         let ok = self.sigma_min.is_finite()
             && self.sigma_max.is_finite()
             && self.sigma_min > T::zero()
@@ -103,7 +103,7 @@ impl<T: Real> InertiaBounds<T> {
         if ok {
             Ok(())
         } else {
-            Err(GainError::InertiaBounds {
+            Err(TrackingGainError::InertiaBounds {
                 sigma_min: to_f64(self.sigma_min),
                 sigma_max: to_f64(self.sigma_max),
             })
@@ -138,15 +138,15 @@ pub fn s_constant<T: Real>(weight: &ErrorWeight<T>) -> T {
 /// after (3.126); the second is the one that matches `Q` — `b₁b₂` weighs `‖e_R‖²`.)
 ///
 /// # Errors
-/// [`GainError::QNotPositiveDefinite`] or [`GainError::WNotPositiveDefinite`]; a
-/// [`GainError::NotPositive`] or [`GainError::InertiaBounds`] for invalid inputs.
+/// [`TrackingGainError::QNotPositiveDefinite`] or [`TrackingGainError::WNotPositiveDefinite`]; a
+/// [`TrackingGainError::NotPositive`] or [`TrackingGainError::InertiaBounds`] for invalid inputs.
 pub fn check_b2<T: Real>(
     weight: &ErrorWeight<T>,
     b1: T,
     d1: T,
     b2: T,
     bounds: &InertiaBounds<T>,
-) -> Result<(), GainError> {
+) -> Result<(), TrackingGainError> {
     positive("b1", None, b1)?;
     positive("d1", None, d1)?;
     positive("b2", None, b2)?;
@@ -161,7 +161,7 @@ pub fn check_b2<T: Real>(
     let guard = T::eps() * T::lit(16.0) * (q11 * d1).abs();
     if !(q22 > T::zero() && det > guard) {
         let margin = if q22 <= T::zero() { q22 } else { det };
-        return Err(GainError::QNotPositiveDefinite {
+        return Err(TrackingGainError::QNotPositiveDefinite {
             b2: to_f64(b2),
             margin: to_f64(margin),
         });
@@ -169,7 +169,7 @@ pub fn check_b2<T: Real>(
     let w = weight.c1() * (b1 + b2 * d1) * bounds.sigma_min * T::lit(0.5)
         - b2 * b2 * sm * sm * T::lit(0.25);
     if !(w >= T::zero()) {
-        return Err(GainError::WNotPositiveDefinite {
+        return Err(TrackingGainError::WNotPositiveDefinite {
             b2: to_f64(b2),
             margin: to_f64(w),
         });
@@ -212,7 +212,7 @@ pub fn thesis_b2<T: Real>(
     b1: T,
     d1: T,
     bounds: &InertiaBounds<T>,
-) -> Result<T, GainError> {
+) -> Result<T, TrackingGainError> {
     positive("b1", None, b1)?;
     positive("d1", None, d1)?;
     bounds.validate()?;
@@ -236,7 +236,7 @@ pub fn thesis_b2<T: Real>(
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
-pub enum Adaptation<T: Real, const N: usize> {
+pub enum TrackingAdaptation<T: Real, const N: usize> {
     /// The gradient law (3.116): `Î̇ᵢ = −(kᵢ/2)(Λᵢ + Λᵢᵀ)`.
     Gradient,
     /// The switching σ-modification (3.137), with `M₀ᵢ ≥ ‖Iᵢ‖_F` (a known bound).
@@ -268,7 +268,7 @@ pub struct TrackingGains<T: Real, const N: usize> {
     pub(crate) d1: T,
     pub(crate) b2: T,
     pub(crate) k: PerTerm<T, N>,
-    pub(crate) adaptation: Adaptation<T, N>,
+    pub(crate) adaptation: TrackingAdaptation<T, N>,
     pub(crate) bounds: InertiaBounds<T>,
 }
 
@@ -278,7 +278,7 @@ impl<T: Real, const N: usize> TrackingGains<T, N> {
     /// inertia bounds, and Theorem 3.4's conditions (3.124)–(3.125) for `b₂`.
     ///
     /// # Errors
-    /// A [`GainError`] naming the field and its value.
+    /// A [`TrackingGainError`] naming the field and its value.
     pub fn try_new(
         weight: ErrorWeight<T>,
         b1: T,
@@ -286,16 +286,16 @@ impl<T: Real, const N: usize> TrackingGains<T, N> {
         b2: T,
         bounds: InertiaBounds<T>,
         k: PerTerm<T, N>,
-        adaptation: Adaptation<T, N>,
-    ) -> Result<Self, GainError> {
+        adaptation: TrackingAdaptation<T, N>,
+    ) -> Result<Self, TrackingGainError> {
         per_term("k", &k)?;
         match &adaptation {
-            Adaptation::Gradient => {}
-            Adaptation::SigmaModification { sigma0, m0 } => {
+            TrackingAdaptation::Gradient => {}
+            TrackingAdaptation::SigmaModification { sigma0, m0 } => {
                 per_term("sigma0", sigma0)?;
                 per_term("m0", m0)?;
             }
-            Adaptation::Projection { epsilon } => per_term("epsilon", epsilon)?,
+            TrackingAdaptation::Projection { epsilon } => per_term("epsilon", epsilon)?,
         }
         check_b2(&weight, b1, d1, b2, &bounds)?;
         Ok(Self {
@@ -319,8 +319,8 @@ impl<T: Real, const N: usize> TrackingGains<T, N> {
         d1: T,
         bounds: InertiaBounds<T>,
         k: PerTerm<T, N>,
-        adaptation: Adaptation<T, N>,
-    ) -> Result<Self, GainError> {
+        adaptation: TrackingAdaptation<T, N>,
+    ) -> Result<Self, TrackingGainError> {
         let b2 = thesis_b2(&weight, b1, d1, &bounds)?;
         Self::try_new(weight, b1, d1, b2, bounds, k, adaptation)
     }
@@ -349,7 +349,7 @@ impl<T: Real, const N: usize> TrackingGains<T, N> {
         &self.k
     }
     /// The adaptation variant.
-    pub fn adaptation(&self) -> &Adaptation<T, N> {
+    pub fn adaptation(&self) -> &TrackingAdaptation<T, N> {
         &self.adaptation
     }
     /// The inertia bounds.
@@ -358,11 +358,15 @@ impl<T: Real, const N: usize> TrackingGains<T, N> {
     }
 }
 
-fn positive<T: Real>(field: &'static str, index: Option<usize>, value: T) -> Result<(), GainError> {
+fn positive<T: Real>(
+    field: &'static str,
+    index: Option<usize>,
+    value: T,
+) -> Result<(), TrackingGainError> {
     if value.is_finite() && value > T::zero() {
         Ok(())
     } else {
-        Err(GainError::NotPositive {
+        Err(TrackingGainError::NotPositive {
             field,
             index,
             value: to_f64(value),
@@ -373,7 +377,7 @@ fn positive<T: Real>(field: &'static str, index: Option<usize>, value: T) -> Res
 fn per_term<T: Real, const N: usize>(
     field: &'static str,
     v: &PerTerm<T, N>,
-) -> Result<(), GainError> {
+) -> Result<(), TrackingGainError> {
     positive(field, Some(0), v.rigid)?;
     for (i, x) in v.terms.iter().enumerate() {
         positive(field, Some(i + 1), *x)?;

@@ -9,7 +9,9 @@ use core::fmt;
 use nalgebra::Vector3;
 
 use crate::Real;
-use crate::law::{Output, RigidBodyState};
+use formation_law::Output;
+
+use crate::rigid_body::RigidBodyState;
 use crate::tracking::{
     Estimates, InertiaSignals, Reference, TrackingGains, estimate_rate, tracking_terms,
 };

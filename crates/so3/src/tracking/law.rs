@@ -36,8 +36,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::Real;
-use crate::law::{Output, RigidBodyState};
-use crate::tracking::{Adaptation, PerTerm, TrackingGains};
+use formation_law::Output;
+
+use crate::rigid_body::RigidBodyState;
+use crate::tracking::{PerTerm, TrackingAdaptation, TrackingGains};
 use crate::weighted_error::{WeightedErrorEval, weighted_error};
 
 /// The reference trajectory at one instant: `R_r` (3.91), `ω_r` \[rad/s\], `ω̇_r` \[rad/s²\].
@@ -227,8 +229,8 @@ pub fn estimate_rate<T: Real, const N: usize>(
         *o = raw(*k, terms.lambda(*p, *pd));
     }
     match &gains.adaptation {
-        Adaptation::Gradient => {}
-        Adaptation::SigmaModification { sigma0, m0 } => {
+        TrackingAdaptation::Gradient => {}
+        TrackingAdaptation::SigmaModification { sigma0, m0 } => {
             let modify = |rate: &mut Matrix3<T>, e: &Matrix3<T>, k: T, s0: T, m: T| {
                 *rate -= e * (k * switching_sigma(e.norm(), m, s0));
             };
@@ -250,7 +252,7 @@ pub fn estimate_rate<T: Real, const N: usize>(
                 }
             }
         }
-        Adaptation::Projection { epsilon } => {
+        TrackingAdaptation::Projection { epsilon } => {
             out.rigid = project(&estimates.rigid, &out.rigid, epsilon.rigid);
             for (i, rate) in out.terms.iter_mut().enumerate() {
                 if let (Some(e), Some(eps)) = (estimates.terms.get(i), epsilon.terms.get(i)) {
@@ -279,14 +281,14 @@ pub fn estimate_rate<T: Real, const N: usize>(
 ///
 /// # Examples
 /// ```
-/// use formation_so3::{SO3, law::RigidBodyState};
+/// use formation_so3::{SO3, rigid_body::RigidBodyState};
 /// use formation_so3::tracking::*;
 /// use formation_so3::weighted_error::ErrorWeight;
 /// use nalgebra::{Matrix3, Vector3};
 /// let k = ErrorWeight::try_new(Matrix3::from_diagonal(&[1.0, 1.5, 2.0].into())).unwrap();
 /// let gains = TrackingGains::<f64, 1>::with_thesis_b2(
 ///     k, 2.0, 8.0, InertiaBounds { sigma_min: 5.0, sigma_max: 12.0 },
-///     PerTerm::splat(1.0), Adaptation::Gradient,
+///     PerTerm::splat(1.0), TrackingAdaptation::Gradient,
 /// ).unwrap();
 /// let state = RigidBodyState { attitude: SO3::exp(&Vector3::new(0.3, 0.0, 0.0)), omega: Vector3::zeros() };
 /// let reference = Reference::default();

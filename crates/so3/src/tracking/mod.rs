@@ -5,7 +5,9 @@
 //! * [`torque`] — the law (3.108) with adaptation (3.116), (3.137) or (3.154);
 //! * [`torque_input_dependent`], [`solve_linear`], [`solve_second_order`] — the
 //!   input-dependent inertia of Section 3.4.5, (3.161)–(3.176);
-//! * [`lyapunov`] — the Lyapunov function (3.106).
+//! * [`lyapunov`] — the Lyapunov function (3.106);
+//! * [`TrackingLaw`] — all of it as an [`AgentLaw`](formation_law::AgentLaw), the
+//!   reference its input, with (3.106) as its [`Certificate`](formation_law::Certificate).
 //!
 //! The error functions (3.100)–(3.105), (3.120) live in
 //! [`weighted_error`](crate::weighted_error).
@@ -21,13 +23,16 @@
 //! of Sections 3.2–3.3, not to this tracking law; its ultimate set under
 //! σ-modification is (3.147).
 
+mod agent;
 mod gains;
 mod inertia;
 mod input_dependent;
 mod law;
 
+pub use agent::{ObservedTracking, SignalRates, TrackedBody, TrackingLaw, TrackingSums};
 pub use gains::{
-    Adaptation, GainError, InertiaBounds, TrackingGains, b3, check_b2, s_constant, thesis_b2,
+    InertiaBounds, TrackingAdaptation, TrackingGainError, TrackingGains, b3, check_b2, s_constant,
+    thesis_b2,
 };
 pub use inertia::{FuelTank, FuelTankError, InertiaModel, MovingMass, PerTerm, parallel_axis};
 pub use input_dependent::{

@@ -2,7 +2,7 @@
 //!
 //! All agents live in one loop. One step is a fixed-step Runge–Kutta–Munthe-Kaas RK4
 //! of the full network state `(Rₖ, Ωₖ, Ĵₖ)`: each `Rₖ` is advanced on the group as
-//! `Rₖ exp(uₖ)` with `u̇ = J_r⁻¹(u) Ω` (the core's `integrator::dexp_inv`), `Ωₖ` by
+//! `Rₖ exp(uₖ)` with `u̇ = J_r⁻¹(u) Ω` (the core's `integrator::right_jacobian_inv`), `Ωₖ` by
 //! `JΩ̇ = (JΩ)×Ω + u + δ` (3.4, the core's `dynamics::angular_acceleration`), `Ĵₖ` by
 //! the law's estimate rate. Every
 //! stage recomputes every agent's torque from the stage states of its neighbours (one
@@ -17,8 +17,8 @@
 )]
 
 use formation_so3::dynamics::{Inertia, angular_acceleration};
-use formation_so3::integrator::dexp_inv;
-use formation_so3::law::{AgentLaw, Neighbor, RigidBodyState};
+use formation_so3::integrator::right_jacobian_inv;
+use formation_so3::rigid_body::{AgentLaw, AttitudeNeighbor, RigidBodyState, neighbor};
 use formation_so3::{Real, SO3};
 use nalgebra::{Matrix3, Vector3};
 
@@ -78,14 +78,10 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
         k: usize,
         stage: &[RigidBodyState<T>],
         recv: &mut dyn FnMut(SO3<T>) -> SO3<T>,
-    ) -> Vec<Neighbor<T>> {
+    ) -> Vec<AttitudeNeighbor<T>> {
         self.adjacency[k]
             .iter()
-            .map(|&(j, a)| Neighbor {
-                weight: a,
-                attitude: recv(stage[j].attitude),
-                omega: stage[j].omega,
-            })
+            .map(|&(j, a)| neighbor(a, recv(stage[j].attitude), stage[j].omega))
             .collect()
     }
 
@@ -104,7 +100,8 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
         L: AgentLaw<
                 T,
                 State = RigidBodyState<T>,
-                Message = Neighbor<T>,
+                Input = (),
+                Message = RigidBodyState<T>,
                 Estimate = E,
                 Command = Vector3<T>,
             >,
@@ -113,12 +110,12 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
         let (mut du, mut dw, mut de, mut tq) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for k in 0..m {
             let msgs = self.messages(k, stage, recv);
-            let out = laws[k].output(t, &stage[k], &est[k], &msgs);
+            let out = laws[k].output(t, &stage[k], &(), &est[k], &msgs);
             let j = self.agents[k].inertia;
             let w = stage[k].omega;
             let torque = out.command + dist(k, t);
             let wdot = angular_acceleration(&Inertia::try_new(j).unwrap(), &w, &torque);
-            du.push(dexp_inv(&u[k], &w));
+            du.push(right_jacobian_inv(&u[k], &w));
             dw.push(wdot);
             de.push(out.estimate_rate);
             tq.push(out.command);
@@ -138,7 +135,8 @@ impl<T: Real, E: Integrable<T>> Net<T, E> {
         L: AgentLaw<
                 T,
                 State = RigidBodyState<T>,
-                Message = Neighbor<T>,
+                Input = (),
+                Message = RigidBodyState<T>,
                 Estimate = E,
                 Command = Vector3<T>,
             >,

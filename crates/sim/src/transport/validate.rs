@@ -1,14 +1,15 @@
 //! Validation of neighbour messages before they can reach a law.
 //!
 //! A message from shared memory is only bytes someone else wrote: a crashed, buggy or
-//! hostile neighbour can write anything. [`validate`] is the single gate every received
-//! [`StateMessage`] passes; a rejected message is counted and recorded, never stored.
+//! hostile neighbour can write anything. [`validate`] is the single gate every
+//! message received over shared memory passes; a rejected message is counted and
+//! recorded, never stored. The agent itself refuses a message of another kind, another
+//! schema version or another length over every transport ([`Rejection::WrongKind`],
+//! [`Rejection::WrongSchema`], [`Rejection::Length`]).
 
-use formation_wire::{PAYLOAD_LEN, StateMessage};
+use formation_wire::{StateMessage, WORDS};
 
-/// How far `‖q‖` may be from 1 before a quaternion is rejected. Generous compared with
-/// rounding (≈ 1e-15 per step) but far below any meaningful attitude error.
-pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+use crate::kinds::MessageSchema;
 
 /// Why a message was rejected.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,9 +22,25 @@ pub enum Rejection {
         /// The value of `agent` in the message.
         got: u32,
     },
-    /// `payload_len` exceeds the payload capacity.
-    PayloadLength {
-        /// The value of `payload_len` in the message.
+    /// The message is of another agent kind.
+    WrongKind {
+        /// The receiver's kind tag.
+        expected: u32,
+        /// The message's.
+        got: u32,
+    },
+    /// The message's layout is of another version of the kind.
+    WrongSchema {
+        /// The receiver's version.
+        expected: u32,
+        /// The message's.
+        got: u32,
+    },
+    /// `len` is not the kind's message length (or exceeds the capacity).
+    Length {
+        /// The kind's length.
+        expected: u32,
+        /// The value of `len` in the message.
         got: u32,
     },
     /// A field holds NaN or an infinity.
@@ -31,10 +48,10 @@ pub enum Rejection {
         /// The name of the field.
         field: &'static str,
     },
-    /// The attitude quaternion is not of unit norm.
-    QuaternionNorm {
-        /// `‖q‖` of the message.
-        norm: f64,
+    /// The words break the kind's own check (for an attitude: not a unit quaternion).
+    Content {
+        /// The kind's reason.
+        reason: &'static str,
     },
     /// The sequence number does not increase.
     StaleSequence {
@@ -57,11 +74,13 @@ impl Rejection {
     pub const fn code(&self) -> u32 {
         match self {
             Self::WrongSender { .. } => 1,
-            Self::PayloadLength { .. } => 2,
+            Self::Length { .. } => 2,
             Self::NonFinite { .. } => 3,
-            Self::QuaternionNorm { .. } => 4,
+            Self::Content { .. } => 4,
             Self::StaleSequence { .. } => 5,
             Self::FutureStep { .. } => 6,
+            Self::WrongKind { .. } => 7,
+            Self::WrongSchema { .. } => 8,
         }
     }
 
@@ -69,11 +88,13 @@ impl Rejection {
     pub const fn kind(&self) -> &'static str {
         match self {
             Self::WrongSender { .. } => "wrong_sender",
-            Self::PayloadLength { .. } => "payload_length",
+            Self::Length { .. } => "length",
             Self::NonFinite { .. } => "non_finite",
-            Self::QuaternionNorm { .. } => "quaternion_norm",
+            Self::Content { .. } => "content",
             Self::StaleSequence { .. } => "stale_sequence",
             Self::FutureStep { .. } => "future_step",
+            Self::WrongKind { .. } => "wrong_kind",
+            Self::WrongSchema { .. } => "wrong_schema",
         }
     }
 }
@@ -84,14 +105,20 @@ impl core::fmt::Display for Rejection {
             Self::WrongSender { expected, got } => {
                 write!(f, "agent = {got}, but the link belongs to agent {expected}")
             }
-            Self::PayloadLength { got } => {
-                write!(f, "payload_len = {got} exceeds the capacity {PAYLOAD_LEN}")
+            Self::WrongKind { expected, got } => {
+                write!(f, "kind = {got}, but this agent's kind is {expected}")
+            }
+            Self::WrongSchema { expected, got } => {
+                write!(f, "schema = {got}, but this agent reads version {expected}")
+            }
+            Self::Length { expected, got } => {
+                write!(
+                    f,
+                    "len = {got}, the kind's messages have {expected} words (capacity {WORDS})"
+                )
             }
             Self::NonFinite { field } => write!(f, "{field} is not finite"),
-            Self::QuaternionNorm { norm } => write!(
-                f,
-                "attitude has norm {norm}, more than {QUATERNION_NORM_TOLERANCE} from 1"
-            ),
+            Self::Content { reason } => f.write_str(reason),
             Self::StaleSequence { got, last } => write!(
                 f,
                 "sequence = {got} does not exceed the last accepted sequence {last}"
@@ -109,7 +136,7 @@ impl core::fmt::Display for Rejection {
 impl core::error::Error for Rejection {}
 
 /// What the receiver knows when it checks a message.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Expectation {
     /// The agent the link belongs to.
     pub sender: u32,
@@ -117,25 +144,28 @@ pub struct Expectation {
     pub last_sequence: Option<u64>,
     /// The largest step index a neighbour can legitimately be at.
     pub max_step: u64,
+    /// The kind's message layout and content check.
+    pub schema: MessageSchema,
 }
 
 /// Checks one received message; `Ok` means it may reach a law.
 ///
-/// The checks, in order: the sender matches the link, `payload_len` fits, every float
-/// (time, attitude, rate, the meaningful payload words) is finite, the attitude is a
-/// unit quaternion within [`QUATERNION_NORM_TOLERANCE`], the sequence number is
-/// strictly larger than the last accepted one, the step is not beyond
-/// `expect.max_step`.
+/// The checks, in order: the sender matches the link; kind, schema version and length
+/// are the receiver's kind's; every float (time, the meaningful words) is finite; the
+/// words pass the kind's own check; the sequence number is strictly larger than the
+/// last accepted one; the step is not beyond `expect.max_step`.
 ///
 /// # Errors
 /// The first [`Rejection`] found.
 ///
 /// # Examples
 /// ```
-/// use formation_sim::transport::iceoryx2::validate::{validate, Expectation, Rejection};
+/// use formation_sim::kinds::{MessageSchema, any_content};
+/// use formation_sim::transport::validate::{validate, Expectation, Rejection};
 /// use formation_wire::StateMessage;
-/// let expect = Expectation { sender: 2, last_sequence: Some(4), max_step: 10 };
-/// let good = StateMessage { agent: 2, sequence: 5, step: 5, ..StateMessage::default() };
+/// let schema = MessageSchema { kind: 1, version: 1, len: 3, check: any_content };
+/// let expect = Expectation { sender: 2, last_sequence: Some(4), max_step: 10, schema };
+/// let good = StateMessage { agent: 2, kind: 1, schema: 1, len: 3, sequence: 5, step: 5, ..StateMessage::default() };
 /// assert_eq!(validate(&good, &expect), Ok(()));
 /// let nan = StateMessage { time: f64::NAN, ..good };
 /// assert_eq!(validate(&nan, &expect), Err(Rejection::NonFinite { field: "time" }));
@@ -147,30 +177,35 @@ pub fn validate(msg: &StateMessage, expect: &Expectation) -> Result<(), Rejectio
             got: msg.agent,
         });
     }
-    let Some(payload) = usize::try_from(msg.payload_len)
-        .ok()
-        .and_then(|len| msg.payload.get(..len))
-    else {
-        return Err(Rejection::PayloadLength {
-            got: msg.payload_len,
+    let schema = &expect.schema;
+    if msg.kind != schema.kind {
+        return Err(Rejection::WrongKind {
+            expected: schema.kind,
+            got: msg.kind,
         });
+    }
+    if msg.schema != schema.version {
+        return Err(Rejection::WrongSchema {
+            expected: schema.version,
+            got: msg.schema,
+        });
+    }
+    let words = match msg.payload() {
+        Some(w) if msg.len == schema.len => w,
+        _ => {
+            return Err(Rejection::Length {
+                expected: schema.len,
+                got: msg.len,
+            });
+        }
     };
     if !msg.time.is_finite() {
         return Err(Rejection::NonFinite { field: "time" });
     }
-    if !msg.attitude.iter().all(|x| x.is_finite()) {
-        return Err(Rejection::NonFinite { field: "attitude" });
+    if !words.iter().all(|x| x.is_finite()) {
+        return Err(Rejection::NonFinite { field: "words" });
     }
-    if !msg.omega.iter().all(|x| x.is_finite()) {
-        return Err(Rejection::NonFinite { field: "omega" });
-    }
-    if !payload.iter().all(|x| x.is_finite()) {
-        return Err(Rejection::NonFinite { field: "payload" });
-    }
-    let norm = msg.attitude.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-        return Err(Rejection::QuaternionNorm { norm });
-    }
+    (schema.check)(words).map_err(|reason| Rejection::Content { reason })?;
     if let Some(last) = expect.last_sequence
         && msg.sequence <= last
     {
@@ -192,21 +227,37 @@ pub fn validate(msg: &StateMessage, expect: &Expectation) -> Result<(), Rejectio
 mod tests {
     use super::*;
 
+    fn unit_first_four(w: &[f64]) -> Result<(), &'static str> {
+        let n = w.iter().take(4).map(|x| x * x).sum::<f64>().sqrt();
+        if (n - 1.0).abs() <= 1e-6 {
+            Ok(())
+        } else {
+            Err("not a unit quaternion")
+        }
+    }
+
     fn good() -> (StateMessage, Expectation) {
-        let msg = StateMessage {
+        let mut msg = StateMessage {
             agent: 3,
-            payload_len: 2,
+            kind: 1,
+            schema: 1,
+            len: 7,
             step: 7,
             sequence: 8,
             time: 0.7,
-            attitude: [0.5, 0.5, 0.5, 0.5],
-            omega: [0.1, 0.2, 0.3],
             ..StateMessage::default()
         };
+        msg.words[..7].copy_from_slice(&[0.5, 0.5, 0.5, 0.5, 0.1, 0.2, 0.3]);
         let expect = Expectation {
             sender: 3,
             last_sequence: Some(7),
             max_step: 8,
+            schema: MessageSchema {
+                kind: 1,
+                version: 1,
+                len: 7,
+                check: unit_first_four,
+            },
         };
         (msg, expect)
     }
@@ -231,58 +282,65 @@ mod tests {
                 validate(&m, &expect),
                 Err(Rejection::NonFinite { field: "time" })
             );
-            let mut m = msg;
-            m.attitude[2] = bad;
-            assert_eq!(
-                validate(&m, &expect),
-                Err(Rejection::NonFinite { field: "attitude" })
-            );
-            let mut m = msg;
-            m.omega[0] = bad;
-            assert_eq!(
-                validate(&m, &expect),
-                Err(Rejection::NonFinite { field: "omega" })
-            );
-            let mut m = msg;
-            m.payload[1] = bad;
-            assert_eq!(
-                validate(&m, &expect),
-                Err(Rejection::NonFinite { field: "payload" })
-            );
+            for i in 0..7 {
+                let mut m = msg;
+                m.words[i] = bad;
+                assert_eq!(
+                    validate(&m, &expect),
+                    Err(Rejection::NonFinite { field: "words" })
+                );
+            }
         }
     }
 
     #[test]
-    fn garbage_beyond_payload_len_is_ignored() {
+    fn garbage_beyond_len_is_ignored() {
         let (mut msg, expect) = good();
-        msg.payload[5] = f64::NAN;
+        msg.words[9] = f64::NAN;
         assert_eq!(validate(&msg, &expect), Ok(()));
     }
 
     #[test]
-    fn a_non_unit_quaternion_is_rejected() {
+    fn the_kinds_own_check_rejects_a_non_unit_quaternion() {
+        let (mut msg, expect) = good();
+        msg.words[..4].copy_from_slice(&[1.0, 1.0, 0.0, 0.0]);
+        assert_eq!(
+            validate(&msg, &expect),
+            Err(Rejection::Content {
+                reason: "not a unit quaternion"
+            })
+        );
+    }
+
+    #[test]
+    fn another_kind_schema_or_length_is_rejected() {
         let (msg, expect) = good();
-        let m = StateMessage {
-            attitude: [1.0, 1.0, 0.0, 0.0],
-            ..msg
-        };
-        assert!(matches!(
-            validate(&m, &expect),
-            Err(Rejection::QuaternionNorm { .. })
-        ));
-        let m = StateMessage {
-            attitude: [0.0; 4],
-            ..msg
-        };
+        let m = StateMessage { kind: 2, ..msg };
         assert_eq!(
             validate(&m, &expect),
-            Err(Rejection::QuaternionNorm { norm: 0.0 })
+            Err(Rejection::WrongKind {
+                expected: 1,
+                got: 2
+            })
         );
-        let m = StateMessage {
-            attitude: [1.0 + 1e-9, 0.0, 0.0, 0.0],
-            ..msg
-        };
-        assert_eq!(validate(&m, &expect), Ok(()));
+        let m = StateMessage { schema: 9, ..msg };
+        assert_eq!(
+            validate(&m, &expect),
+            Err(Rejection::WrongSchema {
+                expected: 1,
+                got: 9
+            })
+        );
+        for len in [6, 8, u32::MAX] {
+            let m = StateMessage { len, ..msg };
+            assert_eq!(
+                validate(&m, &expect),
+                Err(Rejection::Length {
+                    expected: 7,
+                    got: len
+                })
+            );
+        }
     }
 
     #[test]
@@ -308,15 +366,10 @@ mod tests {
             validate(&m, &expect),
             Err(Rejection::FutureStep { got: 9, max: 8 })
         );
-        let m = StateMessage {
-            step: u64::MAX,
-            ..msg
-        };
-        assert!(validate(&m, &expect).is_err());
     }
 
     #[test]
-    fn wrong_sender_and_oversized_payload_are_rejected() {
+    fn a_wrong_sender_is_rejected() {
         let (msg, expect) = good();
         let m = StateMessage { agent: 4, ..msg };
         assert_eq!(
@@ -325,14 +378,6 @@ mod tests {
                 expected: 3,
                 got: 4
             })
-        );
-        let m = StateMessage {
-            payload_len: u32::MAX,
-            ..msg
-        };
-        assert_eq!(
-            validate(&m, &expect),
-            Err(Rejection::PayloadLength { got: u32::MAX })
         );
     }
 
@@ -343,11 +388,22 @@ mod tests {
                 expected: 1,
                 got: 2,
             },
-            Rejection::PayloadLength { got: 99 },
+            Rejection::Length {
+                expected: 7,
+                got: 99,
+            },
             Rejection::NonFinite { field: "time" },
-            Rejection::QuaternionNorm { norm: 2.0 },
+            Rejection::Content { reason: "bad" },
             Rejection::StaleSequence { got: 1, last: 1 },
             Rejection::FutureStep { got: 9, max: 8 },
+            Rejection::WrongKind {
+                expected: 1,
+                got: 2,
+            },
+            Rejection::WrongSchema {
+                expected: 1,
+                got: 2,
+            },
         ];
         for (i, a) in all.iter().enumerate() {
             for b in &all[i + 1..] {

@@ -1,0 +1,337 @@
+//! Agent kinds: what an agent of a scenario is, one module per kind.
+//!
+//! A kind pairs a plant (what moves), a law (what its computer runs) and a message
+//! (what it broadcasts), and owns everything about them the rest of the simulator must
+//! not know: its scenario sections and their validation (by the core crates' own
+//! validated constructors, so a scenario that validates always builds), the agents'
+//! initial conditions, the names of its state, command and estimate words
+//! ([`Layout`]), its network metrics ([`NetworkObserver`]), its plot panels and how an
+//! agent appears in a recording ([`Pose`]). The runner, the transports, the recorder,
+//! the summary, the plots, the command line and Python see named vectors and metrics
+//! only.
+//!
+//! | kind | plant | laws |
+//! |---|---|---|
+//! | `rigid_body` | rigid body (3.4)–(3.5) | the synchronization laws of Sections 3.2–3.3 |
+//! | `time_varying_inertia` | body with inertia `I(ψ)` (3.90)–(3.99) | tracking (3.108) |
+//! | `single_integrator` | `ẋ = u` in ℝ³ | linear consensus `uᵢ = −k Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
+//! | `unicycle` | unicycle at constant speed | heading consensus at a common turning rate |
+//!
+//! A new kind is a new module with a [`KindEntry`] listed in [`KINDS`]; its per-agent
+//! dynamics are [`vehicle::Vehicle`] over its [`vehicle::Model`], so the integrator, the
+//! zero-order-hold exchange and the sampling are written once.
+
+pub mod attitude;
+pub mod disturbance;
+pub mod points;
+pub mod rigid_body;
+pub mod single_integrator;
+pub mod tracking;
+pub mod unicycle;
+pub mod vehicle;
+
+use std::fmt::Debug;
+
+use crate::agent::AgentCore;
+use crate::error::{ScenarioError, SimError};
+use crate::graph::Graph;
+use crate::sample::{AgentSample, NetworkSample};
+use crate::scenario::Scenario;
+
+/// Which word of a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Word {
+    /// A word of [`AgentSample::state`].
+    State(usize),
+    /// A word of [`AgentSample::command`].
+    Command(usize),
+    /// A word of [`AgentSample::estimates`].
+    Estimate(usize),
+}
+
+impl Word {
+    /// The word's value in `sample`, `None` if the sample is shorter.
+    pub fn of(self, sample: &AgentSample) -> Option<f64> {
+        match self {
+            Self::State(i) => sample.state.get(i),
+            Self::Command(i) => sample.command.get(i),
+            Self::Estimate(i) => sample.estimates.get(i),
+        }
+        .copied()
+    }
+}
+
+/// One network metric a kind's observer reports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metric {
+    /// Its name in recordings, summaries and Python (`"disagreement"`, `"lyapunov"`,
+    /// `"rate_error"`, …).
+    pub name: String,
+    /// What it measures, for plot titles (with the thesis's equation).
+    pub title: String,
+    /// Its axis label, unit included.
+    pub label: String,
+}
+
+impl Metric {
+    /// A metric `name` with a plot title and an axis label.
+    pub fn new(name: &str, title: &str, label: &str) -> Self {
+        Self {
+            name: name.to_owned(),
+            title: title.to_owned(),
+            label: label.to_owned(),
+        }
+    }
+}
+
+/// One panel of a kind's figure.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Panel {
+    /// One word against time, one line per agent.
+    Agents {
+        /// The panel's title.
+        title: String,
+        /// The y-axis label, unit included.
+        label: String,
+        /// The word.
+        word: Word,
+    },
+    /// A network metric (by index into [`Layout::metrics`]) against time.
+    Metric(usize),
+    /// The agents' paths in a plane, one line per agent.
+    Plane {
+        /// The panel's title.
+        title: String,
+        /// The horizontal coordinate.
+        x: Word,
+        /// The vertical coordinate.
+        y: Word,
+        /// The axis label of both coordinates, unit included.
+        label: String,
+    },
+}
+
+/// The names of everything an agent kind records, and how it is plotted.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Layout {
+    /// Names of the state words, in order.
+    pub state: Vec<String>,
+    /// Names of the command words.
+    pub command: Vec<String>,
+    /// Names of the estimate words (empty for a law without estimates).
+    pub estimates: Vec<String>,
+    /// The network metrics, in the order of [`NetworkSample::values`].
+    pub metrics: Vec<Metric>,
+    /// The figure's panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+impl Layout {
+    /// The word named `name` (state, then command, then estimates).
+    pub fn word(&self, name: &str) -> Option<Word> {
+        let find = |v: &[String]| v.iter().position(|n| n == name);
+        find(&self.state)
+            .map(Word::State)
+            .or_else(|| find(&self.command).map(Word::Command))
+            .or_else(|| find(&self.estimates).map(Word::Estimate))
+    }
+
+    /// The index of the metric named `name`.
+    pub fn metric(&self, name: &str) -> Option<usize> {
+        self.metrics.iter().position(|m| m.name == name)
+    }
+
+    /// Names of the metrics.
+    pub fn metric_names(&self) -> Vec<String> {
+        self.metrics.iter().map(|m| m.name.clone()).collect()
+    }
+}
+
+/// Where an agent's frame is drawn in the recording's `world` frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Position \[m\].
+    pub translation: [f64; 3],
+    /// Orientation, a unit quaternion `(w, x, y, z)`.
+    pub rotation: [f64; 4],
+}
+
+/// Why a received message of a kind's words is refused.
+pub type CheckFn = fn(&[f64]) -> Result<(), &'static str>;
+
+/// What a kind's messages look like on the wire, and the check of their content.
+#[derive(Clone, Copy, Debug)]
+pub struct MessageSchema {
+    /// The kind's tag ([`formation_wire::StateMessage::kind`]).
+    pub kind: u32,
+    /// The version of its layout ([`formation_wire::StateMessage::schema`]).
+    pub version: u32,
+    /// Its number of words.
+    pub len: u32,
+    /// The check of the words' content beyond finiteness (for an attitude: a unit
+    /// quaternion).
+    pub check: CheckFn,
+}
+
+impl PartialEq for MessageSchema {
+    fn eq(&self, other: &Self) -> bool {
+        (self.kind, self.version, self.len) == (other.kind, other.version, other.len)
+    }
+}
+
+/// A check that accepts every finite message.
+///
+/// # Errors
+/// Never.
+pub fn any_content(_: &[f64]) -> Result<(), &'static str> {
+    Ok(())
+}
+
+/// The network metrics of a kind, evaluated by the observer (the global view) at each
+/// sampling instant. Never read by a law.
+pub trait NetworkObserver: Send + Debug {
+    /// Writes one value per [`Layout::metrics`] entry into `out` (cleared first), from the
+    /// samples of the agents alive at that instant (index order) on the graph of that
+    /// instant (a killed agent's edges are left out).
+    fn observe(&mut self, graph: &Graph, samples: &[AgentSample], out: &mut Vec<f64>);
+}
+
+/// A scenario's agent kind, validated and built: the laws' gains checked by the core,
+/// every initial condition computable.
+pub trait Kind: Send + Sync + Debug {
+    /// The kind's name in scenarios (`"rigid_body"`).
+    fn name(&self) -> &'static str;
+
+    /// The law's name for reports, e.g. `"(3.67)+(3.73)"`.
+    fn law_name(&self) -> String;
+
+    /// Number of agents.
+    fn agent_count(&self) -> u32;
+
+    /// What the kind records.
+    fn layout(&self) -> &Layout;
+
+    /// Its messages on the wire.
+    fn message_schema(&self) -> MessageSchema;
+
+    /// Whether its law's theorem needs a connected graph.
+    fn needs_connected_graph(&self) -> bool;
+
+    /// Agent `k`'s dynamics: its plant, its law, its initial state, its disturbance and
+    /// its exogenous inputs, from the scenario's common sections (seed, step).
+    ///
+    /// # Errors
+    /// [`SimError::Config`] for an agent index out of range.
+    fn core(&self, k: u32, scenario: &Scenario) -> Result<Box<dyn AgentCore>, SimError>;
+
+    /// The observer of its network metrics.
+    fn observer(&self, scenario: &Scenario) -> Box<dyn NetworkObserver>;
+
+    /// Where agent `k` is drawn in a recording at `sample`.
+    fn pose(&self, k: u32, sample: &AgentSample) -> Pose;
+}
+
+/// The parts of a scenario a kind reads besides its own sections.
+#[derive(Clone, Copy, Debug)]
+pub struct Context {
+    /// Number of steps of the run.
+    pub steps: u64,
+    /// The step `h` \[s\].
+    pub step: f64,
+}
+
+/// A kind's parser: its sections of the scenario text to the built kind.
+pub type ParseFn = fn(&str, &Context) -> Result<Box<dyn Kind>, ScenarioError>;
+
+/// One kind in the registry: its name, the top-level sections it owns, and its parser.
+pub struct KindEntry {
+    /// The value of `agents.kind` that selects it.
+    pub name: &'static str,
+    /// The top-level keys its sections use (besides the common ones).
+    pub keys: &'static [&'static str],
+    /// Parses and validates its sections of the scenario text (every problem found, with
+    /// its key path), giving the built kind.
+    pub parse: ParseFn,
+}
+
+impl Debug for KindEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KindEntry")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Every agent kind this build knows.
+pub const KINDS: &[KindEntry] = &[
+    rigid_body::ENTRY,
+    tracking::ENTRY,
+    single_integrator::ENTRY,
+    unicycle::ENTRY,
+];
+
+/// The kind named `name`.
+pub fn entry(name: &str) -> Option<&'static KindEntry> {
+    KINDS.iter().find(|e| e.name == name)
+}
+
+/// The network sample at one instant: the kind's observer on the graph reduced to the
+/// agents present in `samples`.
+pub(crate) fn network_sample(
+    observer: &mut dyn NetworkObserver,
+    graph: &Graph,
+    samples: &[AgentSample],
+) -> NetworkSample {
+    let mut values = Vec::new();
+    observer.observe(graph, samples, &mut values);
+    NetworkSample {
+        time: samples.first().map_or(0.0, |s| s.time),
+        values,
+    }
+}
+
+/// The agents present at an instant and their neighbours among them: a kind's observer
+/// reads neighbourhoods through it, so a killed agent's edges drop out.
+#[derive(Debug)]
+pub struct Present<'a> {
+    graph: &'a Graph,
+    /// `position[agent]` in the samples, when some agents are missing.
+    position: Option<Vec<Option<usize>>>,
+}
+
+impl<'a> Present<'a> {
+    /// The agents of `samples` (index order) on `graph`.
+    pub fn new(graph: &'a Graph, samples: &[AgentSample]) -> Self {
+        let complete = samples.len() == graph.len()
+            && samples
+                .iter()
+                .enumerate()
+                .all(|(i, s)| s.agent as usize == i);
+        let position = (!complete).then(|| {
+            let mut pos = vec![None; graph.len()];
+            for (p, s) in samples.iter().enumerate() {
+                if let Some(slot) = pos.get_mut(s.agent as usize) {
+                    *slot = Some(p);
+                }
+            }
+            pos
+        });
+        Self { graph, position }
+    }
+
+    /// The neighbours `(a_kj, position of j in the samples)` of the agent `agent`,
+    /// in index order, among the agents present.
+    pub fn neighbours(&self, agent: u32) -> impl Iterator<Item = (f64, usize)> + Clone + '_ {
+        self.graph
+            .neighbors(agent as usize)
+            .iter()
+            .filter_map(move |l| {
+                let j = l.agent as usize;
+                let at = match &self.position {
+                    None => Some(j),
+                    Some(pos) => pos.get(j).copied().flatten(),
+                };
+                at.map(|p| (l.weight, p))
+            })
+    }
+}

@@ -1,0 +1,896 @@
+//! The kind `rigid_body`: rigid bodies `J Ω̇ = (JΩ)×Ω + u + δ`, `Ṙ = R hat(Ω)`
+//! (3.4)–(3.5), under one of the synchronization laws of Sections 3.2–3.3
+//! ([`SyncLaw`]).
+//!
+//! ```toml
+//! [agents]
+//! kind = "rigid_body"
+//! count = 13
+//! inertia = { kind = "uniform", min = 0.5, max = 1.5 }   # principal, matrix, per_agent, uniform
+//! attitude = { kind = "uniform" }                         # see AttitudeSpec
+//! rate = { kind = "zero" }                                # see RateSpec
+//!
+//! [law]
+//! kind = "optimal_norm_adaptive"  # trace, trace_adaptive, trace_robust_adaptive, trace_robust_sign,
+//!                                 # optimal_norm, optimal_norm_adaptive,
+//!                                 # optimal_norm_robust_adaptive, optimal_norm_robust
+//! mu = 5.0
+//! alpha = 1.0
+//!
+//! [disturbance]                   # optional torque δ [N·m]: constant, sinusoidal, bounded_random
+//! kind = "sinusoidal"
+//! amplitude = [10.0, 10.0, 10.0]
+//! frequency = 1.0
+//!
+//! [observer]                      # optional
+//! disagreement = "half_angle"     # or "trace"
+//! pairs = "edges"                 # or "all"
+//! lyapunov = true
+//! ```
+//!
+//! Words: state `q_w, q_x, q_y, q_z` (the attitude as the integrator carries it,
+//! `w ≥ 0`), `omega_x, omega_y, omega_z` \[rad/s\]; command `u_x, u_y, u_z` \[N·m\];
+//! estimates `J_hat_11 … J_hat_33` (row by row) for the adaptive laws. The wire message
+//! is `(q, Ω)`: 7 words, whose quaternion must be of unit norm.
+//!
+//! Metrics: `disagreement` (the observer's choice, (3.46) or (3.177)), `lyapunov` (the
+//! law's (3.14), (3.48) or (3.68), through its certificate, `O(agents + edges)`),
+//! `rate_error` = `max_k ‖Ω_k − Ω_d‖` and its components `rate_error_x/y/z`
+//! = `max_k |Ω_k,i − Ω_d,i|`.
+
+use std::marker::PhantomData;
+use std::sync::Arc;
+
+use formation_law::Certificate;
+use formation_so3::SO3;
+use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error};
+use formation_so3::nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use formation_so3::plant::{BodyState, RigidBody};
+use formation_so3::rigid_body::{Attitude, ObservedBody, RigidBodyState, WithAttitude};
+use formation_so3::sync::{
+    Adaptation, GainError, Inertia, SignRobust, SmoothRobust, SyncGains, SyncLaw, SyncLawKind,
+    SyncParameters, SyncSums,
+};
+use rand::RngExt;
+use serde::Deserialize;
+
+use super::attitude::{AttitudeSpec, RateSpec, unit_quaternion_first};
+use super::disturbance::DisturbanceSpec;
+use super::vehicle::{Model, Vehicle};
+use super::{
+    Context, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel, Pose, Present,
+    Word,
+};
+use crate::agent::AgentCore;
+use crate::error::{ScenarioError, SimError};
+use crate::graph::Graph;
+use crate::sample::AgentSample;
+use crate::scenario::{Problems, Purpose, Scenario, stream};
+
+/// The registry entry of the kind.
+pub const ENTRY: KindEntry = KindEntry {
+    name: "rigid_body",
+    keys: &["agents", "law", "disturbance", "observer"],
+    parse,
+};
+
+/// The kind's tag on the wire.
+pub const TAG: u32 = 1;
+
+/// The kind's sections as written.
+#[derive(Clone, Debug, Deserialize)]
+struct Spec {
+    agents: Agents,
+    law: SyncSpec,
+    #[serde(default)]
+    disturbance: DisturbanceSpec,
+    #[serde(default)]
+    observer: ObserverSpec,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum Agents {
+    RigidBody(RigidBodyAgents),
+}
+
+/// A group of rigid-body agents (`[agents]`, `kind = "rigid_body"`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodyAgents {
+    /// Number of agents.
+    pub count: u32,
+    /// Their inertias.
+    pub inertia: InertiaSpec,
+    /// Their initial attitudes.
+    #[serde(default)]
+    pub attitude: AttitudeSpec,
+    /// Their initial body rates.
+    #[serde(default)]
+    pub rate: RateSpec,
+}
+
+/// Inertia matrices `J` \[kg·m²\].
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum InertiaSpec {
+    /// The same principal moments for every agent, `J = diag(values)`.
+    Principal {
+        /// `J₁, J₂, J₃`.
+        values: [f64; 3],
+    },
+    /// The same full symmetric matrix for every agent (rows).
+    Matrix {
+        /// Rows of `J`.
+        values: [[f64; 3]; 3],
+    },
+    /// Principal moments per agent.
+    PerAgent {
+        /// One `[J₁, J₂, J₃]` per agent.
+        values: Vec<[f64; 3]>,
+    },
+    /// Principal moments drawn uniformly in `[min, max]` (seeded).
+    Uniform {
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+}
+
+impl InertiaSpec {
+    /// The inertia of agent `k` under `seed`.
+    pub fn of(&self, seed: u64, k: u32) -> Matrix3<f64> {
+        match self {
+            Self::Principal { values } => Matrix3::from_diagonal(&Vector3::from(*values)),
+            Self::Matrix { values } => Matrix3::from_fn(|i, j| values[i][j]),
+            Self::PerAgent { values } => Matrix3::from_diagonal(&Vector3::from(
+                values.get(k as usize).copied().unwrap_or([1.0; 3]),
+            )),
+            Self::Uniform { min, max } => {
+                let mut rng = stream(seed, Purpose::Inertia, k);
+                let mut d = [0.0; 3];
+                for x in &mut d {
+                    *x = min + (max - min) * rng.random::<f64>();
+                }
+                Matrix3::from_diagonal(&Vector3::from(d))
+            }
+        }
+    }
+
+    fn validate(&self, v: &mut Problems, n: u32) {
+        match self {
+            Self::Principal { values } => v.principal("agents.inertia.values", values),
+            Self::Matrix { values } => {
+                let m = Matrix3::from_fn(|i, j| values[i][j]);
+                if let Err(e) = Inertia::try_new(m) {
+                    v.push(
+                        "agents.inertia.values",
+                        format!("{values:?}"),
+                        e.to_string(),
+                    );
+                }
+            }
+            Self::PerAgent { values } => {
+                v.count("agents.inertia.values", values.len(), n);
+                for (k, p) in values.iter().enumerate() {
+                    v.principal(&format!("agents.inertia.values[{k}]"), p);
+                }
+            }
+            Self::Uniform { min, max } => {
+                v.positive("agents.inertia.min", *min, "a positive moment of inertia");
+                if !(max >= min && max.is_finite()) {
+                    v.push(
+                        "agents.inertia.max",
+                        max,
+                        format!("a finite bound ≥ min = {min}"),
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Initial inertia estimates `Ĵ(0)` of an adaptive law.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EstimateSpec {
+    /// `Ĵ(0) = J` (no initial error).
+    True,
+    /// `Ĵ(0) = factor · J`.
+    Scaled {
+        /// The factor (> 0).
+        factor: f64,
+    },
+    /// `Ĵ(0) = diag(values)` for every agent.
+    Principal {
+        /// Diagonal of `Ĵ(0)`.
+        values: [f64; 3],
+    },
+    /// `Ĵ(0) = I`.
+    #[default]
+    Identity,
+}
+
+fn default_omega_d() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The synchronization law and its gains (`[law]`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SyncSpec {
+    /// The law: a name of [`SyncLawKind::name`].
+    pub kind: String,
+    /// `μ > 0`.
+    pub mu: f64,
+    /// `α > 0`.
+    pub alpha: f64,
+    /// `Ω_d` \[rad/s\], default `[0, 0, 1]`.
+    #[serde(default = "default_omega_d")]
+    pub omega_d: [f64; 3],
+    /// Backstepping weight `l > 0` of the Lyapunov function (default 1).
+    #[serde(default = "one")]
+    pub l: f64,
+    /// Adaptation gain `d_k > 0` (adaptive laws; default 1).
+    #[serde(default = "one")]
+    pub adaptation: f64,
+    /// Disturbance bound `Δ` \[N·m\] (robust laws).
+    #[serde(default)]
+    pub delta: Option<f64>,
+    /// Smoothing `ε > 0` (robust smooth laws).
+    #[serde(default)]
+    pub epsilon: Option<f64>,
+    /// σ-modification `σ ≥ 0` (robust adaptive laws).
+    #[serde(default)]
+    pub sigma: Option<f64>,
+    /// Boundary layer of the sign term (0: the exact sign).
+    #[serde(default)]
+    pub boundary_layer: Option<f64>,
+    /// Initial inertia estimates (adaptive laws).
+    #[serde(default)]
+    pub estimate: EstimateSpec,
+    /// What an exactly antipodal neighbour contributes (see the core's `AntipodalPolicy`).
+    #[serde(default)]
+    pub antipodal: Antipodal,
+}
+
+/// The policy at exactly `θ = π` of the half-angle laws.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Antipodal {
+    /// The printed "otherwise" branch of (3.47): no torque from an exact half-turn.
+    #[default]
+    Printed,
+    /// The unit axis of the half-turn.
+    Axis,
+}
+
+/// The disagreement function the observer reports.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DisagreementKind {
+    /// `Σ (2 − √(1 + tr RᵢᵀRⱼ))`, the optimal norm (3.46).
+    #[default]
+    HalfAngle,
+    /// `Σ tr(I − RᵢᵀRⱼ)`, (3.177).
+    Trace,
+}
+
+/// Which pairs the disagreement sums over.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PairSet {
+    /// `Σᵢ Σ_{j∈Nᵢ}`: each edge counted twice (as Ψ₂ of Fig. 3.12), `O(edges)`.
+    #[default]
+    Edges,
+    /// `Σᵢ Σⱼ` over all ordered pairs (as (3.177)), `O(agents²)`.
+    All,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// The observer's metrics (`[observer]`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverSpec {
+    /// The disagreement function.
+    #[serde(default)]
+    pub disagreement: DisagreementKind,
+    /// The pairs it sums over.
+    #[serde(default)]
+    pub pairs: PairSet,
+    /// Whether to evaluate the law's Lyapunov function (reported as 0 otherwise).
+    #[serde(default = "yes")]
+    pub lyapunov: bool,
+}
+
+impl Default for ObserverSpec {
+    fn default() -> Self {
+        Self {
+            disagreement: DisagreementKind::default(),
+            pairs: PairSet::default(),
+            lyapunov: true,
+        }
+    }
+}
+
+/// The scenario key of a gain the core names.
+fn key_of(gain: &str) -> String {
+    match gain {
+        "d" => "law.adaptation".to_owned(),
+        "inertia" => "agents.inertia".to_owned(),
+        g => format!("law.{g}"),
+    }
+}
+
+/// The key path a core's gain error is about.
+fn path_of(e: &GainError) -> String {
+    match e {
+        GainError::NotFinite { gain, .. }
+        | GainError::NotPositive { gain, .. }
+        | GainError::Negative { gain, .. }
+        | GainError::Missing { gain, .. } => key_of(gain),
+        GainError::InertiaNotSymmetric { .. } | GainError::InertiaNotPositiveDefinite { .. } => {
+            key_of("inertia")
+        }
+        _ => "law.mu".to_owned(),
+    }
+}
+
+fn rejected(v: &mut Problems, e: &GainError, value: impl std::fmt::Display) {
+    v.push(&path_of(e), value, e.to_string());
+}
+
+/// The validated kind.
+#[derive(Debug)]
+struct RigidBodyKind {
+    spec: Spec,
+    kind: SyncLawKind,
+    params: SyncParameters<f64>,
+    /// The law every agent shares (the laws that do not know their agent's inertia),
+    /// in both attitude forms: one copy of the gains for the whole network.
+    shared: Option<SyncLaw<f64>>,
+    shared_quaternion: Option<Arc<WithAttitude<SyncLaw<f64>, UnitQuaternion<f64>>>>,
+    shared_matrix: Option<Arc<WithAttitude<SyncLaw<f64>, SO3<f64>>>>,
+    model_quaternion: Arc<RigidModel<UnitQuaternion<f64>>>,
+    model_matrix: Arc<RigidModel<SO3<f64>>>,
+    layout: Layout,
+}
+
+/// What a kind holds once per attitude form `A`: the shared law and the model.
+trait Form: Attitude<f64> + Send + Sync + std::fmt::Debug + 'static {
+    fn shared(kind: &RigidBodyKind) -> Option<Arc<WithAttitude<SyncLaw<f64>, Self>>>;
+    fn model(kind: &RigidBodyKind) -> Arc<RigidModel<Self>>;
+}
+
+impl Form for UnitQuaternion<f64> {
+    fn shared(kind: &RigidBodyKind) -> Option<Arc<WithAttitude<SyncLaw<f64>, Self>>> {
+        kind.shared_quaternion.clone()
+    }
+    fn model(kind: &RigidBodyKind) -> Arc<RigidModel<Self>> {
+        Arc::clone(&kind.model_quaternion)
+    }
+}
+
+impl Form for SO3<f64> {
+    fn shared(kind: &RigidBodyKind) -> Option<Arc<WithAttitude<SyncLaw<f64>, Self>>> {
+        kind.shared_matrix.clone()
+    }
+    fn model(kind: &RigidBodyKind) -> Arc<RigidModel<Self>> {
+        Arc::clone(&kind.model_matrix)
+    }
+}
+
+/// The law section through the core's validated constructors: the law's parameters,
+/// or every problem found in `v`.
+fn law_parameters(g: &SyncSpec, v: &mut Problems) -> Option<(SyncLawKind, SyncParameters<f64>)> {
+    let kind = SyncLawKind::from_name(&g.kind);
+    if kind.is_none() {
+        v.push(
+            "law.kind",
+            format!("\"{}\"", g.kind),
+            format!(
+                "one of {} for agents of kind \"rigid_body\"",
+                SyncLawKind::ALL
+                    .iter()
+                    .map(|k| format!("\"{}\"", k.name()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        );
+    }
+    if let EstimateSpec::Scaled { factor } = g.estimate {
+        v.positive("law.estimate.factor", factor, "a positive factor");
+    }
+    if let EstimateSpec::Principal { values } = &g.estimate {
+        v.principal("law.estimate.values", values);
+    }
+    let sync = SyncGains::try_new(g.mu, g.alpha, g.l, Vector3::from(g.omega_d));
+    let adaptation = Adaptation::try_new(g.adaptation, g.sigma.unwrap_or(0.0));
+    let smooth = match (g.delta, g.epsilon) {
+        (Some(d), Some(e)) => Some(SmoothRobust::try_new(d, e)),
+        _ => None,
+    };
+    let sign = g
+        .delta
+        .map(|d| SignRobust::try_new(Vector3::repeat(d), g.boundary_layer.unwrap_or(0.0)));
+    for (e, value) in [
+        (sync.as_ref().err(), format!("{}", g.mu)),
+        (adaptation.as_ref().err(), format!("{}", g.adaptation)),
+        (
+            smooth.as_ref().and_then(|r| r.as_ref().err()),
+            format!("{:?}", (g.delta, g.epsilon)),
+        ),
+        (
+            sign.as_ref().and_then(|r| r.as_ref().err()),
+            format!("{:?}", g.delta),
+        ),
+    ] {
+        if let Some(e) = e {
+            let value = match e {
+                GainError::NotFinite { value, .. }
+                | GainError::NotPositive { value, .. }
+                | GainError::Negative { value, .. } => value.to_string(),
+                _ => value,
+            };
+            rejected(v, e, value);
+        }
+    }
+    let (Some(kind), Ok(sync), Ok(adaptation)) = (kind, sync, adaptation) else {
+        return None;
+    };
+    let params = SyncParameters {
+        sync,
+        adaptation,
+        inertia: None,
+        smooth: smooth.and_then(Result::ok),
+        sign: sign.and_then(Result::ok),
+        policy: match g.antipodal {
+            Antipodal::Printed => AntipodalPolicy::Printed,
+            Antipodal::Axis => AntipodalPolicy::Axis,
+        },
+    };
+    Some((kind, params))
+}
+
+fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError> {
+    let spec: Spec = toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
+    let Agents::RigidBody(agents) = &spec.agents;
+    let n = agents.count;
+    let mut v = Problems::default();
+    if n == 0 {
+        v.push(
+            "agents.count",
+            n,
+            format!("between 1 and {} agents", crate::scenario::MAX_AGENTS),
+        );
+    }
+    agents.inertia.validate(&mut v, n);
+    agents.attitude.validate(&mut v, n);
+    agents.rate.validate(&mut v, n);
+    spec.disturbance.validate(&mut v);
+    let Some((kind, params)) = law_parameters(&spec.law, &mut v) else {
+        return Err(ScenarioError::Invalid(v.0));
+    };
+    // The law of every agent, built once here by the core's constructor: a law that
+    // knows its agent's inertia is built with agent 0's, the others then only change
+    // the inertia (validated per agent below).
+    let probe = SyncParameters {
+        inertia: Inertia::try_new(agents.inertia.of(0, 0)).ok(),
+        ..params
+    };
+    if let Err(e) = SyncLaw::try_new(kind, &probe) {
+        rejected(&mut v, &e, "missing");
+    }
+    if kind.knows_inertia() && v.is_empty() {
+        // Every agent's inertia through the core's validation.
+        for k in 0..n {
+            if let Err(e) = Inertia::try_new(agents.inertia.of(0, k)) {
+                v.push(&format!("agents.inertia (agent {k})"), "…", e.to_string());
+                break;
+            }
+        }
+    }
+    v.finish()?;
+    let shared = (!kind.knows_inertia())
+        .then(|| SyncLaw::try_new(kind, &params).ok())
+        .flatten();
+    let layout = layout_of(kind);
+    let adaptive = kind.adaptive();
+    Ok(Box::new(RigidBodyKind {
+        spec,
+        kind,
+        params,
+        shared,
+        shared_quaternion: shared.map(|l| Arc::new(WithAttitude::new(l))),
+        shared_matrix: shared.map(|l| Arc::new(WithAttitude::new(l))),
+        model_quaternion: Arc::new(RigidModel {
+            adaptive,
+            form: PhantomData,
+        }),
+        model_matrix: Arc::new(RigidModel {
+            adaptive,
+            form: PhantomData,
+        }),
+        layout,
+    }))
+}
+
+/// Names of the words, the metrics and the panels.
+fn layout_of(kind: SyncLawKind) -> Layout {
+    let names = |v: &[&str]| v.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
+    let estimates = if kind.adaptive() {
+        (0..9)
+            .map(|i| format!("J_hat_{}{}", i / 3 + 1, i % 3 + 1))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let rate = |axis: usize, name: &str| Panel::Agents {
+        title: format!("Body rate {name}"),
+        label: format!("{name} [rad/s]"),
+        word: Word::State(4 + axis),
+    };
+    Layout {
+        state: names(&["q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z"]),
+        command: names(&["u_x", "u_y", "u_z"]),
+        estimates,
+        metrics: vec![
+            Metric::new("disagreement", "Attitude disagreement", "Disagreement"),
+            Metric::new("lyapunov", "Lyapunov function", "V"),
+            Metric::new(
+                "rate_error",
+                "Rate error max‖Ω − Ω_d‖",
+                "Rate error [rad/s]",
+            ),
+            Metric::new("rate_error_x", "max|Ω₁ − Ω_d,₁|", "[rad/s]"),
+            Metric::new("rate_error_y", "max|Ω₂ − Ω_d,₂|", "[rad/s]"),
+            Metric::new("rate_error_z", "max|Ω₃ − Ω_d,₃|", "[rad/s]"),
+        ],
+        panels: vec![
+            rate(0, "Ω₁"),
+            rate(1, "Ω₂"),
+            rate(2, "Ω₃"),
+            Panel::Metric(0),
+            Panel::Metric(1),
+        ],
+    }
+}
+
+impl RigidBodyKind {
+    fn agents(&self) -> &RigidBodyAgents {
+        let Agents::RigidBody(a) = &self.spec.agents;
+        a
+    }
+
+    /// Agent `k`'s law: the shared one, or one with its own inertia.
+    fn law(&self, inertia: &Inertia<f64>) -> Result<SyncLaw<f64>, SimError> {
+        if let Some(l) = self.shared {
+            return Ok(l);
+        }
+        let params = SyncParameters {
+            inertia: Some(*inertia),
+            ..self.params
+        };
+        SyncLaw::try_new(self.kind, &params).map_err(|e| SimError::Config(e.to_string()))
+    }
+
+    fn core_in<A: Form>(
+        &self,
+        k: u32,
+        scenario: &Scenario,
+    ) -> Result<Box<dyn AgentCore>, SimError> {
+        let agents = self.agents();
+        let seed = scenario.seed;
+        let j = agents.inertia.of(seed, k);
+        let inertia = Inertia::try_new(j)
+            .map_err(|e| SimError::Config(format!("agent {k}: agents.inertia: {e}")))?;
+        let law = match A::shared(self) {
+            Some(l) => l,
+            None => Arc::new(WithAttitude::<_, A>::new(self.law(&inertia)?)),
+        };
+        let estimate = if self.kind.adaptive() {
+            match &self.spec.law.estimate {
+                EstimateSpec::True => j,
+                EstimateSpec::Scaled { factor } => j * *factor,
+                EstimateSpec::Principal { values } => {
+                    Matrix3::from_diagonal(&Vector3::from(*values))
+                }
+                EstimateSpec::Identity => Matrix3::identity(),
+            }
+        } else {
+            Matrix3::zeros()
+        };
+        let attitude = agents.attitude.of(seed, k);
+        let state = (
+            UnitQuaternion::new_unchecked(attitude.quaternion()),
+            agents.rate.of(seed, k),
+        );
+        Ok(Box::new(Vehicle::new(
+            A::model(self),
+            RigidBody::new(&inertia),
+            law,
+            (),
+            self.spec.disturbance.for_agent(seed, k),
+            state,
+            estimate,
+            Vector3::zeros(),
+            4,
+        )))
+    }
+}
+
+impl Kind for RigidBodyKind {
+    fn name(&self) -> &'static str {
+        ENTRY.name
+    }
+
+    fn law_name(&self) -> String {
+        self.kind.equation().to_owned()
+    }
+
+    fn agent_count(&self) -> u32 {
+        self.agents().count
+    }
+
+    fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    fn message_schema(&self) -> MessageSchema {
+        SCHEMA
+    }
+
+    fn needs_connected_graph(&self) -> bool {
+        true
+    }
+
+    fn core(&self, k: u32, scenario: &Scenario) -> Result<Box<dyn AgentCore>, SimError> {
+        if k >= self.agent_count() {
+            return Err(SimError::Config(format!("no agent {k}")));
+        }
+        // The half-angle laws read the quaternions as they come (no matrix per stage
+        // or per neighbour); the trace laws read matrices.
+        if self.kind.half_angle() {
+            self.core_in::<UnitQuaternion<f64>>(k, scenario)
+        } else {
+            self.core_in::<SO3<f64>>(k, scenario)
+        }
+    }
+
+    fn observer(&self, scenario: &Scenario) -> Box<dyn NetworkObserver> {
+        let o = &self.spec.observer;
+        let n = self.agent_count();
+        let seed = scenario.seed;
+        let inertias = if o.lyapunov {
+            (0..n).map(|k| self.agents().inertia.of(seed, k)).collect()
+        } else {
+            Vec::new()
+        };
+        let law = self.shared.or_else(|| {
+            let first = Inertia::try_new(self.agents().inertia.of(seed, 0)).ok()?;
+            self.law(&first).ok()
+        });
+        Box::new(RigidObserver {
+            disagreement: o.disagreement,
+            pairs: o.pairs,
+            law: if o.lyapunov { law } else { None },
+            inertias,
+            omega_d: Vector3::from(self.spec.law.omega_d),
+            adaptive: self.kind.adaptive(),
+        })
+    }
+
+    fn pose(&self, k: u32, sample: &AgentSample) -> Pose {
+        let q = |i: usize| sample.state.get(i).copied().unwrap_or(0.0);
+        Pose {
+            translation: [f64::from(k) * 2.0, 0.0, 0.0],
+            rotation: [q(0), q(1), q(2), q(3)],
+        }
+    }
+}
+
+/// The wire layout: `(q_w, q_x, q_y, q_z, Ω₁, Ω₂, Ω₃)`.
+pub const SCHEMA: MessageSchema = MessageSchema {
+    kind: TAG,
+    version: 1,
+    len: 7,
+    check: unit_quaternion_first,
+};
+
+/// The rigid body under a synchronization law, attitudes read in the form `A`.
+#[derive(Debug)]
+struct RigidModel<A> {
+    adaptive: bool,
+    form: PhantomData<fn() -> A>,
+}
+
+impl<A: Attitude<f64> + Send + Sync + std::fmt::Debug + 'static> Model for RigidModel<A> {
+    type Plant = RigidBody<f64>;
+    type Law = WithAttitude<SyncLaw<f64>, A>;
+    type Source = ();
+
+    #[inline]
+    fn measure(&self, _t: f64, (q, omega): &BodyState<f64>) -> RigidBodyState<f64, A> {
+        RigidBodyState {
+            attitude: A::from_unit_quaternion(q.quaternion()),
+            omega: *omega,
+        }
+    }
+
+    #[inline]
+    fn input(&self, _source: &mut (), _t: f64) {}
+
+    #[inline]
+    fn actuate(&self, _t: f64, torque: &Vector3<f64>, disturbance: &Vector3<f64>) -> Vector3<f64> {
+        torque + disturbance
+    }
+
+    fn schema(&self) -> MessageSchema {
+        SCHEMA
+    }
+
+    /// The law broadcasts its measured state; the words are read off the plant's
+    /// quaternion and rate directly (the same attitude, with no conversion).
+    #[inline]
+    fn encode(
+        &self,
+        _law: &Self::Law,
+        _t: f64,
+        (q, omega): &BodyState<f64>,
+        _estimate: &Matrix3<f64>,
+        words: &mut [f64],
+    ) {
+        for (w, x) in words
+            .iter_mut()
+            .zip([q.w, q.i, q.j, q.k, omega.x, omega.y, omega.z])
+        {
+            *w = x;
+        }
+    }
+
+    #[inline]
+    fn decode(&self, words: &[f64]) -> RigidBodyState<f64, A> {
+        let w = |i: usize| words.get(i).copied().unwrap_or(0.0);
+        RigidBodyState {
+            attitude: A::from_unit_quaternion(&Quaternion::new(w(0), w(1), w(2), w(3))),
+            omega: Vector3::new(w(4), w(5), w(6)),
+        }
+    }
+
+    fn state_words(&self, _t: f64, (q, omega): &BodyState<f64>, out: &mut Vec<f64>) {
+        out.extend_from_slice(&[q.w, q.i, q.j, q.k, omega.x, omega.y, omega.z]);
+    }
+
+    fn command_words(&self, u: &Vector3<f64>, out: &mut Vec<f64>) {
+        out.extend_from_slice(u.as_slice());
+    }
+
+    fn estimate_words(&self, j_hat: &Matrix3<f64>, out: &mut Vec<f64>) {
+        if self.adaptive {
+            // row by row: the storage is column-major, so the transpose's
+            out.extend_from_slice(j_hat.transpose().as_slice());
+        }
+    }
+}
+
+/// The network metrics of rigid bodies.
+#[derive(Debug)]
+struct RigidObserver {
+    disagreement: DisagreementKind,
+    pairs: PairSet,
+    /// The law whose certificate gives the Lyapunov value (`None`: not evaluated).
+    law: Option<SyncLaw<f64>>,
+    inertias: Vec<Matrix3<f64>>,
+    omega_d: Vector3<f64>,
+    adaptive: bool,
+}
+
+/// The attitude of a sample's first four state words.
+fn attitude_of(s: &AgentSample) -> SO3<f64> {
+    let q = |i: usize| s.state.get(i).copied().unwrap_or(0.0);
+    SO3::from_unit_quaternion_unchecked(&Quaternion::new(q(0), q(1), q(2), q(3)))
+}
+
+fn omega_of(s: &AgentSample) -> Vector3<f64> {
+    let w = |i: usize| s.state.get(i).copied().unwrap_or(0.0);
+    Vector3::new(w(4), w(5), w(6))
+}
+
+impl NetworkObserver for RigidObserver {
+    fn observe(&mut self, graph: &Graph, samples: &[AgentSample], out: &mut Vec<f64>) {
+        let present = Present::new(graph, samples);
+        let attitudes: Vec<_> = samples.iter().map(attitude_of).collect();
+        let zero = Vector3::zeros();
+        let psi = |i: usize, j: usize| match (attitudes.get(i), attitudes.get(j)) {
+            (Some(a), Some(b)) => match self.disagreement {
+                DisagreementKind::HalfAngle => {
+                    half_angle_error(a, b, &zero, &zero, AntipodalPolicy::Printed).value
+                }
+                DisagreementKind::Trace => 3.0 - a.matrix().tr_mul(b.matrix()).trace(),
+            },
+            _ => 0.0,
+        };
+        let n = samples.len();
+        let mut disagreement = 0.0;
+        match self.pairs {
+            PairSet::Edges => {
+                for (i, s) in samples.iter().enumerate() {
+                    for (w, j) in present.neighbours(s.agent) {
+                        disagreement += w * psi(i, j);
+                    }
+                }
+            }
+            PairSet::All => {
+                for i in 0..n {
+                    for j in 0..n {
+                        if i != j {
+                            disagreement += psi(i, j);
+                        }
+                    }
+                }
+            }
+        }
+        let lyapunov = match &self.law {
+            Some(law) => {
+                let bodies: Vec<ObservedBody<f64>> = samples
+                    .iter()
+                    .zip(&attitudes)
+                    .map(|(s, r)| {
+                        let inertia = self
+                            .inertias
+                            .get(s.agent as usize)
+                            .copied()
+                            .unwrap_or_else(Matrix3::identity);
+                        let estimate = match s.estimates.first_chunk::<9>() {
+                            Some(e) if self.adaptive => Matrix3::from_row_slice(e),
+                            _ => inertia,
+                        };
+                        ObservedBody {
+                            state: RigidBodyState {
+                                attitude: *r,
+                                omega: omega_of(s),
+                            },
+                            inertia,
+                            estimate,
+                        }
+                    })
+                    .collect();
+                let mut sums = SyncSums::default();
+                for (s, body) in samples.iter().zip(&bodies) {
+                    let heard = present
+                        .neighbours(s.agent)
+                        .filter_map(|(w, j)| bodies.get(j).map(|b| (w, b)));
+                    law.accumulate(&mut sums, body, heard);
+                }
+                law.figures(&sums).lyapunov
+            }
+            None => 0.0,
+        };
+        let mut rate_error = 0.0_f64;
+        let mut axes = [0.0_f64; 3];
+        for s in samples {
+            let w = omega_of(s);
+            rate_error = rate_error.max((w - self.omega_d).norm());
+            for (m, e) in axes.iter_mut().zip((w - self.omega_d).iter()) {
+                *m = m.max(e.abs());
+            }
+        }
+        out.clear();
+        out.extend_from_slice(&[
+            disagreement,
+            lyapunov,
+            rate_error,
+            axes[0],
+            axes[1],
+            axes[2],
+        ]);
+    }
+}
