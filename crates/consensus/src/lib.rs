@@ -7,7 +7,8 @@
 //!
 //! | module | contents |
 //! |---|---|
-//! | [`graph`] (std) | undirected weighted graphs, generators, Laplacian |
+//! | [`graph`] (std) | undirected and directed weighted graphs, generators, Laplacians, spanning trees |
+//! | [`spectrum`] (std) | Laplacian eigenvalues: all (dense), `λ₂` and the Fiedler vector, `λₙ` (sparse) |
 //! | [`linear`] | single integrators `ẋᵢ = uᵢ` in ℝᴺ under `uᵢ = −Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
@@ -21,3 +22,5 @@ compile_error!(
 #[cfg(feature = "std")]
 pub mod graph;
 pub mod linear;
+#[cfg(feature = "std")]
+pub mod spectrum;

@@ -1,4 +1,4 @@
-//! Communication graphs: undirected, weighted, stored as adjacency lists.
+//! The undirected weighted graph, stored as adjacency lists.
 //!
 //! A law only ever sees its own neighbour slice; the graph is the simulator's, the
 //! observer's and the analysis' view of who hears whom. Storage is compressed (one
@@ -6,7 +6,7 @@
 //! agents + edges, and every neighbour list is in index order, so every sum over a
 //! neighbourhood runs in a fixed order.
 
-use rand::RngExt;
+use super::idx;
 
 /// One neighbour of an agent: its index and the adjacency weight `a_kj > 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,84 +106,6 @@ impl Graph {
             }
         }
         Ok(())
-    }
-
-    /// The path `0 – 1 – … – n−1`.
-    pub fn line(n: usize) -> Self {
-        let edges: Vec<_> = (1..n).map(|k| (idx(k - 1), idx(k), 1.0)).collect();
-        Self::from_edges(n, &edges)
-    }
-
-    /// The cycle `0 – 1 – … – n−1 – 0` (a line for `n ≤ 2`).
-    pub fn ring(n: usize) -> Self {
-        let mut edges: Vec<_> = (1..n).map(|k| (idx(k - 1), idx(k), 1.0)).collect();
-        if n > 2 {
-            edges.push((idx(n - 1), 0, 1.0));
-        }
-        Self::from_edges(n, &edges)
-    }
-
-    /// The star with centre `0`.
-    pub fn star(n: usize) -> Self {
-        let edges: Vec<_> = (1..n).map(|k| (0, idx(k), 1.0)).collect();
-        Self::from_edges(n, &edges)
-    }
-
-    /// The complete graph.
-    pub fn complete(n: usize) -> Self {
-        let mut edges = Vec::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                edges.push((idx(i), idx(j), 1.0));
-            }
-        }
-        Self::from_edges(n, &edges)
-    }
-
-    /// The rooted tree filled breadth-first: node `k ≥ 1` hangs from `(k − 1) / b`.
-    /// With `n = 13, b = 3` this is 1 + 3 + 9 (Fig. 3.10a).
-    pub fn tree(n: usize, branching: usize) -> Self {
-        let b = branching.max(1);
-        let edges: Vec<_> = (1..n).map(|k| (idx((k - 1) / b), idx(k), 1.0)).collect();
-        Self::from_edges(n, &edges)
-    }
-
-    /// The diamond (octahedron) graph on 6 agents: the square `0–1–2–3` and two apexes
-    /// `4`, `5` each joined to the four corners of the square (12 edges).
-    pub fn diamond() -> Self {
-        let mut edges = vec![(0, 1, 1.0), (1, 2, 1.0), (2, 3, 1.0), (3, 0, 1.0)];
-        for apex in [4, 5] {
-            for c in 0..4 {
-                edges.push((c, apex, 1.0));
-            }
-        }
-        Self::from_edges(6, &edges)
-    }
-
-    /// The cube graph on 8 agents: the bottom square `0–1–2–3`, the top square
-    /// `4–5–6–7`, and the verticals `k – k+4` (12 edges).
-    pub fn cube() -> Self {
-        let mut edges = Vec::new();
-        for k in 0..4_u32 {
-            edges.push((k, (k + 1) % 4, 1.0));
-            edges.push((4 + k, 4 + (k + 1) % 4, 1.0));
-            edges.push((k, k + 4, 1.0));
-        }
-        Self::from_edges(8, &edges)
-    }
-
-    /// An Erdős–Rényi graph `G(n, p)`: each pair joined with probability `p`, drawn
-    /// from `rng` in the fixed order `(0,1), (0,2), …, (n−2, n−1)`.
-    pub fn random<R: rand::Rng + ?Sized>(n: usize, p: f64, rng: &mut R) -> Self {
-        let mut edges = Vec::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                if rng.random::<f64>() < p {
-                    edges.push((idx(i), idx(j), 1.0));
-                }
-            }
-        }
-        Self::from_edges(n, &edges)
     }
 
     /// Number of agents.
@@ -297,13 +219,8 @@ impl Graph {
     }
 }
 
-/// Agent index as `u32` (scenarios cap the count far below `u32::MAX`).
-#[allow(clippy::cast_possible_truncation)]
-fn idx(k: usize) -> u32 {
-    k as u32
-}
-
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values: integers and sums of a few binary fractions
 mod tests {
     use super::*;
     use rand::SeedableRng;
