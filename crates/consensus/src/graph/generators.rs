@@ -324,3 +324,94 @@ impl Graph {
         Self::from_edges(n, &edges)
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // unit weights and exact distances
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn grid_and_hypercube_have_their_degrees() {
+        let g = Graph::grid(3, 5);
+        assert_eq!((g.len(), g.edge_count()), (15, 2 * 5 + 3 * 4));
+        assert!(g.neighbors(7).iter().map(|l| l.agent).eq([2, 6, 8, 12]));
+        assert_eq!(g.neighbors(0).len(), 2);
+        let q = Graph::hypercube(5);
+        assert_eq!((q.len(), q.edge_count()), (32, 80));
+        assert!((0..32).all(|k| q.neighbors(k).len() == 5));
+        assert!(
+            q.neighbors(0b10110)
+                .iter()
+                .all(|l| (l.agent ^ 0b10110).is_power_of_two())
+        );
+        assert_eq!(Graph::hypercube(0).len(), 1);
+    }
+
+    #[test]
+    fn random_draws_pairs_in_the_documented_order() {
+        // Pinned output of a fixed seed: a change of draw order changes the graph.
+        let g = Graph::random(6, 0.5, &mut ChaCha8Rng::seed_from_u64(42));
+        let edges: Vec<_> = g.edges().map(|(i, j, _)| (i, j)).collect();
+        assert_eq!(edges, PINNED_RANDOM);
+        assert_eq!(Graph::erdos_renyi(6, 0.5, 42), g);
+    }
+
+    const PINNED_RANDOM: [(u32, u32); 5] = [(0, 3), (0, 5), (1, 2), (1, 3), (2, 3)];
+
+    /// Every pair within the radius, by brute force.
+    fn brute_force<const D: usize>(points: &[[f64; D]], radius: f64) -> Vec<(u32, u32, f64)> {
+        let mut edges = Vec::new();
+        for i in 0..points.len() {
+            for j in i + 1..points.len() {
+                let d2: f64 = (0..D).map(|a| (points[i][a] - points[j][a]).powi(2)).sum();
+                if d2 <= radius * radius {
+                    edges.push((idx(i), idx(j), 1.0));
+                }
+            }
+        }
+        edges
+    }
+
+    #[test]
+    fn random_geometric_graphs_join_exactly_the_pairs_within_the_radius() {
+        for (n, r) in [(300, 0.08), (50, 0.5), (200, 0.0), (40, 2.0)] {
+            let p2 = Graph::random_geometric_points::<2, _>(n, &mut ChaCha8Rng::seed_from_u64(5));
+            let g = Graph::random_geometric_square(n, r, &mut ChaCha8Rng::seed_from_u64(5));
+            assert_eq!(
+                g.edges().collect::<Vec<_>>(),
+                brute_force(&p2, r),
+                "square n={n} r={r}"
+            );
+            let p3 = Graph::random_geometric_points::<3, _>(n, &mut ChaCha8Rng::seed_from_u64(6));
+            let g = Graph::random_geometric_cube(n, r, &mut ChaCha8Rng::seed_from_u64(6));
+            assert_eq!(
+                g.edges().collect::<Vec<_>>(),
+                brute_force(&p3, r),
+                "cube n={n} r={r}"
+            );
+        }
+        assert_eq!(Graph::geometric(&[[0.5, 0.5]; 3], f64::NAN).edge_count(), 0);
+        assert_eq!(Graph::geometric(&[[0.5, 0.5]; 3], -1.0).edge_count(), 0);
+        assert_eq!(Graph::geometric(&[[0.5, 0.5]; 3], 0.0).edge_count(), 3);
+        assert_eq!(Graph::geometric::<2>(&[], 0.1).len(), 0);
+        // Points outside the unit box are clamped into border cells, still exact.
+        let outside = [[-0.5, 0.2], [-0.45, 0.2], [1.7, 0.9], [1.75, 0.95]];
+        assert_eq!(
+            Graph::geometric(&outside, 0.1).edges().collect::<Vec<_>>(),
+            brute_force(&outside, 0.1)
+        );
+    }
+
+    #[test]
+    #[allow(clippy::cast_precision_loss)]
+    fn random_geometric_mean_degree_is_close_to_n_pi_r_squared() {
+        let (n, r) = (4000, 0.03);
+        let g = Graph::random_geometric_square(n, r, &mut ChaCha8Rng::seed_from_u64(9));
+        let mean = 2.0 * g.edge_count() as f64 / n as f64;
+        let bulk = (n - 1) as f64 * core::f64::consts::PI * r * r;
+        // The border loses about 8r/(3π)·… of the bulk: a few per cent here.
+        assert!(mean < bulk && mean > 0.9 * bulk, "{mean} vs {bulk}");
+    }
+}

@@ -36,6 +36,18 @@ pub(crate) struct Unconverged {
     pub residual: f64,
 }
 
+impl From<RitzPair> for Unconverged {
+    fn from(p: RitzPair) -> Self {
+        Self {
+            relative_residual: p.residual / p.value.abs(),
+            applications: p.applications,
+            value: p.value,
+            vector: p.vector,
+            residual: p.residual,
+        }
+    }
+}
+
 /// The Krylov dimension, restart size, tolerance and budget of one run.
 pub(crate) struct Settings {
     /// Krylov dimension before a restart (≥ 2).
@@ -64,13 +76,15 @@ pub(crate) fn largest_eigenpair(
     let mut coef = vec![0.0; m + 1];
     let start_norm = norm(start);
     if start_norm == 0.0 || !start_norm.is_finite() {
-        return Err(Unconverged {
-            relative_residual: f64::INFINITY,
-            applications: 0,
+        let vector = start.to_vec();
+        let residual = f64::INFINITY;
+        return Err(RitzPair {
             value: 0.0,
-            vector: start.to_vec(),
-            residual: f64::INFINITY,
-        });
+            vector,
+            residual,
+            applications: 0,
+        }
+        .into());
     }
     for (vi, s) in v.iter_mut().zip(start) {
         *vi = s / start_norm;
@@ -120,51 +134,60 @@ pub(crate) fn largest_eigenpair(
         let converged = residual <= settings.tolerance * theta.abs();
         let exhausted = applications >= settings.max_applications || invariant;
         if converged || exhausted {
-            let mut y = vec![0.0; n];
+            let mut vector = vec![0.0; n];
             combine(
                 &v[..columns * n],
                 eig.eigenvectors.column(best).as_slice(),
-                &mut y,
+                &mut vector,
             );
-            let ny = norm(&y);
-            for x in &mut y {
+            let ny = norm(&vector);
+            for x in &mut vector {
                 *x /= ny;
             }
+            let pair = RitzPair {
+                value: theta,
+                vector,
+                residual,
+                applications,
+            };
             return if converged {
-                Ok(RitzPair {
-                    value: theta,
-                    vector: y,
-                    residual,
-                    applications,
-                })
+                Ok(pair)
             } else {
-                Err(Unconverged {
-                    relative_residual: residual / theta.abs(),
-                    applications,
-                    value: theta,
-                    vector: y,
-                    residual,
-                })
+                Err(Unconverged::from(pair))
             };
         }
         // Restart on the `keep` largest Ritz vectors and the residual direction.
         let k = keep.min(columns - 1);
-        let mut contracted = vec![0.0; (k + 1) * n];
-        for (c, &col) in order.iter().take(k).enumerate() {
-            let target = &mut contracted[c * n..(c + 1) * n];
-            combine(
-                &v[..columns * n],
-                eig.eigenvectors.column(col).as_slice(),
-                target,
-            );
-        }
-        contracted[k * n..].copy_from_slice(&v[columns * n..(columns + 1) * n]);
-        v[..(k + 1) * n].copy_from_slice(&contracted);
-        h.fill(0.0);
-        for (c, &col) in order.iter().take(k).enumerate() {
-            h[(c, c)] = eig.eigenvalues[col];
-        }
+        restart(&mut v, &mut h, &eig, &order[..k], columns, n);
         kept = k;
+    }
+}
+
+/// Contracts the basis to the Ritz vectors of `eig` listed in `kept`, followed by the
+/// residual direction `v_columns`, and `H` to their Ritz values (diagonal; the
+/// arrowhead row is recomputed by the next expansion step).
+fn restart(
+    v: &mut [f64],
+    h: &mut DMatrix<f64>,
+    eig: &SymmetricEigen<f64, nalgebra::Dyn>,
+    kept: &[usize],
+    columns: usize,
+    n: usize,
+) {
+    let k = kept.len();
+    let mut contracted = vec![0.0; (k + 1) * n];
+    for (target, &col) in contracted.chunks_exact_mut(n).zip(kept) {
+        combine(
+            &v[..columns * n],
+            eig.eigenvectors.column(col).as_slice(),
+            target,
+        );
+    }
+    contracted[k * n..].copy_from_slice(&v[columns * n..(columns + 1) * n]);
+    v[..(k + 1) * n].copy_from_slice(&contracted);
+    h.fill(0.0);
+    for (c, &col) in kept.iter().enumerate() {
+        h[(c, c)] = eig.eigenvalues[col];
     }
 }
 
