@@ -164,9 +164,11 @@ fn sparse_lambda_2_matches_dense_on_a_3000_agent_random_geometric_graph() {
 }
 
 #[test]
-fn sparse_lambda_2_of_the_10k_ring_meets_the_closed_form_to_1e_9() {
+fn sparse_lambda_2_of_the_10k_ring_meets_the_closed_form_to_1e_12() {
     let n = 10_000;
-    let exact = 2.0 - 2.0 * (2.0 * PI / f(n)).cos();
+    // 2 − 2cos(2π/n) = 4 sin²(π/n); the second form has no cancellation (the first
+    // loses ~6·10⁻¹⁰ of its value in f64 at this n).
+    let exact = 4.0 * (PI / f(n)).sin().powi(2);
     let f = fiedler(&Graph::ring(n), &EigenOptions::default()).unwrap();
     let rel = (f.lambda_2 - exact).abs() / exact;
     assert!(
