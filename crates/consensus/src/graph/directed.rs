@@ -18,6 +18,12 @@ use super::{ArcError, Graph, Link, idx};
 ///
 /// Both adjacency lists are stored (in and out), each in index order.
 ///
+/// # Misprints
+/// The graph definitions before (3.1) call `A` a weighted adjacency matrix of a
+/// directed graph but set `a_ij = a_ji = 1` for every edge, which describes an
+/// unweighted undirected graph. Here `a_ij > 0` is the weight of the arc `j → i` and
+/// `a_ij ≠ a_ji` is allowed; [`Graph`] is the undirected case `a_ij = a_ji`.
+///
 /// # Examples
 /// ```
 /// use formation_consensus::graph::Digraph;

@@ -61,6 +61,12 @@ impl Graph {
     /// exact count comes from fraction-free (Bareiss) elimination in 128-bit integers.
     /// A disconnected graph has none (`ln = −∞`, exact 0); a single agent has one.
     ///
+    /// Theorem 5.1 uses the name `L_g` both for the block of (5.72) (last row and
+    /// column deleted) and for the minor with any row `i` and column `j` deleted; the
+    /// count is the cofactor `(−1)^{i+j} det`, equal for every `(i, j)`, and this
+    /// function takes `i = j = n`. With weights it is the weighted count, not the
+    /// number of trees.
+    ///
     /// # Errors
     /// [`SpanningTreeError::NoAgents`] for the empty graph,
     /// [`SpanningTreeError::BadWeight`] for a weight that is not finite and positive,
