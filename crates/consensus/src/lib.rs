@@ -9,6 +9,7 @@
 //! |---|---|
 //! | [`graph`] (std) | undirected weighted graphs, generators, Laplacian |
 //! | [`linear`] | single integrators `ẋᵢ = uᵢ` in ℝᴺ under `uᵢ = −Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
+//! | [`estimation`] | distributed source localization (Section 4.2): field, filters, estimators; analysis with std |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -20,4 +21,5 @@ compile_error!(
 
 #[cfg(feature = "std")]
 pub mod graph;
+pub mod estimation;
 pub mod linear;
