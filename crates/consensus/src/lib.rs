@@ -19,7 +19,7 @@ compile_error!(
     "formation-consensus needs the `std` or the `libm` feature for floating-point functions"
 );
 
+pub mod estimation;
 #[cfg(feature = "std")]
 pub mod graph;
-pub mod estimation;
 pub mod linear;

@@ -103,8 +103,12 @@ impl<T: Real, const P: usize> Certificate<T> for ConsensusEstimator<T, P> {
     type Agent = Observed<T, P>;
     type Sums = EstimationSums<T>;
 
-    fn accumulate<'a, I>(&self, sums: &mut EstimationSums<T>, own: &'a Observed<T, P>, neighbours: I)
-    where
+    fn accumulate<'a, I>(
+        &self,
+        sums: &mut EstimationSums<T>,
+        own: &'a Observed<T, P>,
+        neighbours: I,
+    ) where
         I: Iterator<Item = (T, &'a Observed<T, P>)> + Clone,
     {
         sums.error += (own.estimate - own.truth).norm_squared();

@@ -46,14 +46,24 @@ pub type DriftingSource<T, const N: usize> =
 /// `2(δ + M) ε / a` \[u\]: the bound on the filtered residual `|zᵢ − φᵢᵀθ*|` for a
 /// source drifting at most at `ε` \[m/s\] with `‖θ*‖ ≤ δ` \[m\], agents within
 /// `‖θᵢ‖ ≤ M` \[m\] and the filter pole `a` \[1/s\].
-pub fn drift_residual_bound<T: Real>(drift_rate: T, source_bound: T, position_bound: T, pole: T) -> T {
+pub fn drift_residual_bound<T: Real>(
+    drift_rate: T,
+    source_bound: T,
+    position_bound: T,
+    pole: T,
+) -> T {
     T::lit(2.0) * (source_bound + position_bound) * drift_rate / pole
 }
 
 /// `γ β d̄ + ε`: the bound on each agent's perturbation `pᵢ = γφᵢdᵢ − θ̇*` of (4.81),
 /// from the gain `γ`, the regressor bound `‖φᵢ‖ ≤ β`, the residual bound `d̄` and the
 /// drift rate `ε`.
-pub fn drift_perturbation_bound<T: Real>(gain: T, regressor_bound: T, residual_bound: T, drift_rate: T) -> T {
+pub fn drift_perturbation_bound<T: Real>(
+    gain: T,
+    regressor_bound: T,
+    residual_bound: T,
+    drift_rate: T,
+) -> T {
     gain * regressor_bound * residual_bound + drift_rate
 }
 
@@ -64,7 +74,12 @@ pub fn drift_perturbation_bound<T: Real>(gain: T, regressor_bound: T, residual_b
 /// Over one window, `‖η̃(t + T₀)‖ ≤ √(1 − γ₁)‖η̃(t)‖ + √n p̄ T₀`; iterating gives the
 /// first term, and within a window the error grows by at most `√n p̄ T₀` more.
 /// Infinite for `γ₁ ≤ 0`.
-pub fn drift_tracking_bound<T: Real>(contraction: T, window: T, agents: usize, perturbation: T) -> T {
+pub fn drift_tracking_bound<T: Real>(
+    contraction: T,
+    window: T,
+    agents: usize,
+    perturbation: T,
+) -> T {
     let rho = (T::one() - contraction).max(T::zero()).sqrt();
     let n: T = nalgebra::convert(agents as f64);
     let per_window = n.sqrt() * perturbation * window;

@@ -222,13 +222,13 @@ pub(crate) fn positive_definite<T: Real, const P: usize>(
             l[(i, j)] = s / dj;
         }
     }
-    let inverse = nalgebra::Cholesky::new(sym)
-        .map(|c| c.inverse())
-        .ok_or(GainError::NotPositiveDefinite {
+    let inverse = nalgebra::Cholesky::new(sym).map(|c| c.inverse()).ok_or(
+        GainError::NotPositiveDefinite {
             gain,
             pivot: 0,
             value: f64::NAN,
-        })?;
+        },
+    )?;
     Ok((sym, inverse))
 }
 
@@ -270,7 +270,10 @@ mod tests {
             index: 3,
             value: f64::INFINITY,
         };
-        assert_eq!(e.to_string(), "regressor φ[3] = inf, expected a finite value");
+        assert_eq!(
+            e.to_string(),
+            "regressor φ[3] = inf, expected a finite value"
+        );
         assert!(non_negative("kappa", 0.0_f64).is_ok());
     }
 }

@@ -269,8 +269,9 @@ mod tests {
         let e = QuadraticField::try_new(Matrix2::identity(), Vector2::new(0.0, f64::NAN), 0.0)
             .unwrap_err();
         assert!(e.to_string().starts_with("source[1][0] = NaN"), "{e}");
-        let e = QuadraticField::<f32, 2>::try_new(Matrix2::identity(), Vector2::zeros(), f32::INFINITY)
-            .unwrap_err();
+        let e =
+            QuadraticField::<f32, 2>::try_new(Matrix2::identity(), Vector2::zeros(), f32::INFINITY)
+                .unwrap_err();
         assert!(matches!(e, FieldError::NotFinite { name: "offset", .. }));
     }
 }

@@ -256,7 +256,12 @@ where
 {
     /// The filter started at the first sample: position `θ₀` \[m\], field value `y₀`
     /// \[u\].
-    pub fn start(parametrization: Q, filter: DiscreteFilter<T>, position: &SVector<T, N>, value: T) -> Self {
+    pub fn start(
+        parametrization: Q,
+        filter: DiscreteFilter<T>,
+        position: &SVector<T, N>,
+        value: T,
+    ) -> Self {
         let first = FilterState::start_at(&parametrization, position, value);
         Self {
             parametrization,

@@ -1,7 +1,9 @@
 //! A sensing agent: the regressor filters of [`super::filter`] in front of any
 //! estimator, integrated alongside it.
 
-use formation_law::{AgentLaw, Certificate, Figures, Manifold, Neighbor, Output, Real, VectorSpace};
+use formation_law::{
+    AgentLaw, Certificate, Figures, Manifold, Neighbor, Output, Real, VectorSpace,
+};
 use nalgebra::SVector;
 
 use super::filter::{FilterPole, FilterState};
@@ -78,7 +80,12 @@ where
 
     /// The estimate at the first sample: filters started at the position `θ₀` \[m\]
     /// and field value `y₀` \[u\], the inner estimate `inner`.
-    pub fn start(&self, position: &SVector<T, N>, value: T, inner: L::Estimate) -> FilteredEstimate<T, L::Estimate, P> {
+    pub fn start(
+        &self,
+        position: &SVector<T, N>,
+        value: T,
+        inner: L::Estimate,
+    ) -> FilteredEstimate<T, L::Estimate, P> {
         FilteredEstimate {
             filter: FilterState::start_at(&self.parametrization, position, value),
             inner,

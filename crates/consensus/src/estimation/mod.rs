@@ -79,7 +79,9 @@ mod selfish;
 mod two_time_scale;
 
 pub use consensus::ConsensusEstimator;
-pub use drift::{DriftingSource, drift_perturbation_bound, drift_residual_bound, drift_tracking_bound};
+pub use drift::{
+    DriftingSource, drift_perturbation_bound, drift_residual_bound, drift_tracking_bound,
+};
 pub use error::{FilterError, GainError, RegressionError};
 pub use field::{FieldError, QuadraticField};
 pub use filter::{DiscreteFilter, FilterPole, FilterState, SampledRegressor};

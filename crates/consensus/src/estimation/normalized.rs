@@ -129,8 +129,12 @@ impl<T: Real, const P: usize> Certificate<T> for NormalizedConsensus<T, P> {
     type Agent = Observed<T, P>;
     type Sums = EstimationSums<T>;
 
-    fn accumulate<'a, I>(&self, sums: &mut EstimationSums<T>, own: &'a Observed<T, P>, neighbours: I)
-    where
+    fn accumulate<'a, I>(
+        &self,
+        sums: &mut EstimationSums<T>,
+        own: &'a Observed<T, P>,
+        neighbours: I,
+    ) where
         I: Iterator<Item = (T, &'a Observed<T, P>)> + Clone,
     {
         let e = own.estimate - own.truth;
@@ -164,8 +168,8 @@ mod tests {
                 value: -3.0
             }
         );
-        let e = NormalizedConsensus::try_new(Matrix2::new(1.0, 0.0, 0.0, f64::NAN), 0.0)
-            .unwrap_err();
+        let e =
+            NormalizedConsensus::try_new(Matrix2::new(1.0, 0.0, 0.0, f64::NAN), 0.0).unwrap_err();
         assert!(matches!(e, GainError::NotFinite { row: 1, col: 1, .. }));
         let e = NormalizedConsensus::<f32, 2>::with_scalar_gain(1.0, -0.5).unwrap_err();
         assert_eq!(e.to_string(), "kappa = -0.5, expected a finite value ≥ 0");
@@ -173,7 +177,8 @@ mod tests {
 
     #[test]
     fn certificate_weights_the_error_by_the_inverse_gain() {
-        let law = NormalizedConsensus::try_new(Matrix2::<f64>::new(2.0, 0.0, 0.0, 4.0), 0.0).unwrap();
+        let law =
+            NormalizedConsensus::try_new(Matrix2::<f64>::new(2.0, 0.0, 0.0, 4.0), 0.0).unwrap();
         let o = Observed {
             estimate: Vector2::new(1.0, 1.0),
             truth: Vector2::zeros(),

@@ -87,7 +87,10 @@ impl fmt::Display for RecoverError {
                 "the estimated Hessian is singular: eigenvalue magnitudes from {smallest} to {largest}"
             ),
             Self::NotConverged => {
-                write!(f, "the eigendecomposition of the estimated Hessian did not converge")
+                write!(
+                    f,
+                    "the eigendecomposition of the estimated Hessian did not converge"
+                )
             }
         }
     }
@@ -170,7 +173,8 @@ fn check_finite<T: Real, const P: usize>(eta: &SVector<T, P>) -> Result<(), Reco
 /// here (`None` if the iteration did not converge).
 macro_rules! eigen {
     ($h:expr) => {
-        nalgebra::SymmetricEigen::try_new($h, T::eps(), 256).map(|e| (e.eigenvalues, e.eigenvectors))
+        nalgebra::SymmetricEigen::try_new($h, T::eps(), 256)
+            .map(|e| (e.eigenvalues, e.eigenvectors))
     };
 }
 
@@ -423,8 +427,8 @@ mod tests {
         )
         .unwrap();
         residual_is_constant(Diagonal::<3>, &d3, &pts3);
-        let i3 =
-            QuadraticField::try_new(Matrix3::identity(), Vector3::new(1.0, -1.0, 0.5), 4.0).unwrap();
+        let i3 = QuadraticField::try_new(Matrix3::identity(), Vector3::new(1.0, -1.0, 0.5), 4.0)
+            .unwrap();
         residual_is_constant(Isotropic::<3>, &i3, &pts3);
     }
 
@@ -432,8 +436,8 @@ mod tests {
     fn planar_parameters_are_those_of_the_example() {
         // (4.10): η = [a, c, b, −2ax* − 2cy*, −2by* − 2cx*].
         let (a, b, c, xs, ys) = (2.0, 1.0, 0.5, 1.0, -1.0);
-        let f = QuadraticField::try_new(Matrix2::new(a, c, c, b), Vector2::new(xs, ys), 0.0)
-            .unwrap();
+        let f =
+            QuadraticField::try_new(Matrix2::new(a, c, c, b), Vector2::new(xs, ys), 0.0).unwrap();
         let eta = Full::<2>.parameters(&f).unwrap();
         let want = SVector::<f64, 5>::new(
             a,
@@ -452,7 +456,9 @@ mod tests {
                 let h = Matrix3::<$t>::new(2.0, 0.3, -0.1, 0.3, -1.0, 0.2, -0.1, 0.2, 0.5);
                 let s = Vector3::<$t>::new(1.0, 2.0, -1.0);
                 let f = QuadraticField::try_new(h, s, 0.7).unwrap();
-                let src = Full::<3>.recover(&Full::<3>.parameters(&f).unwrap()).unwrap();
+                let src = Full::<3>
+                    .recover(&Full::<3>.parameters(&f).unwrap())
+                    .unwrap();
                 assert!((src.position - s).norm() < $tol);
                 assert!((src.hessian - h).norm() < $tol);
                 let src = Diagonal::<2>

@@ -56,7 +56,10 @@ impl<T: Real, const P: usize> DataMemory<T, P> {
     /// is unchanged); [`RegressionError::MemoryFull`] after `u32::MAX` samples.
     pub fn record(&mut self, sample: &Regression<T, P>) -> Result<(), RegressionError> {
         let checked = Regression::try_new(sample.regressor, sample.measurement)?;
-        let count = self.count.checked_add(1).ok_or(RegressionError::MemoryFull)?;
+        let count = self
+            .count
+            .checked_add(1)
+            .ok_or(RegressionError::MemoryFull)?;
         let phi = checked.regressor;
         self.gramian += phi * phi.transpose();
         self.moment += phi * checked.measurement;
@@ -211,8 +214,12 @@ impl<T: Real, const P: usize> Certificate<T> for RecordedData<T, P> {
     type Agent = Observed<T, P>;
     type Sums = EstimationSums<T>;
 
-    fn accumulate<'a, I>(&self, sums: &mut EstimationSums<T>, own: &'a Observed<T, P>, neighbours: I)
-    where
+    fn accumulate<'a, I>(
+        &self,
+        sums: &mut EstimationSums<T>,
+        own: &'a Observed<T, P>,
+        neighbours: I,
+    ) where
         I: Iterator<Item = (T, &'a Observed<T, P>)> + Clone,
     {
         sums.error += (own.estimate - own.truth).norm_squared();
@@ -238,7 +245,10 @@ mod tests {
                 measurement: 0.0,
             })
             .unwrap_err();
-        assert_eq!(e.to_string(), "regressor φ[1] = NaN, expected a finite value");
+        assert_eq!(
+            e.to_string(),
+            "regressor φ[1] = NaN, expected a finite value"
+        );
         let e = m
             .record(&Regression {
                 regressor: Vector2::new(1.0, 0.0),

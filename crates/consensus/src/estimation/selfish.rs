@@ -89,8 +89,12 @@ impl<T: Real, const P: usize> Certificate<T> for Selfish<T, P> {
     type Agent = Observed<T, P>;
     type Sums = EstimationSums<T>;
 
-    fn accumulate<'a, I>(&self, sums: &mut EstimationSums<T>, own: &'a Observed<T, P>, neighbours: I)
-    where
+    fn accumulate<'a, I>(
+        &self,
+        sums: &mut EstimationSums<T>,
+        own: &'a Observed<T, P>,
+        neighbours: I,
+    ) where
         I: Iterator<Item = (T, &'a Observed<T, P>)> + Clone,
     {
         sums.error += (own.estimate - own.truth).norm_squared();
@@ -126,7 +130,10 @@ mod tests {
                 let mut last = <$t>::INFINITY;
                 for _ in 0..2000 {
                     let mut sums = EstimationSums::default();
-                    let o = Observed { estimate: est, truth: eta };
+                    let o = Observed {
+                        estimate: est,
+                        truth: eta,
+                    };
                     law.accumulate(&mut sums, &o, core::iter::empty());
                     let v = law.figures(&sums).lyapunov;
                     assert!(v <= last, "V rose: {last} → {v}");
@@ -138,6 +145,14 @@ mod tests {
             }
         };
     }
-    stays_in_the_unexcited_directions!(selfish_estimate_moves_only_along_its_regressor_f64, f64, 1e-6);
-    stays_in_the_unexcited_directions!(selfish_estimate_moves_only_along_its_regressor_f32, f32, 1e-5);
+    stays_in_the_unexcited_directions!(
+        selfish_estimate_moves_only_along_its_regressor_f64,
+        f64,
+        1e-6
+    );
+    stays_in_the_unexcited_directions!(
+        selfish_estimate_moves_only_along_its_regressor_f32,
+        f32,
+        1e-5
+    );
 }

@@ -1,7 +1,9 @@
 //! The two-time-scale estimator (4.70)–(4.73): consensus first, on a fast time scale,
 //! through a dynamic average consensus; estimation on the slow one.
 
-use formation_law::{AgentLaw, Certificate, Figures, Manifold, Neighbor, Output, Real, VectorSpace};
+use formation_law::{
+    AgentLaw, Certificate, Figures, Manifold, Neighbor, Output, Real, VectorSpace,
+};
 use nalgebra::SVector;
 
 use super::error::{GainError, positive};
@@ -247,9 +249,14 @@ impl<T: Real, const P: usize> VectorSpace<T> for AverageTracking<T, P> {
     }
     #[inline]
     fn all_finite(&self) -> bool {
-        [self.estimate, self.proportional, self.integral, self.average]
-            .iter()
-            .all(|v| v.iter().all(|x| x.is_finite()))
+        [
+            self.estimate,
+            self.proportional,
+            self.integral,
+            self.average,
+        ]
+        .iter()
+        .all(|v| v.iter().all(|x| x.is_finite()))
     }
 }
 
