@@ -2,12 +2,19 @@
 //! `ė = −(Ψ + L ⊗ I) e` (4.16) and decays at `λ_min(Ψ + L ⊗ I)`, positive if and only if
 //! the graph is connected and `Σφᵢφᵢᵀ ≻ 0`; the measured contraction is never below the
 //! guaranteed rate (4.61), re-derived, while the printed one promises more.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)] // step counts
 
 mod common;
 
 use common::{Network, connected_random, still};
 use formation_consensus::estimation::analysis::{
-    RateBound, collective_excitation, constant_regressor_rate, normalized_constant_regressor_rate,
+    RateBound, RateBoundInputs, collective_excitation, constant_regressor_rate,
+    normalized_constant_regressor_rate,
 };
 use formation_consensus::estimation::{
     ConsensusEstimator, NormalizedConsensus, Observed, Regression,
@@ -188,7 +195,7 @@ fn bound_case(seed: u64) -> (f64, f64) {
     let graph = connected_random(n, 0.5, &mut rng);
     let law = NormalizedConsensus::try_new(
         random_spd::<P>(&mut rng),
-        if seed % 2 == 0 {
+        if seed.is_multiple_of(2) {
             0.0
         } else {
             rng.random::<f64>()
@@ -197,7 +204,7 @@ fn bound_case(seed: u64) -> (f64, f64) {
     .unwrap();
     let a: Vec<SVector<f64, P>> = (0..n).map(|_| random_vector(&mut rng, 1.0)).collect();
     let b: Vec<SVector<f64, P>> = (0..n)
-        .map(|_| random_vector(&mut rng, if seed % 3 == 0 { 0.0 } else { 1.0 }))
+        .map(|_| random_vector(&mut rng, if seed.is_multiple_of(3) { 0.0 } else { 1.0 }))
         .collect();
     let w: Vec<f64> = (0..n).map(|_| 0.5 + 2.0 * rng.random::<f64>()).collect();
     let phi = move |i: usize, t: f64| a[i] + b[i] * (w[i] * t).sin();
@@ -214,7 +221,7 @@ fn bound_case(seed: u64) -> (f64, f64) {
     let beta = record
         .iter()
         .flatten()
-        .map(|p| p.norm())
+        .map(SVector::norm)
         .fold(0.0, f64::max);
     let bound = RateBound::for_normalized(&graph, &excitation, beta, &law).unwrap();
     let mut net = Network::<f64, _, 1>::new(
@@ -253,7 +260,7 @@ fn measured_contraction_is_never_below_the_guaranteed_rate() {
     for seed in 0..24 {
         let (guaranteed, measured) = bound_case(seed);
         assert!(
-            guaranteed >= 0.0 && guaranteed < 1.0,
+            (0.0..1.0).contains(&guaranteed),
             "seed {seed}: {guaranteed}"
         );
         assert!(
@@ -275,7 +282,7 @@ fn guaranteed_rate_never_exceeds_the_exact_rate_for_constant_regressors() {
         let window = 0.05 + 5.0 * rng.random::<f64>();
         let record: Vec<Vec<SVector<f64, P>>> = phi.iter().map(|p| vec![*p; 11]).collect();
         let excitation = collective_excitation(&record, window / 10.0, window).unwrap();
-        let beta = phi.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let beta = phi.iter().map(SVector::norm).fold(0.0, f64::max);
         let law = ConsensusEstimator::<f64, P>::try_new(gain).unwrap();
         let bound = RateBound::for_consensus(&graph, &excitation, beta, &law).unwrap();
         // V = ½‖η̃‖² decays as e^{−2λt}: the guarantee can only be slower
@@ -289,18 +296,21 @@ fn guaranteed_rate_never_exceeds_the_exact_rate_for_constant_regressors() {
 
 /// The printed (4.57) and (4.61): `Δ` with `m'²` and no `Γ` in the consensus terms,
 /// and the division by `Δ`; the worst case over `x` on a fine grid.
-fn printed_contraction(
-    n: f64,
-    t: f64,
-    a0: f64,
-    b0: f64,
-    beta: f64,
-    m: f64,
-    gmin: f64,
-    gmax: f64,
-    l2: f64,
-    ln: f64,
-) -> f64 {
+fn printed_contraction(p: &RateBoundInputs) -> f64 {
+    let (n, t, a0, b0, beta) = (
+        p.agents as f64,
+        p.window,
+        p.alpha0,
+        p.beta0,
+        p.regressor_bound,
+    );
+    let (m, gmin, gmax, l2, ln) = (
+        p.normalization_bound,
+        p.gain_min,
+        p.gain_max,
+        p.lambda2,
+        p.lambda_max,
+    );
     let delta = (ln * gmax * gmax * m * m * beta * beta * t * t / (1.0 + 2.0 * ln * ln * t * t))
         .max(2.0 * t * t * ln / (m + beta.powi(4) * gmax * gmax * t * t));
     let g3 = (1.0 / (delta * (2.0 * m + 2.0 * beta.powi(4) * gmax * gmax * t * t)))
@@ -331,21 +341,9 @@ fn printed_rate_bound_promises_more_than_a_network_delivers() {
     let (h, window) = (1e-4, 1e-3);
     let record: Vec<Vec<SVector<f64, P>>> = phi.iter().map(|p| vec![*p; 11]).collect();
     let e = collective_excitation(&record, h, window).unwrap();
-    let beta = phi.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let beta = phi.iter().map(SVector::norm).fold(0.0, f64::max);
     let bound = RateBound::for_consensus(&graph, &e, beta, &law).unwrap();
-    let p = bound.inputs();
-    let printed = printed_contraction(
-        3.0,
-        window,
-        p.alpha0,
-        p.beta0,
-        p.regressor_bound,
-        1.0,
-        1.0,
-        1.0,
-        p.lambda2,
-        p.lambda_max,
-    );
+    let printed = printed_contraction(bound.inputs());
     // measured: the worst one-window contraction of V over a run
     let mut net = Network::<f64, _, 1>::new(
         graph,
@@ -391,17 +389,6 @@ macro_rules! lyapunov_never_increases {
     ($name:ident, $t:ty) => {
         #[test]
         fn $name() {
-            let graph = Graph::ring(4);
-            let phi = [
-                SVector::<$t, P>::x(),
-                SVector::y(),
-                SVector::z(),
-                SVector::<$t, P>::new(1.0, 1.0, 1.0),
-            ];
-            let eta = SVector::<$t, P>::new(1.0, -2.0, 0.5);
-            let start: Vec<SVector<$t, P>> = (0..4)
-                .map(|i| SVector::repeat(<$t>::from(i as u8) - 1.5))
-                .collect();
             fn run<L>(
                 graph: &Graph,
                 law: L,
@@ -448,6 +435,17 @@ macro_rules! lyapunov_never_increases {
                 }
                 last
             }
+            let graph = Graph::ring(4);
+            let phi = [
+                SVector::<$t, P>::x(),
+                SVector::y(),
+                SVector::z(),
+                SVector::<$t, P>::new(1.0, 1.0, 1.0),
+            ];
+            let eta = SVector::<$t, P>::new(1.0, -2.0, 0.5);
+            let start: Vec<SVector<$t, P>> = (0..4)
+                .map(|i| SVector::repeat(<$t>::from(i as u8) - 1.5))
+                .collect();
             let v0 = 0.5 * start.iter().map(|s| (s - eta).norm_squared()).sum::<$t>();
             let v = run(
                 &graph,

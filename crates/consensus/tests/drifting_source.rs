@@ -1,5 +1,11 @@
 //! A slowly drifting source (4.78)–(4.82): the consensus estimator fed by the isotropic
 //! regression tracks the source with an error of the order of the drift rate `ε`.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)] // step counts
 
 mod common;
 

@@ -3,6 +3,12 @@
 //! no agent alone is persistently exciting but the network is. The consensus estimator
 //! (4.14) recovers the source position and the Hessian — also with a fifth of the
 //! messages lost — and the selfish one (4.11) does not.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)] // step counts
 
 mod common;
 
@@ -54,6 +60,9 @@ fn field<T: Real>() -> QuadraticField<T, 2> {
 
 type Law<T, L> = Filtered<T, Full<2>, L, 2, 5>;
 
+/// The regressors each agent saw, step by step.
+type Seen = Vec<Vec<SVector<f64, 5>>>;
+
 /// Runs the four agents for `steps` of `h`, losing each message with probability
 /// `loss` (seeded), and returns the network with the regressors each agent saw.
 fn run<T, L>(
@@ -63,7 +72,7 @@ fn run<T, L>(
     h: T,
     steps: usize,
     loss: f64,
-) -> (Network<T, Law<T, L>, 2>, Vec<Vec<SVector<f64, 5>>>)
+) -> (Network<T, Law<T, L>, 2>, Seen)
 where
     T: Real,
     L: AgentLaw<T, State = (), Input = Regression<T, 5>> + Copy,
@@ -80,7 +89,7 @@ where
         .collect();
     let mut net = Network::new(graph, vec![law; 4], positions, estimates, |x| *x);
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
-    let mut seen = vec![Vec::with_capacity(steps); 4];
+    let mut seen: Seen = (0..4).map(|_| Vec::with_capacity(steps)).collect();
     for _ in 0..steps {
         for (i, s) in seen.iter_mut().enumerate() {
             let p = net.positions[i];

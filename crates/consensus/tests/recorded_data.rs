@@ -1,6 +1,12 @@
 //! The recorded-data estimator (4.74)–(4.77): with no live excitation at all, the
 //! network converges once the recorded samples of all agents together have rank `P`
 //! (4.77), at least at the rate `λ_min(ρ blockdiag(Gᵢ) + L ⊗ I)`, and not before.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)] // step counts
 
 mod common;
 

@@ -1,6 +1,12 @@
 //! The two-time-scale estimator (4.70)–(4.73): each agent's tracked average stays within
 //! `O(ε)` of the network average of the local estimates, and the estimates converge to
 //! the true parameters although no agent alone is excited.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
+#![allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)] // step counts
 
 mod common;
 

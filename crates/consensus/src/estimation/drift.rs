@@ -81,6 +81,8 @@ pub fn drift_tracking_bound<T: Real>(
     perturbation: T,
 ) -> T {
     let rho = (T::one() - contraction).max(T::zero()).sqrt();
+    // agent counts are far below 2⁵³
+    #[allow(clippy::cast_precision_loss)]
     let n: T = nalgebra::convert(agents as f64);
     let per_window = n.sqrt() * perturbation * window;
     if contraction > T::zero() {

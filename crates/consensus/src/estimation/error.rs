@@ -205,14 +205,15 @@ pub(crate) fn positive_definite<T: Real, const P: usize>(
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
-        if !(d > T::zero()) {
+        let dj = if d > T::zero() {
+            d.sqrt()
+        } else {
             return Err(GainError::NotPositiveDefinite {
                 gain,
                 pivot: j,
                 value: to_f64(d),
             });
-        }
-        let dj = d.sqrt();
+        };
         l[(j, j)] = dj;
         for i in j + 1..P {
             let mut s = sym[(i, j)];

@@ -133,7 +133,7 @@ impl<T: Real, const P: usize> VectorSpace<T> for FilterState<T, P> {
     }
     #[inline]
     fn all_finite(&self) -> bool {
-        self.measurement.is_finite() && self.regressor.iter().all(|x| x.is_finite())
+        self.measurement.is_finite() && self.regressor.iter().all(T::is_finite)
     }
 }
 

@@ -1,4 +1,4 @@
-//! A sensing agent: the regressor filters of [`super::filter`] in front of any
+//! A sensing agent: the regressor filters ([`FilterState`](super::FilterState)) in front of any
 //! estimator, integrated alongside it.
 
 use formation_law::{

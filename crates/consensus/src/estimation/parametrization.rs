@@ -11,7 +11,7 @@
 //! ```
 //! (the upper triangle of `H` row by row, off-diagonal monomials doubled), so that
 //! `ẏ = ψ̇ᵀΞ = ΦᵀΞ` with the regressor `Φ = ψ̇` of (4.6). The agents never
-//! differentiate: the filters of [`super::filter`] give `z = s/(s+a) y` and
+//! differentiate: the filters ([`FilterState`](super::FilterState), [`DiscreteFilter`](super::DiscreteFilter)) give `z = s/(s+a) y` and
 //! `φ = s/(s+a) ψ` with `z = φᵀΞ` (4.7), (4.10).
 //!
 //! | parametrization | `m = N` | parameters `P` | equations |
@@ -102,7 +102,7 @@ impl core::error::Error for RecoverError {}
 /// regressor `ψ(θ) ∈ ℝᴾ` and the measured signal `g(θ, y)` with
 /// `g(θ, y) = ψ(θ)ᵀη + const` for the true parameters `η`.
 ///
-/// The filters of [`super::filter`] turn `ψ` and `g` into the regression
+/// The filters ([`FilterState`](super::FilterState)) turn `ψ` and `g` into the regression
 /// `z = φᵀη` (4.10) that every estimator reads.
 ///
 /// # Examples
@@ -186,7 +186,7 @@ fn source_from<T: Real, const N: usize>(
     eigen: Option<(SVector<T, N>, SMatrix<T, N, N>)>,
 ) -> Result<Source<T, N>, RecoverError> {
     let (values, vectors) = eigen.ok_or(RecoverError::NotConverged)?;
-    let magnitudes = values.map(|l| l.abs());
+    let magnitudes = values.map(nalgebra::ComplexField::abs);
     let (smallest, largest) = (magnitudes.min(), magnitudes.max());
     if largest <= T::zero() || smallest <= T::eps().sqrt() * largest {
         return Err(RecoverError::SingularHessian {

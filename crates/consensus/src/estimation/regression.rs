@@ -9,7 +9,7 @@ use super::error::{RegressionError, to_f64};
 /// measurement `z`, with `z = φᵀη` for the true parameters `η` (4.10).
 ///
 /// The estimators read it as their `Input`: it is what an agent measures of the field
-/// (through the filters of [`super::filter`], or directly when the regressor is known).
+/// (through the filters of [`FilterState`](super::FilterState) or [`SampledRegressor`](super::SampledRegressor), or directly when the regressor is known).
 ///
 /// # Examples
 /// ```

@@ -256,7 +256,7 @@ impl<T: Real, const P: usize> VectorSpace<T> for AverageTracking<T, P> {
             self.average,
         ]
         .iter()
-        .all(|v| v.iter().all(|x| x.is_finite()))
+        .all(|v| v.iter().all(T::is_finite))
     }
 }
 
@@ -295,6 +295,6 @@ mod tests {
             let rate = law.output(0.0, &(), &r, &s, &[]).estimate_rate;
             s = s.add(&rate.scale(1e-3));
         }
-        assert!((s.average - s.estimate).norm() < 1e-9, "{:?}", s);
+        assert!((s.average - s.estimate).norm() < 1e-9, "{s:?}");
     }
 }

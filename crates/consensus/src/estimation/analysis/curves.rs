@@ -71,7 +71,7 @@ fn sample(points: usize, f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
     let last = points.max(2) - 1;
     (0..=last)
         .map(|k| {
-            let x = -1.0 + 2.0 * k as f64 / last as f64;
+            let x = -1.0 + 2.0 * super::count(k) / super::count(last);
             (x, f(x))
         })
         .collect()
@@ -147,6 +147,7 @@ impl MaxForm {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // the ends of a curve are exact
 mod tests {
     use super::*;
 

@@ -92,7 +92,7 @@ impl fmt::Display for ExcitationError {
     }
 }
 
-impl std::error::Error for ExcitationError {}
+impl core::error::Error for ExcitationError {}
 
 /// Why a decay rate or rank ([`block_laplacian_rate`](super::block_laplacian_rate) and
 /// the functions beside it) refused its data.
@@ -162,7 +162,7 @@ impl fmt::Display for SpectrumError {
     }
 }
 
-impl std::error::Error for SpectrumError {}
+impl core::error::Error for SpectrumError {}
 
 /// Why [`RateBound`](super::RateBound) refused its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -210,4 +210,4 @@ impl fmt::Display for BoundError {
     }
 }
 
-impl std::error::Error for BoundError {}
+impl core::error::Error for BoundError {}

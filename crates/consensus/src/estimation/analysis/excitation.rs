@@ -125,7 +125,7 @@ where
         return Err(ExcitationError::WindowNotMultipleOfStep { window, step });
     }
     let intervals = samples - 1;
-    let record = step * intervals as f64;
+    let record = step * super::count(intervals);
     // width ≥ 1 and finite; a window beyond the record is refused before the cast matters
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let width = width as usize;
@@ -156,7 +156,7 @@ where
         lo = lo.min(eig.min());
         hi = hi.max(eig.max());
     }
-    let t0 = step * width as f64;
+    let t0 = step * super::count(width);
     Ok(Excitation {
         alpha0: lo.max(0.0) / t0,
         beta0: hi / t0,

@@ -14,6 +14,12 @@
 //!
 //! Everything here is `f64` and allocates; the per-agent laws need none of it.
 
+/// A count as `f64`: agent and sample counts are far below `2⁵³`.
+#[allow(clippy::cast_precision_loss)]
+fn count(n: usize) -> f64 {
+    n as f64
+}
+
 mod curves;
 mod error;
 mod excitation;

@@ -222,7 +222,7 @@ impl RateBound {
 
     /// `A₁(x) = α₀T₀x²/n − 2√n β₀T₀ x √(1 − x²)` (4.34), the excitation term.
     pub fn excitation_term(&self, x: f64) -> f64 {
-        let n = self.p.agents as f64;
+        let n = super::count(self.p.agents);
         let u = (x * x).min(1.0);
         let t = self.p.window;
         self.p.alpha0 * t * u / n - 2.0 * n.sqrt() * self.p.beta0 * t * (u * (1.0 - u)).sqrt()
@@ -256,7 +256,7 @@ impl RateBound {
 
     /// `γ'₁` unclipped, as `a + bx² − c|x|√(1 − x²)` (4.62).
     pub fn sum_form(&self) -> SumForm {
-        let n = self.p.agents as f64;
+        let n = super::count(self.p.agents);
         let k = self.p.gain_min / (1.0 + self.delta);
         let (k1, k2) = (k / self.d1, k * self.p.window / self.d2);
         let a = k2 * self.p.lambda2;
@@ -269,7 +269,7 @@ impl RateBound {
 
     /// `γ₁(x)` as `max(a(1 − x²), bx² − c|x|√(1 − x²))`.
     pub fn max_form(&self) -> MaxForm {
-        let n = self.p.agents as f64;
+        let n = super::count(self.p.agents);
         let k = self.p.gain_min * self.gamma3();
         MaxForm {
             a: k * self.p.lambda2,
@@ -284,7 +284,7 @@ impl RateBound {
     /// it, the sum form (convex in `x²`): the minimum is at its critical point (4.63)
     /// clamped to `[x₀, 1]`.
     pub fn worst(&self) -> Worst {
-        let n = self.p.agents as f64;
+        let n = super::count(self.p.agents);
         let (a0, b0) = (self.p.alpha0, self.p.beta0);
         let cross = 4.0 * n.powi(3) * b0 * b0;
         let u0 = if a0 > 0.0 {
@@ -324,6 +324,7 @@ impl RateBound {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // a minimum is compared with its own evaluation
 mod tests {
     use super::*;
 

@@ -278,7 +278,7 @@ pub fn recorded_rank<const P: usize>(samples: &[SVector<f64, P>]) -> Result<usiz
         samples.get(c).map_or(0.0, |s| s[r])
     });
     let sv = z.singular_values();
-    let tol = sv.max() * f64::EPSILON * P.max(samples.len()) as f64;
+    let tol = sv.max() * f64::EPSILON * super::count(P.max(samples.len()));
     Ok(sv.iter().filter(|&&s| s > tol).count())
 }
 
