@@ -1,8 +1,9 @@
 //! Links the core crates into a `#![no_std]` static library, as firmware would.
 //!
 //! Every law (the seven synchronization laws and the tracking law, plain and
-//! input-dependent) is called in `f32` and `f64`, so the build monomorphizes them all
-//! without std.
+//! input-dependent, and the distributed estimators of Section 4.2 with their filters
+//! and parametrizations) is called in `f32` and `f64`, so the build monomorphizes them
+//! all without std.
 #![no_std]
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
@@ -157,16 +158,115 @@ fn check<T: Real>(w: Vector3<T>) -> T {
     acc
 }
 
+/// Every estimator of `formation_consensus::estimation` at a position `θ` and field
+/// value `y`, through the filters and the parametrizations, and the recovery of the
+/// source; a checksum.
+fn estimators<T: formation_law::Real>(theta: Vector3<T>, y: T) -> T {
+    use formation_consensus::estimation::{
+        ConsensusEstimator, DataMemory, Diagonal, DiscreteFilter, FilterPole, Filtered, Full,
+        Isotropic, NormalizedConsensus, Parametrization, QuadraticField, RecordedData, Regression,
+        SampledRegressor, Selfish, TwoTimeScale,
+    };
+    use formation_law::{AgentLaw, Neighbor};
+    use formation_so3::nalgebra::{SMatrix, SVector, Vector2};
+    let lit = T::lit;
+    let p2 = Vector2::new(theta.x, theta.y);
+    let (Ok(pole), Ok(selfish), Ok(consensus), Ok(normalized), Ok(two)) = (
+        FilterPole::try_new(lit(1.0)),
+        Selfish::<T, 5>::try_new(lit(1.0)),
+        ConsensusEstimator::<T, 5>::try_new(lit(1.0)),
+        NormalizedConsensus::<T, 9>::try_new(SMatrix::identity(), lit(0.5)),
+        TwoTimeScale::<T, 6>::try_new(lit(1.0), lit(1.0), lit(0.01)),
+    ) else {
+        return T::zero();
+    };
+    let eta = SVector::<T, 5>::repeat(lit(0.5));
+    let mut memory = DataMemory::new();
+    let _ = memory.record(&Regression::exact(SVector::repeat(lit(1.0)), &eta));
+    let (Ok(recorded), Ok(inner2), Ok(sampling)) = (
+        RecordedData::try_new(lit(1.0), lit(1.0), memory),
+        ConsensusEstimator::<T, 2>::try_new(lit(1.0)),
+        DiscreteFilter::try_new(pole, lit(0.01)),
+    ) else {
+        return T::zero();
+    };
+    let r = Regression::exact(Full::<2>.regressor(&p2), &eta);
+    let n5 = [Neighbor {
+        weight: T::one(),
+        message: eta,
+    }; 2];
+    let mut acc = selfish
+        .output(T::zero(), &(), &r, &eta, &[])
+        .estimate_rate
+        .sum()
+        + recorded
+            .output(T::zero(), &(), &r, &eta, &n5)
+            .estimate_rate
+            .sum();
+    let planar = Filtered::new(Full::<2>, pole, consensus);
+    let e = planar.start(&p2, y, SVector::zeros());
+    acc += planar
+        .output(T::zero(), &p2, &y, &e, &n5)
+        .estimate_rate
+        .inner
+        .sum();
+    let spatial = Filtered::new(Full::<3>, pole, normalized);
+    let e = spatial.start(&theta, y, SVector::zeros());
+    let n9 = [Neighbor {
+        weight: T::one(),
+        message: SVector::<T, 9>::zeros(),
+    }; 2];
+    acc += spatial
+        .output(T::zero(), &theta, &y, &e, &n9)
+        .estimate_rate
+        .inner
+        .sum();
+    let diagonal = Filtered::new(Diagonal::<3>, pole, two);
+    let e = diagonal.start(&theta, y, two.start(SVector::zeros()));
+    let n6 = [Neighbor {
+        weight: T::one(),
+        message: two.broadcast(&(), &e.inner),
+    }; 2];
+    acc += diagonal
+        .output(T::zero(), &theta, &y, &e, &n6)
+        .estimate_rate
+        .inner
+        .average
+        .sum();
+    let drifting = Filtered::new(Isotropic::<2>, pole, inner2);
+    let e = drifting.start(&p2, y, SVector::zeros());
+    let n2 = [Neighbor {
+        weight: T::one(),
+        message: p2,
+    }; 2];
+    acc += drifting
+        .output(T::zero(), &p2, &y, &e, &n2)
+        .estimate_rate
+        .inner
+        .sum();
+    let mut sensor = SampledRegressor::start(Full::<3>, sampling, &theta, y);
+    acc += sensor.update(&(theta * lit(1.1)), y * lit(0.9)).measurement;
+    if let Ok(field) = QuadraticField::try_new(SMatrix::identity(), theta, y) {
+        acc += field.value(&(theta * lit(2.0)));
+        if let Ok(eta) = Full::<3>.parameters(&field)
+            && let Ok(source) = Full::<3>.recover(&eta)
+        {
+            acc += source.position.sum();
+        }
+    }
+    acc
+}
+
 /// Exercises the geometry and every law in `f32` and returns a checksum.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f32(x: f32, y: f32, z: f32) -> f32 {
-    check(Vector3::new(x, y, z))
+    check(Vector3::new(x, y, z)) + estimators(Vector3::new(x, y, z), x * y)
 }
 
 /// The same in `f64`.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f64(x: f64, y: f64, z: f64) -> f64 {
-    check(Vector3::new(x, y, z))
+    check(Vector3::new(x, y, z)) + estimators(Vector3::new(x, y, z), x * y)
 }
 
 #[panic_handler]
