@@ -34,7 +34,7 @@ pub struct FilteredEstimate<T: Real, E, const P: usize> {
 /// gives it the inner estimates).
 ///
 /// # Examples
-/// An agent at rest learns nothing; one moving along `x` sees `z = φᵀη`:
+/// One agent moving along `x`: its filtered regression satisfies `z = φᵀη` all along.
 /// ```
 /// use formation_consensus::estimation::{ConsensusEstimator, Filtered, FilterPole, Full, Parametrization, QuadraticField};
 /// use formation_consensus::linear::SingleIntegrator;
