@@ -18,18 +18,6 @@
 //! ([`drift_perturbation_bound`]). Under collective PE the unperturbed network
 //! contracts `V = ½‖η̃‖²` by `1 − γ₁` over every window `T₀` (Theorem 4.1) and never
 //! expands it, so `‖η̃‖` ends within [`drift_tracking_bound`] `= O(ε)`.
-//!
-//! # Misprints
-//! * (4.81) prints the error dynamics with `+γφᵢφᵢᵀη̃ᵢ`: with either sign convention of
-//!   `η̃` the data term must be `−γφᵢφᵢᵀη̃ᵢ`, as in (4.15); and the perturbation
-//!   enters through the regressor, `γφᵢαᵢ` (filtered), not as `α(ε)` added to the
-//!   rate. The implementable law is (4.14) itself,
-//!   `η̂̇ᵢ = −γφᵢ(φᵢᵀη̂ᵢ − zᵢ) + Σⱼaᵢⱼ(η̂ⱼ − η̂ᵢ)`.
-//! * (4.80) bounds `α` with `m ε (δ + M)` from per-coordinate bounds; with Euclidean
-//!   norms the `m` drops. (4.82) adds the bound of the vector `θ̇*` to that of the
-//!   scalar `α`; the bound above keeps them apart.
-//! * Remark 4.2 writes `‖θ̇ᵢ*‖ ≤ εᵢ` and `|θᵢ| ≤ δᵢ` for the source bounds: they are
-//!   bounds on `θ*`, not on the agents' positions.
 
 use formation_law::Real;
 
@@ -40,6 +28,18 @@ use super::parametrization::Isotropic;
 /// The drifting-source estimator of one agent in ℝᴺ: the consensus estimator (4.14)
 /// fed by the isotropic regression (4.78)–(4.79); its estimate of `θ*` is the inner
 /// estimate.
+///
+/// # Misprints
+/// * (4.81) prints the error dynamics with `+γφᵢφᵢᵀη̃ᵢ`: with either sign convention of
+///   `η̃` the data term must be `−γφᵢφᵢᵀη̃ᵢ`, as in (4.15); and the perturbation
+///   enters through the regressor, `γφᵢαᵢ` (filtered), not as `α(ε)` added to the
+///   rate. The implementable law is (4.14) itself,
+///   `η̂̇ᵢ = −γφᵢ(φᵢᵀη̂ᵢ − zᵢ) + Σⱼaᵢⱼ(η̂ⱼ − η̂ᵢ)`.
+/// * (4.80) bounds `α` with `m ε (δ + M)` from per-coordinate bounds; with Euclidean
+///   norms the `m` drops. (4.82) adds the bound of the vector `θ̇*` to that of the
+///   scalar `α`; the bound above keeps them apart.
+/// * Remark 4.2 writes `‖θ̇ᵢ*‖ ≤ εᵢ` and `|θᵢ| ≤ δᵢ` for the source bounds: they are
+///   bounds on `θ*`, not on the agents' positions.
 pub type DriftingSource<T, const N: usize> =
     Filtered<T, Isotropic<N>, ConsensusEstimator<T, N>, N, N>;
 

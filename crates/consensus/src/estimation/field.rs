@@ -6,16 +6,6 @@
 //! ```
 //! with the source at `θ*` \[m\], the symmetric matrix `H` \[u/m²\] and the offset
 //! `c₁` \[u\] (`u` is the unit of the measured quantity).
-//!
-//! # Misprints
-//! * (4.3) writes the measurement as `Dᵢ = F(θᵢ)` and (4.4) then differentiates
-//!   `Dᵢ²` as if `Dᵢ` were a distance, so that `2DᵢḊᵢ = 2θ̃̇ᵢᵀHθ̃ᵢ` holds only for
-//!   `Dᵢ² = F(θᵢ)`. The model implemented is the one (4.5)–(4.10) use:
-//!   `yᵢ = F(θᵢ)` and `ẏᵢ = ΦᵢᵀΞ`, the constant `c₁` (and `θ*ᵀHθ*`) removed by the
-//!   high-pass filter `s/(s + a)`.
-//! * The text calls `H` "the Hessian matrix of the field (`∇²F = H`)"; with (4.1) the
-//!   second derivative of `F` is `2H`. This crate keeps the thesis' name: the
-//!   *Hessian* of a field is its `H`.
 
 use core::fmt;
 
@@ -122,6 +112,16 @@ impl core::error::Error for FieldError {}
 /// assert_eq!(field.value(&Vector2::new(2.0, -1.0)), 5.0); // a·1² + c₁
 /// # Ok::<(), formation_consensus::estimation::FieldError>(())
 /// ```
+///
+/// # Misprints
+/// * (4.3) writes the measurement as `Dᵢ = F(θᵢ)` and (4.4) then differentiates
+///   `Dᵢ²` as if `Dᵢ` were a distance, so that `2DᵢḊᵢ = 2θ̃̇ᵢᵀHθ̃ᵢ` holds only for
+///   `Dᵢ² = F(θᵢ)`. The model implemented is the one (4.5)–(4.10) use:
+///   `yᵢ = F(θᵢ)` and `ẏᵢ = ΦᵢᵀΞ`, the constant `c₁` (and `θ*ᵀHθ*`) removed by the
+///   high-pass filter `s/(s + a)`.
+/// * The text calls `H` "the Hessian matrix of the field (`∇²F = H`)"; with (4.1) the
+///   second derivative of `F` is `2H`. This crate keeps the thesis' name: the
+///   *Hessian* of a field is its `H`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuadraticField<T: Real, const N: usize> {
     hessian: SMatrix<T, N, N>,

@@ -23,16 +23,6 @@
 //! For `N = 2` the full parametrization is the example (4.10): with
 //! `f = a(x − x*)² + b(y − y*)² + 2c(x − x*)(y − y*)`,
 //! `η = [a, c, b, −2ax* − 2cy*, −2by* − 2cx*]` and `ψ = [x², 2xy, y², x, y]`.
-//!
-//! # Misprints
-//! * (4.8) lists the diagonal regressor as `d/dt(θᵢ,₁θᵢ,₁), …, d/dt(θᵢ,ₙθᵢ,ₘ)`: it is
-//!   `d/dt θᵢ,ₖ²` for `k = 1 … m`, matching its `Ξ`.
-//! * (4.7) filters `Dᵢ²`; with the adopted model `yᵢ = F(θᵢ)` (see
-//!   [`QuadraticField`]) it filters `yᵢ`.
-//!
-//! Remark 4.1 suggests diagonalizing `H` "by choosing appropriate coordinates": that
-//! needs the eigenvectors of the unknown `H`, so the diagonal form is only for fields
-//! known to be axis-aligned. [`Full`] covers any symmetric `H`.
 
 use core::fmt;
 
@@ -119,6 +109,10 @@ impl core::error::Error for RecoverError {}
 /// assert!((source.position - Vector2::new(1.0, -1.0)).norm() < 1e-14);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// # Misprints
+/// * (4.7) filters `Dᵢ²`; with the adopted model `yᵢ = F(θᵢ)` (see
+///   [`QuadraticField`]) it filters `yᵢ`.
 pub trait Parametrization<T: Real, const N: usize, const P: usize>: Copy {
     /// `ψ(θ)`: the static regressor at the position `θ` \[m\].
     fn regressor(&self, position: &SVector<T, N>) -> SVector<T, P>;
@@ -150,6 +144,14 @@ pub struct Full<const N: usize>;
 
 /// A diagonal `H`: the parametrization (4.8) with `P = 2N` parameters
 /// `[H₁₁, …, Hₘₘ, −2H₁₁θ₁*, …, −2Hₘₘθₘ*]`.
+///
+/// Remark 4.1 suggests diagonalizing `H` "by choosing appropriate coordinates": that
+/// needs the eigenvectors of the unknown `H`, so the diagonal form is only for fields
+/// known to be axis-aligned. [`Full`] covers any symmetric `H`.
+///
+/// # Misprints
+/// * (4.8) lists the diagonal regressor as `d/dt(θᵢ,₁θᵢ,₁), …, d/dt(θᵢ,ₙθᵢ,ₘ)`: it is
+///   `d/dt θᵢ,ₖ²` for `k = 1 … m`, matching its `Ξ`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Diagonal<const N: usize>;
 

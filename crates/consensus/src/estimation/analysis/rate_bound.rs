@@ -25,25 +25,6 @@
 //! ```
 //! The state's `x` is not known in advance, so the guarantee is the worst case over
 //! `x ∈ [0, 1]` ([`RateBound::contraction`]).
-//!
-//! # Misprints
-//! * (4.58)–(4.61) divide by `Δ` where the step from (4.56) gives `1 + Δ`:
-//!   `V(t+T₀) − V(t) ≤ −(…)‖η̃‖² + Δ (V(t) − V(t + T₀))`. With `1/Δ` the promised
-//!   contraction grows without bound as `T₀ → 0` (and exceeds 1, impossible for
-//!   `V ≥ 0`); simulated networks contract less than the printed bound promises
-//!   (a test shows one).
-//! * (4.35), (4.39), (4.42), (4.53)–(4.56) drop the `Γ` that (4.19) puts in front of
-//!   the consensus term: every `λₙ`-term of `Δ`, `D₂` carries `λ_max(Γ)²`.
-//! * (4.57) has `m'²` in its first entry and no `β²` in its second; re-derived above.
-//! * The other constants of the print (the extra halves, `2β²T₀²λₙ` in (4.42), the
-//!   factor 2 of `‖η̃‖² ≥ 2λ_min(Γ)V`) are only conservative; the bound above keeps
-//!   the sharper ones. The cross term `2√n β₀T₀x√(1 − x²)` is the print's (valid;
-//!   `2β₀T₀x√(1 − x²)` would also hold).
-//! * (4.61) writes `V(t + T₀) − V(t) = −γ₁V(t)` for `≤`, and Theorem 4.1 cites (4.14)
-//!   where its proof is for (4.19) (of which (4.14) is the case `Γ = I`, `m = 1`,
-//!   regressors `√γ φᵢ`); it is the error `η̃`, not `η̂`, that converges to 0.
-//! * (4.68) is the crossing with `b` the `x²` coefficient of the excitation term
-//!   (`b + a` in the notation of (4.62)): see [`MaxForm`].
 
 use super::curves::{MaxForm, SumForm, Worst};
 use super::error::BoundError;
@@ -91,6 +72,25 @@ pub struct RateBoundInputs {
 /// assert!(bound.gamma1(bound.max_form().worst().x) <= gamma);
 /// # Ok::<(), formation_consensus::estimation::analysis::BoundError>(())
 /// ```
+///
+/// # Misprints
+/// * (4.58)–(4.61) divide by `Δ` where the step from (4.56) gives `1 + Δ`:
+///   `V(t+T₀) − V(t) ≤ −(…)‖η̃‖² + Δ (V(t) − V(t + T₀))`. With `1/Δ` the promised
+///   contraction grows without bound as `T₀ → 0` (and exceeds 1, impossible for
+///   `V ≥ 0`); simulated networks contract less than the printed bound promises
+///   (a test shows one).
+/// * (4.35), (4.39), (4.42), (4.53)–(4.56) drop the `Γ` that (4.19) puts in front of
+///   the consensus term: every `λₙ`-term of `Δ`, `D₂` carries `λ_max(Γ)²`.
+/// * (4.57) has `m'²` in its first entry and no `β²` in its second; re-derived above.
+/// * The other constants of the print (the extra halves, `2β²T₀²λₙ` in (4.42), the
+///   factor 2 of `‖η̃‖² ≥ 2λ_min(Γ)V`) are only conservative; the bound above keeps
+///   the sharper ones. The cross term `2√n β₀T₀x√(1 − x²)` is the print's (valid;
+///   `2β₀T₀x√(1 − x²)` would also hold).
+/// * (4.61) writes `V(t + T₀) − V(t) = −γ₁V(t)` for `≤`, and Theorem 4.1 cites (4.14)
+///   where its proof is for (4.19) (of which (4.14) is the case `Γ = I`, `m = 1`,
+///   regressors `√γ φᵢ`); it is the error `η̃`, not `η̂`, that converges to 0.
+/// * (4.68) is the crossing with `b` the `x²` coefficient of the excitation term
+///   (`b + a` in the notation of (4.62)): see [`MaxForm`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RateBound {
     p: RateBoundInputs,
