@@ -1,13 +1,13 @@
 //! No-panic wrappers of the distributed estimators of `formation_consensus::estimation`
-//! (Section 4.2): the selfish (4.11), consensus (4.14), normalized (4.19),
-//! two-time-scale (4.70)–(4.71) and recorded-data (4.74) laws on a regression, and the
+//! (Section 4.2): the selfish (4.11), consensus (4.14), normalized (4.19), PI average
+//! (4.69), two-time-scale (4.70)–(4.71) and recorded-data (4.74) laws on a regression, and the
 //! filtered front-end with the full planar (4.10), full spatial, diagonal (4.8) and
 //! isotropic (4.78) parametrizations, in `f32` and `f64`.
 
 use formation_consensus::estimation::{
     AverageTracking, ConsensusEstimator, DataMemory, Diagonal, DriftingSource, FilterPole,
-    Filtered, FilteredEstimate, Full, Isotropic, NormalizedConsensus, RecordedData, Regression,
-    Selfish, TwoTimeScale,
+    Filtered, FilteredEstimate, Full, Isotropic, NormalizedConsensus, PiAverage, PiState,
+    RecordedData, Regression, Selfish, TwoTimeScale,
 };
 use formation_law::{AgentLaw, Neighbor, Output};
 use nalgebra::{SMatrix, SVector};
@@ -33,7 +33,7 @@ macro_rules! wrap {
 
 macro_rules! wrappers {
     ($t:ty, $selfish:ident, $consensus:ident, $normalized:ident, $two:ident, $recorded:ident,
-     $full2:ident, $full3:ident, $diag:ident, $drift:ident) => {
+     $full2:ident, $full3:ident, $diag:ident, $drift:ident, $pi:ident) => {
         wrap!($selfish, $t, Selfish<$t, 5>);
         wrap!($consensus, $t, ConsensusEstimator<$t, 5>);
         wrap!($normalized, $t, NormalizedConsensus<$t, 5>);
@@ -43,6 +43,7 @@ macro_rules! wrappers {
         wrap!($full3, $t, Filtered<$t, Full<3>, NormalizedConsensus<$t, 9>, 3, 9>);
         wrap!($diag, $t, Filtered<$t, Diagonal<3>, TwoTimeScale<$t, 6>, 3, 6>);
         wrap!($drift, $t, DriftingSource<$t, 2>);
+        wrap!($pi, $t, PiAverage<$t, 5>);
     };
 }
 
@@ -56,7 +57,8 @@ wrappers!(
     full2_f64,
     full3_f64,
     diag_f64,
-    drift_f64
+    drift_f64,
+    pi_f64
 );
 wrappers!(
     f32,
@@ -68,7 +70,8 @@ wrappers!(
     full2_f32,
     full3_f32,
     diag_f32,
-    drift_f32
+    drift_f32,
+    pi_f32
 );
 
 /// Opaque values, so nothing is constant-folded away.
@@ -79,7 +82,7 @@ fn opaque<T>(x: T) -> T {
 /// Every wrapper of one type on opaque inputs, three neighbours each; a checksum.
 macro_rules! drive_type {
     ($t:ty, $selfish:ident, $consensus:ident, $normalized:ident, $two:ident, $recorded:ident,
-     $full2:ident, $full3:ident, $diag:ident, $drift:ident) => {{
+     $full2:ident, $full3:ident, $diag:ident, $drift:ident, $pi:ident) => {{
         let (Ok(selfish), Ok(consensus), Ok(normalized), Ok(two), Ok(pole)) = (
             Selfish::<$t, 5>::try_new(1.0),
             ConsensusEstimator::<$t, 5>::try_new(1.0),
@@ -195,6 +198,16 @@ macro_rules! drive_type {
             .estimate_rate
             .inner
             .x;
+        let pi = opaque(PiAverage::<$t, 5>::new());
+        let ps: PiState<$t, 5> = opaque(PiState::default());
+        let np = [Neighbor {
+            weight: 1.0,
+            message: pi.broadcast(&(), &ps),
+        }; 3];
+        acc += $pi(&pi, t, &(), &e, &ps, opaque(&np[..]))
+            .estimate_rate
+            .proportional
+            .x;
         f64::from(acc)
     }};
 }
@@ -210,7 +223,8 @@ fn drive_f32() -> f64 {
         full2_f32,
         full3_f32,
         diag_f32,
-        drift_f32
+        drift_f32,
+        pi_f32
     )
 }
 
@@ -225,7 +239,8 @@ fn drive_f64() -> f64 {
         full2_f64,
         full3_f64,
         diag_f64,
-        drift_f64
+        drift_f64,
+        pi_f64
     )
 }
 

@@ -164,8 +164,8 @@ fn check<T: Real>(w: Vector3<T>) -> T {
 fn estimators<T: formation_law::Real>(theta: Vector3<T>, y: T) -> T {
     use formation_consensus::estimation::{
         ConsensusEstimator, DataMemory, Diagonal, DiscreteFilter, FilterPole, Filtered, Full,
-        Isotropic, NormalizedConsensus, Parametrization, QuadraticField, RecordedData, Regression,
-        SampledRegressor, Selfish, TwoTimeScale,
+        Isotropic, NormalizedConsensus, Parametrization, PiAverage, PiState, QuadraticField,
+        RecordedData, Regression, SampledRegressor, Selfish, TwoTimeScale,
     };
     use formation_law::{AgentLaw, Neighbor};
     use formation_so3::nalgebra::{SMatrix, SVector, Vector2};
@@ -243,6 +243,17 @@ fn estimators<T: formation_law::Real>(theta: Vector3<T>, y: T) -> T {
         .output(T::zero(), &p2, &y, &e, &n2)
         .estimate_rate
         .inner
+        .sum();
+    let pi = PiAverage::<T, 5>::new();
+    let ps = PiState::default();
+    let np = [Neighbor {
+        weight: T::one(),
+        message: pi.broadcast(&(), &ps),
+    }; 2];
+    acc += pi
+        .output(T::zero(), &(), &eta, &ps, &np)
+        .estimate_rate
+        .proportional
         .sum();
     let mut sensor = SampledRegressor::start(Full::<3>, sampling, &theta, y);
     acc += sensor.update(&(theta * lit(1.1)), y * lit(0.9)).measurement;

@@ -1,6 +1,7 @@
 //! The two-time-scale estimator (4.70)–(4.73): each agent's tracked average stays within
 //! `O(ε)` of the network average of the local estimates, and the estimates converge to
-//! the true parameters although no agent alone is excited.
+//! the true parameters although no agent alone is excited. And its building block, the
+//! PI average consensus of Lemma 4.1 (4.69).
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] functions
 #![allow(
     clippy::cast_possible_truncation,
@@ -11,7 +12,10 @@
 mod common;
 
 use common::{Network, still};
-use formation_consensus::estimation::{AverageTracking, Observed, Regression, TwoTimeScale};
+use formation_consensus::estimation::analysis::pi_average_equilibrium;
+use formation_consensus::estimation::{
+    AverageTracking, Observed, PiAverage, PiObserved, PiState, Regression, TwoTimeScale,
+};
 use formation_consensus::graph::Graph;
 use formation_law::Real;
 use nalgebra::SVector;
@@ -123,3 +127,76 @@ fn two_time_scale_lyapunov_function_never_increases_from_the_slow_manifold_f32()
     assert!(!r.rose);
     assert!(r.error < 0.05, "{}", r.error);
 }
+
+macro_rules! pi_average_converges {
+    ($name:ident, $t:ty, $tol:expr) => {
+        #[test]
+        fn $name() {
+            // five agents on a ring, constant inputs: every z → ū, and W never rises
+            // (beyond the held-message discretization while Ẇ = −z̃ᵀ(I + L)z̃ touches 0)
+            let graph = Graph::ring(5);
+            let inputs: Vec<SVector<$t, 2>> = (0..5)
+                .map(|i| {
+                    SVector::<$t, 2>::new(<$t>::from(i as u8), 1.0 - <$t>::from(i as u8) * 0.5)
+                })
+                .collect();
+            let (mean, nu) = pi_average_equilibrium(
+                &graph,
+                &inputs.iter().map(|u| u.map(f64::from)).collect::<Vec<_>>(),
+                &SVector::zeros(),
+            )
+            .unwrap();
+            let law = PiAverage::<$t, 2>::new();
+            let mut net = Network::<$t, _, 1>::new(
+                graph,
+                vec![law; 5],
+                vec![SVector::zeros(); 5],
+                vec![PiState::default(); 5],
+                |_| (),
+            );
+            // ν* with the current mean of ν: (4.69) keeps it, the held-message exchange
+            // only to O(h²) per step
+            let observed = |net: &Network<$t, PiAverage<$t, 2>, 1>| {
+                let nu_mean = net
+                    .estimates
+                    .iter()
+                    .map(|s| s.integral)
+                    .sum::<SVector<$t, 2>>()
+                    / 5.0;
+                net.figures(&law, |i| PiObserved {
+                    state: net.estimates[i],
+                    average: mean.map(|x| x as $t),
+                    integral_equilibrium: nu[i].map(|x| x as $t) + nu_mean,
+                })
+                .lyapunov
+            };
+            let mut last = observed(&net);
+            // the rounding floor of the states, relative to the start
+            let floor = last * (64.0 * <$t>::eps()).powi(2);
+            for _ in 0..6000 {
+                net.step(0.01, still, |i, _| inputs[i], |_, _| false);
+                let w = observed(&net);
+                let slack = (64.0 * <$t>::eps()).max(1e-9);
+                assert!(w <= last * (1.0 + slack) + floor, "W rose: {last} → {w}");
+                last = w;
+            }
+            for s in &net.estimates {
+                assert!(
+                    (s.proportional - mean.map(|x| x as $t)).norm() < $tol,
+                    "{}",
+                    s.proportional
+                );
+            }
+        }
+    };
+}
+pi_average_converges!(
+    pi_average_states_converge_to_the_average_of_the_inputs_f64,
+    f64,
+    1e-9
+);
+pi_average_converges!(
+    pi_average_states_converge_to_the_average_of_the_inputs_f32,
+    f32,
+    1e-4
+);

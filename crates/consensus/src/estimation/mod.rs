@@ -18,6 +18,7 @@
 //! | [`Selfish`] | (4.11) | each agent alone |
 //! | [`ConsensusEstimator`] | (4.14)–(4.18) | gradient + consensus |
 //! | [`NormalizedConsensus`] | (4.19)–(4.21) | normalized, gain matrix `Γ` |
+//! | [`PiAverage`] | (4.69) | PI average consensus of constant inputs (Lemma 4.1) |
 //! | [`TwoTimeScale`] | (4.70)–(4.73) | consensus first: dynamic average consensus on the fast scale |
 //! | [`RecordedData`], [`DataMemory`] | (4.74)–(4.77) | concurrent learning with recorded samples |
 //! | [`DriftingSource`] | (4.78)–(4.82) | a slowly drifting source |
@@ -73,6 +74,7 @@ mod filter;
 mod filtered;
 mod normalized;
 mod parametrization;
+mod pi_average;
 mod recorded;
 mod regression;
 mod selfish;
@@ -88,6 +90,7 @@ pub use filter::{DiscreteFilter, FilterPole, FilterState, SampledRegressor};
 pub use filtered::{Filtered, FilteredEstimate};
 pub use normalized::NormalizedConsensus;
 pub use parametrization::{Diagonal, Full, Isotropic, Parametrization, RecoverError, Source};
+pub use pi_average::{PiAverage, PiObserved, PiState, PiSums};
 pub use recorded::{DataMemory, RecordedData};
 pub use regression::{EstimationSums, Observed, Regression};
 pub use selfish::Selfish;

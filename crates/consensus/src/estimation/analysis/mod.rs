@@ -11,6 +11,7 @@
 //! | [`RateBound`] | `γ₁ = λ_min(Γ)γ₂γ₃`, `Δ` (4.57)–(4.61), re-derived |
 //! | [`SumForm`], [`MaxForm`] | `γ'₁(x)` (4.62) and `γ₂`-shaped bounds, worst cases (4.63)–(4.68), curves of Figs. 4.1–4.4 |
 //! | [`laplacian_extremes`] | `λ₂`, `λₙ` |
+//! | [`pi_average_equilibrium`] | the equilibrium of (4.69), for its certificate |
 //!
 //! Everything here is `f64` and allocates; the per-agent laws need none of it.
 
@@ -32,5 +33,5 @@ pub use excitation::{Excitation, collective_excitation, excitation};
 pub use rate_bound::{RateBound, RateBoundInputs};
 pub use spectrum::{
     LaplacianExtremes, block_laplacian_rate, constant_regressor_rate, laplacian_extremes,
-    normalized_constant_regressor_rate, recorded_rank, recorded_rate,
+    normalized_constant_regressor_rate, pi_average_equilibrium, recorded_rank, recorded_rate,
 };

@@ -282,6 +282,60 @@ pub fn recorded_rank<const P: usize>(samples: &[SVector<f64, P>]) -> Result<usiz
     Ok(sv.iter().filter(|&&s| s > tol).count())
 }
 
+/// The equilibrium of the PI average consensus (4.69) for constant inputs `uᵢ`: the
+/// average `ū` and each agent's integral state `ν*ᵢ`, the solution of `L ν* = u − ū 1`
+/// with the mean `ν̄` of the initial integral states (which (4.69) keeps).
+///
+/// # Errors
+/// [`SpectrumError::LengthMismatch`] unless there is one input per agent;
+/// [`SpectrumError::NotFinite`] for a NaN input.
+///
+/// # Examples
+/// ```
+/// use formation_consensus::estimation::analysis::pi_average_equilibrium;
+/// use formation_consensus::graph::Graph;
+/// use nalgebra::Vector1;
+/// let (mean, nu) = pi_average_equilibrium(&Graph::line(2), &[Vector1::new(0.0), Vector1::new(2.0)], &Vector1::zeros())?;
+/// assert!((mean.x - 1.0).abs() < 1e-12);
+/// assert!((nu[1].x - nu[0].x - 1.0).abs() < 1e-12); // L ν* = u − ū 1 = (−1, 1)
+/// # Ok::<(), formation_consensus::estimation::analysis::SpectrumError>(())
+/// ```
+pub fn pi_average_equilibrium<const P: usize>(
+    graph: &Graph,
+    inputs: &[SVector<f64, P>],
+    integral_mean: &SVector<f64, P>,
+) -> Result<(SVector<f64, P>, Vec<SVector<f64, P>>), SpectrumError> {
+    check_regressors(graph, inputs).map_err(|e| match e {
+        SpectrumError::LengthMismatch {
+            expected, found, ..
+        } => SpectrumError::LengthMismatch {
+            what: "inputs",
+            expected,
+            found,
+        },
+        other => other,
+    })?;
+    let n = graph.len();
+    if n == 0 {
+        return Err(SpectrumError::Empty);
+    }
+    let mean = inputs.iter().sum::<SVector<f64, P>>() / super::count(n);
+    let pinv = graph
+        .laplacian()
+        .pseudo_inverse(1e-12)
+        .map_err(|_| SpectrumError::Empty)?;
+    let nu = (0..n)
+        .map(|i| {
+            let mut v = *integral_mean;
+            for (j, u) in inputs.iter().enumerate() {
+                v += (u - mean) * pinv[(i, j)];
+            }
+            v
+        })
+        .collect();
+    Ok((mean, nu))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
