@@ -5,6 +5,9 @@
 //! `torque_input_dependent`, and `TrackingLaw` through `AgentLaw::output`) contain no
 //! panic path, for `f32` and `f64`.
 //!
+//! So are the distributed estimators of `formation_consensus::estimation`
+//! (`estimation.rs`) and the linear consensus law (`consensus.rs`).
+//!
 //! Every wrapper below carries `#[no_panic]`: if the optimizer cannot remove every
 //! path to a panic from the wrapped function, linking this binary fails. Build with
 //! `cargo build --release` (the check needs optimization). Building with
@@ -12,6 +15,7 @@
 
 use formation_so3::rigid_body::AgentLaw;
 mod consensus;
+mod estimation;
 
 use formation_so3::rigid_body::{AttitudeNeighbor, Output, RigidBodyState, neighbor};
 use formation_so3::sync::{
@@ -491,8 +495,17 @@ fn main() {
         g32
     );
     // Synchronized agents: every torque is zero; on the reference, so is every moment.
+    // The consensus commands are zero at consensus; the estimators' checksum is finite.
     let g = consensus::drive();
+    let h = estimation::drive();
     std::process::exit(i32::from(
-        a != 0.0 || b != 0.0 || c != 0.0 || d != 0.0 || e != 0.0 || f != 0.0 || g != 0.0,
+        a != 0.0
+            || b != 0.0
+            || c != 0.0
+            || d != 0.0
+            || e != 0.0
+            || f != 0.0
+            || g != 0.0
+            || !h.is_finite(),
     ));
 }

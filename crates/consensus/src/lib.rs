@@ -10,6 +10,7 @@
 //! | [`graph`] (std) | undirected and directed weighted graphs, generators, Laplacians, spanning trees |
 //! | [`spectrum`] (std) | Laplacian eigenvalues: all (dense), `λ₂` and the Fiedler vector, `λₙ` (sparse) |
 //! | [`linear`] | single integrators `ẋᵢ = uᵢ` in ℝᴺ under `uᵢ = −Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
+//! | [`estimation`] | distributed source localization (Section 4.2): field, filters, estimators; analysis with std |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -19,6 +20,7 @@ compile_error!(
     "formation-consensus needs the `std` or the `libm` feature for floating-point functions"
 );
 
+pub mod estimation;
 #[cfg(feature = "std")]
 pub mod graph;
 pub mod linear;

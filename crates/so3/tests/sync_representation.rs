@@ -7,7 +7,7 @@ mod harness;
 
 use formation_so3::SO3;
 use formation_so3::attitude_error::AntipodalPolicy;
-use formation_so3::rigid_body::{AgentLaw, AttitudeNeighbor, Neighbor, RigidBodyState, neighbor};
+use formation_so3::rigid_body::{AgentLaw, RigidBodyState};
 use formation_so3::sync::*;
 use harness::*;
 use nalgebra::{Matrix3, Vector3};
