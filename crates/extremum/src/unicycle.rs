@@ -2,8 +2,10 @@
 //! `ẋ = U cos θ`, `ẏ = U sin θ`, `θ̇ = ω`, steered by the turning rate `ω` \[rad/s\].
 //!
 //! With a constant turning rate the vehicle runs round a circle of radius `U/|ω|`.
-
-use core::fmt;
+//!
+//! The laws: [`HeadingConsensus`] (a common turning rate, synchronized headings) and
+//! [`SourceSeeking`], the cooperative source seeking of Section 4.4 (4.118)–(4.120),
+//! whose averaged orbit (4.128) and its stability are in [`orbit`].
 
 use formation_law::{AgentLaw, Certificate, Circle, Figures, Neighbor, Output, Plant, Real};
 use nalgebra::Vector2;
@@ -18,66 +20,17 @@ pub struct Unicycle<T> {
     speed: T,
 }
 
-/// A parameter a constructor refused.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub enum ParameterError {
-    /// The value must be finite and positive.
-    NotPositive {
-        /// The parameter's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// The value must be finite.
-    NotFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-    },
-}
+pub use crate::ParameterError;
+pub use crate::cooperative::{
+    CostPoint, FormationCost, SeekingFilters, SeekingMessage, SeekingSums, SeekingView,
+    SignalFilter, SourceSeekingError,
+};
+pub use seeking::{SourceSeeking, SourceSeekingBuilder};
 
-impl fmt::Display for ParameterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NotPositive { name, value } => {
-                write!(f, "{name} = {value}, expected a finite value > 0")
-            }
-            Self::NotFinite { name, value } => {
-                write!(f, "{name} = {value}, expected a finite value")
-            }
-        }
-    }
-}
+use crate::error::{finite, positive, to_f64};
 
-impl core::error::Error for ParameterError {}
-
-fn to_f64<T: Real>(x: T) -> f64 {
-    nalgebra::try_convert(x).unwrap_or(f64::NAN)
-}
-
-fn positive<T: Real>(name: &'static str, x: T) -> Result<T, ParameterError> {
-    if x.is_finite() && x > T::zero() {
-        Ok(x)
-    } else {
-        Err(ParameterError::NotPositive {
-            name,
-            value: to_f64(x),
-        })
-    }
-}
-
-fn finite<T: Real>(name: &'static str, x: T) -> Result<T, ParameterError> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(ParameterError::NotFinite {
-            name,
-            value: to_f64(x),
-        })
-    }
-}
+pub mod orbit;
+mod seeking;
 
 impl<T: Real> Unicycle<T> {
     /// A unicycle at forward speed `U > 0` \[m/s\].

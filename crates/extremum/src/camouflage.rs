@@ -1,0 +1,147 @@
+//! Motion camouflage (Section 4.6): a chaser that closes on an evader while the line of
+//! sight between them keeps its direction, so the evader sees no motion of the chaser
+//! across its field of view.
+//!
+//! With `r̂ = r_c − r_e` the relative position and `ṙ̂` the relative velocity, the
+//! alignment and the index (4.131)–(4.134)
+//! ```text
+//! P = r̂ᵀṙ̂ / (‖r̂‖ ‖ṙ̂‖) = (d/dt ‖r̂‖) / ‖ṙ̂‖,      I = 1 − P²
+//! ```
+//! measure the deviation from camouflage: `I = 0` when `ṙ̂` is parallel to `r̂`,
+//! approaching (`P = −1`, the chaser closes in) or receding (`P = +1`).
+//!
+//! | item | what |
+//! |---|---|
+//! | [`camouflage_index`] | `P` and `I` (4.131), with typed errors at capture and without relative motion |
+//! | [`CamouflageChaser`] | the analytic laws (4.139) (sign robust term) and (4.142)–(4.143) (smooth) |
+//! | [`bound`] | the gain (4.146), the comparison bound (4.149), the times (4.150)–(4.151) |
+//! | [`CamouflageSeeker`], [`SpatialCamouflageSeeker`] | camouflage by extremum seeking on the index, planar (Fig. 4.18) and spatial (Fig. 4.22) |
+//!
+//! The chaser measures the evader (its position and velocity: a camera and a range
+//! finder, or the evader's broadcast) as its exogenous input [`Target`]; the evader's
+//! plan `u_e` is unknown to it (Problem 4.3).
+
+use core::fmt;
+
+use formation_law::Real;
+use nalgebra::SVector;
+
+pub use chaser::{CamouflageChaser, CamouflageError, Pursuit, Robustness};
+pub use seeking::{
+    CamouflageCost, CamouflageFilter, CamouflageSeeker, CamouflageSeekerBuilder,
+    SpatialCamouflageSeeker, SpatialCamouflageSeekerBuilder, SpatialPursuit,
+};
+
+pub mod bound;
+mod chaser;
+mod seeking;
+
+/// What the chaser measures of the evader.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target<T, const N: usize> {
+    /// The evader's position `r_e` \[m\].
+    pub position: SVector<T, N>,
+    /// The evader's velocity `ṙ_e` \[m/s\].
+    pub velocity: SVector<T, N>,
+}
+
+/// The alignment `P` and the index `I = 1 − P²` of (4.131), (4.134).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CamouflageMeasure<T> {
+    /// `P ∈ [−1, 1]`: `−1` approaching along the line of sight, `+1` receding.
+    pub alignment: T,
+    /// `I = 1 − P² ∈ [0, 1]`, computed as `‖r̂ × ṙ̂‖² / (‖r̂‖² ‖ṙ̂‖²)` (no cancellation
+    /// near camouflage, where `P² → 1`).
+    pub index: T,
+}
+
+/// The index is undefined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum CamouflageIndexError {
+    /// `r̂ = 0`: the chaser is at the evader (captured); there is no line of sight.
+    Coincident,
+    /// `ṙ̂ = 0`: no relative motion, (4.131) divides by zero.
+    NoRelativeMotion,
+    /// A component of `r̂` or `ṙ̂` is not finite.
+    NotFinite,
+}
+
+impl fmt::Display for CamouflageIndexError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Coincident => write!(f, "relative position = 0: no line of sight"),
+            Self::NoRelativeMotion => {
+                write!(
+                    f,
+                    "relative velocity = 0: the camouflage index is undefined"
+                )
+            }
+            Self::NotFinite => write!(f, "relative position or velocity not finite"),
+        }
+    }
+}
+
+impl core::error::Error for CamouflageIndexError {}
+
+/// `P` and `I` (4.131) from the relative position `r̂ = r_c − r_e` and velocity `ṙ̂`.
+///
+/// Each vector is scaled by its largest component first, so neither the norms nor
+/// the cross terms overflow or underflow.
+///
+/// # Errors
+/// [`CamouflageIndexError::Coincident`] for `r̂ = 0`,
+/// [`CamouflageIndexError::NoRelativeMotion`] for `ṙ̂ = 0`,
+/// [`CamouflageIndexError::NotFinite`].
+///
+/// # Examples
+/// ```
+/// use formation_extremum::camouflage::{camouflage_index, CamouflageIndexError};
+/// use nalgebra::Vector2;
+/// // closing straight in: P = −1, I = 0
+/// let m = camouflage_index(&Vector2::new(2.0, 0.0_f64), &Vector2::new(-1.0, 0.0))?;
+/// assert_eq!((m.alignment, m.index), (-1.0, 0.0));
+/// // crossing the line of sight: I = 1
+/// let m = camouflage_index(&Vector2::new(2.0, 0.0_f64), &Vector2::new(0.0, 3.0))?;
+/// assert_eq!((m.alignment, m.index), (0.0, 1.0));
+/// assert_eq!(camouflage_index(&Vector2::new(1.0, 0.0_f64), &Vector2::zeros()),
+///     Err(CamouflageIndexError::NoRelativeMotion));
+/// # Ok::<(), CamouflageIndexError>(())
+/// ```
+pub fn camouflage_index<T: Real, const N: usize>(
+    relative_position: &SVector<T, N>,
+    relative_velocity: &SVector<T, N>,
+) -> Result<CamouflageMeasure<T>, CamouflageIndexError> {
+    let (sr, sv) = (relative_position.amax(), relative_velocity.amax());
+    if !(sr.is_finite() && sv.is_finite())
+        || relative_position
+            .iter()
+            .chain(relative_velocity.iter())
+            .any(|x| !x.is_finite())
+    {
+        return Err(CamouflageIndexError::NotFinite);
+    }
+    if sr == T::zero() {
+        return Err(CamouflageIndexError::Coincident);
+    }
+    if sv == T::zero() {
+        return Err(CamouflageIndexError::NoRelativeMotion);
+    }
+    let r = relative_position / sr;
+    let v = relative_velocity / sv;
+    let (rr, vv) = (r.norm_squared(), v.norm_squared());
+    // Lagrange's identity: ‖r‖²‖v‖² − (r·v)² = Σ_{i<j} (rᵢvⱼ − rⱼvᵢ)².
+    let mut cross = T::zero();
+    for (i, (ri, vi)) in r.iter().zip(v.iter()).enumerate() {
+        for (rj, vj) in r.iter().zip(v.iter()).skip(i + 1) {
+            let c = *ri * *vj - *rj * *vi;
+            cross += c * c;
+        }
+    }
+    let denominator = rr * vv;
+    let p = r.dot(&v) / denominator.sqrt();
+    Ok(CamouflageMeasure {
+        alignment: p.max(-T::one()).min(T::one()),
+        index: (cross / denominator).min(T::one()),
+    })
+}
