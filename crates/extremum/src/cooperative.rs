@@ -109,8 +109,14 @@ impl From<ParameterError> for SourceSeekingError {
 }
 
 /// The filter states of one agent: the field signal's and the formation cost's
-/// low-passed parts (`wᵢ = eᵢ + f^ext` of (4.120), split in two, see
-/// [`Core::signals`]).
+/// low-passed parts (`wᵢ = eᵢ + f^ext` of (4.120), split in two).
+///
+/// The field part runs through the distributed filter (4.120), and its innovation is
+/// what the agent broadcasts; the formation part through the same filter without the
+/// consensus term: a neighbour's formation innovation depends on that neighbour's own
+/// neighbours' messages of the same exchange, which no single agent's message can
+/// carry. With no formation cost (`β = 0`, the averaged analysis (4.127)) the two are
+/// the thesis's filter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SeekingFilters<T> {
     /// The low-passed field reading.

@@ -76,7 +76,8 @@ pub struct Estimated<T, const N: usize> {
     pub source: SVector<T, N>,
 }
 
-/// Running sums of [`estimate_figures`]: `Σᵢ ‖θ̂ᵢ − θ*‖²` and `Σᵢ Σⱼ aᵢⱼ ‖θ̂ᵢ − θ̂ⱼ‖²`.
+/// Running sums of the estimation certificate: `Σᵢ ‖θ̂ᵢ − θ*‖²` and
+/// `Σᵢ Σⱼ aᵢⱼ ‖θ̂ᵢ − θ̂ⱼ‖²`.
 pub type EstimateSums<T> = (T, T);
 
 /// Adds agent `own`'s terms to the sums of the estimation Lyapunov function

@@ -1,6 +1,6 @@
 //! A closed-loop harness for tests, examples and benchmarks (feature `test-util`):
 //! networks of agents on a graph stepped with
-//! [`closed_loop_step`](formation_law::integrator::closed_loop_step), and a pursuit of
+//! [`formation_law::integrator::closed_loop_step`], and a pursuit of
 //! an evader whose plan the chaser does not know.
 //!
 //! Exchange timing: every step, each agent broadcasts from its state at the start of

@@ -4,7 +4,9 @@
 #![allow(
     clippy::unwrap_used,
     clippy::cast_possible_truncation,
-    clippy::cast_precision_loss
+    clippy::cast_precision_loss,
+    clippy::cast_sign_loss,
+    clippy::needless_range_loop
 )] // test helpers outside #[test] functions; f64 constants narrowed for the f32 runs
 
 use formation_consensus::linear::SingleIntegrator;
