@@ -1,9 +1,11 @@
 //! Links the core crates into a `#![no_std]` static library, as firmware would.
 //!
 //! Every law (the seven synchronization laws and the tracking law, plain and
-//! input-dependent) is called in `f32` and `f64`, so the build monomorphizes them all
-//! without std.
+//! input-dependent, and the extremum-seeking and camouflage laws) is called in `f32`
+//! and `f64`, so the build monomorphizes them all without std.
 #![no_std]
+
+mod extremum;
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
 use formation_so3::law::{Neighbor, RigidBodyState};
@@ -160,13 +162,13 @@ fn check<T: Real>(w: Vector3<T>) -> T {
 /// Exercises the geometry and every law in `f32` and returns a checksum.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f32(x: f32, y: f32, z: f32) -> f32 {
-    check(Vector3::new(x, y, z))
+    check(Vector3::new(x, y, z)) + extremum::check(x)
 }
 
 /// The same in `f64`.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f64(x: f64, y: f64, z: f64) -> f64 {
-    check(Vector3::new(x, y, z))
+    check(Vector3::new(x, y, z)) + extremum::check(x)
 }
 
 #[panic_handler]
