@@ -22,6 +22,32 @@
 //! | [`camouflage`] | motion camouflage: index (4.131), laws (4.139), (4.142), bounds (4.145)–(4.151), seeking (Fig. 4.18, 4.22) |
 //! | [`bessel`] | `J₀`, `J₁` for the averaged unicycle dynamics (4.126) |
 //! | `testing` (feature `test-util`) | a closed-loop harness stepping networks of agents |
+//!
+//! # Examples
+//! A unicycle at 0.1 m/s with the heading dither `sin(60t)` and its sensor 0.1 m ahead
+//! (Section 4.5) finds the maximum of `z = 1 − (x−1)² − 1.2(y−1)²` from 2.5 m away,
+//! reading the field at every Runge–Kutta stage:
+//! ```
+//! use formation_extremum::field::{Field, Quadratic};
+//! use formation_extremum::sensing::Sensed;
+//! use formation_extremum::unicycle::{SourceSeeking, Unicycle, UnicycleState};
+//! use formation_law::{Circle, integrator::closed_loop_step};
+//! use nalgebra::Vector2;
+//!
+//! let field = Quadratic::<f64, 2>::thesis_example();
+//! let law = SourceSeeking::builder(1.0, 60.0, 20.0, 1.0).sensor_offset(0.1).build()?;
+//! let mut x: UnicycleState<f64> = (Vector2::new(-1.5, 0.0), Circle(0.0));
+//! let mut filters = law.initial_estimate(&x, field.value(&law.sensor_point(&x)), &[]);
+//! let (vehicle, agent) = (Unicycle::try_new(0.1)?, Sensed::new(law, field));
+//! let h = 2e-3;
+//! for k in 0..40_000 {
+//!     let s = closed_loop_step(&vehicle, &agent, f64::from(k) * h, h, &x, &filters, &[],
+//!         |x| *x, |_| (), |_, turn| *turn);
+//!     (x, filters) = (s.state, s.estimate);
+//! }
+//! assert!((x.0 - Vector2::new(1.0, 1.0)).norm() < 1.0);
+//! # Ok::<(), Box<dyn core::error::Error>>(())
+//! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

@@ -213,6 +213,63 @@ mod tests {
         1e-3
     );
 
+    macro_rules! heading_potential {
+        ($name:ident, $t:ty) => {
+            /// Heading consensus on a line of three unicycles: the potential
+            /// V = ½ Σᵢ Σⱼ aᵢⱼ (1 − cos(θᵢ − θⱼ)) never increases, and the headings meet.
+            #[test]
+            fn $name() {
+                let plant = Unicycle::<$t>::try_new(0.5).unwrap();
+                let law = HeadingConsensus::<$t>::try_new(0.25, 1.0).unwrap();
+                let mut x: [UnicycleState<$t>; 3] = [
+                    (Vector2::zeros(), Circle(0.0)),
+                    (Vector2::new(1.0, 0.0), Circle(2.0)),
+                    (Vector2::new(2.0, 0.0), Circle(-1.0)),
+                ];
+                let h: $t = 0.01;
+                let mut last = <$t>::INFINITY;
+                for k in 0..2000_u16 {
+                    let msgs = x;
+                    let mut v = 0.0;
+                    for i in 0..3_usize {
+                        let heard: Vec<_> = [i.wrapping_sub(1), i + 1]
+                            .into_iter()
+                            .filter(|j| *j < 3)
+                            .map(|j| Neighbor {
+                                weight: 1.0,
+                                message: msgs[j],
+                            })
+                            .collect();
+                        law.accumulate(
+                            &mut v,
+                            &msgs[i],
+                            heard.iter().map(|n| (n.weight, &n.message)),
+                        );
+                        x[i] = closed_loop_step(
+                            &plant,
+                            &law,
+                            <$t>::from(k) * h,
+                            h,
+                            &msgs[i],
+                            &(),
+                            &heard,
+                            |x| *x,
+                            |_| (),
+                            |_, u| *u,
+                        )
+                        .state;
+                    }
+                    let v = law.figures(&v).lyapunov;
+                    assert!(v <= last + 1e-6, "V rose: {last} → {v}");
+                    last = v;
+                }
+                assert!(last < 1e-6, "V = {last}");
+            }
+        };
+    }
+    heading_potential!(heading_consensus_potential_never_increases_f64, f64);
+    heading_potential!(heading_consensus_potential_never_increases_f32, f32);
+
     #[test]
     fn bad_parameters_are_refused() {
         assert!(Unicycle::try_new(0.0_f64).is_err());

@@ -139,7 +139,7 @@ fn classic_es_bias_on_a_cubic_is_minus_a2_j3_over_8_j2() {
 /// estimate starts near the source THEN the estimation error decays at the averaged
 /// rate γ a²ω²/(2(k² + ω²)(α² + ω²)) derived from (4.96), (4.99).
 #[test]
-fn adaptive_es_error_decays_at_the_rate_derived_from_4_96_and_4_99() {
+fn adaptive_es_error_decays_at_the_averaged_rate_of_its_filtered_dither() {
     let (a, w, gamma, alpha, k): (f64, f64, f64, f64, f64) = (2.0, 20.0, 200.0, 1.0, 1.0);
     let source = Vector2::new(1.0, -0.5);
     let dither = Dither::try_new([
@@ -245,7 +245,7 @@ fn law_period_average(
 /// dither period THEN they equal the Bessel-function averages (4.126)–(4.127) as
 /// corrected (to quadrature accuracy).
 #[test]
-fn steering_averages_reduce_to_the_j0_j1_terms_of_4_126() {
+fn steering_averages_reduce_to_the_bessel_j0_j1_terms() {
     let p = OrbitParameters {
         speed: 0.1,
         amplitude: 1.3,
@@ -321,7 +321,7 @@ fn single_unicycle_distances(
 /// −0.2 s⁻¹, so the orbit settles within the 400 s run, while d ξ² stays well below
 /// the dither frequency on the orbit (ξ ≈ 2αqρ ≤ 0.06).
 #[test]
-fn single_unicycle_orbit_radius_matches_4_128_within_two_percent() {
+fn single_unicycle_orbit_radius_matches_the_averaged_orbit_within_2_percent() {
     for (c, d) in [(10.0, 300.0), (50.0, 1000.0)] {
         let p = OrbitParameters {
             speed: 0.1,

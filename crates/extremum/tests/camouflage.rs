@@ -107,7 +107,7 @@ fn start() -> (UnicycleState<f64>, UnicycleState<f64>) {
 /// WHEN it pursues the turning evader THEN 1 + P never increases while ‖r̂‖ > ρ*
 /// (4.141), the distance falls monotonically and the evader is captured.
 #[test]
-fn sign_law_4_139_keeps_p_non_increasing_and_captures() {
+fn sign_law_keeps_the_alignment_non_increasing_and_captures() {
     let nu = EVADER / CHASER;
     let k1 = camouflage_gain(nu, 1.0, 1.0).unwrap();
     let law = CamouflageChaser::try_new(
@@ -152,7 +152,7 @@ fn sign_law_4_139_keeps_p_non_increasing_and_captures() {
 /// GIVEN the smooth law (4.142)–(4.143) with ε = 0.01/s WHEN it pursues THEN P stays
 /// below the comparison bound (4.149) with C = v_c c̄ while ‖r̂‖ > r̄, and it captures.
 #[test]
-fn smooth_law_4_142_stays_below_the_bound_4_149_and_captures() {
+fn smooth_law_stays_below_the_comparison_bound_and_captures() {
     let nu = EVADER / CHASER;
     let (radius, margin, epsilon) = (1.0, 1.0, 0.01);
     let law = CamouflageChaser::try_new(
@@ -186,7 +186,7 @@ fn smooth_law_4_142_stays_below_the_bound_4_149_and_captures() {
 /// pursues the evader, not knowing its plan, THEN the distance decreases monotonically
 /// and the evader is captured (Fig. 4.19–4.21; ≈ 900 s in the thesis from its start).
 #[test]
-fn fig_4_19_seeking_on_the_index_captures_with_the_distance_falling_monotonically() {
+fn seeking_on_the_index_captures_with_the_distance_falling_monotonically() {
     let law = CamouflageSeeker::builder(0.3, 10.0, 60.0, 1.0, CHASER)
         .build()
         .unwrap();
@@ -226,7 +226,7 @@ fn spatial_target(_t: f64, x: &SpatialState<f64>) -> Target<f64, 3> {
 /// excursion at each turn of the evader (whose turning grows), and the evader is
 /// captured (Fig. 4.22–4.25).
 #[test]
-fn fig_4_23_spatial_seeking_drives_the_index_to_zero() {
+fn spatial_seeking_with_two_frequencies_drives_the_index_to_zero() {
     let law = SpatialCamouflageSeeker::builder([0.1, 0.1], [20.0, 26.0], 800.0, 5.0, CHASER)
         .build()
         .unwrap();

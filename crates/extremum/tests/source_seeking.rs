@@ -99,7 +99,7 @@ fn starts2() -> [UnicycleState<f64>; 2] {
 /// the source THEN they first meet, then reach a neighbourhood of (1, 1) together
 /// (Fig. 4.8, 4.10), and the network cost averaged over 5 s falls during the approach.
 #[test]
-fn fig_4_8_two_unicycles_meet_then_seek_the_source_together() {
+fn two_unicycles_meet_then_seek_the_source_together() {
     let law = builder()
         .formation(FormationCost::Distance {
             weight: 5.0,
@@ -150,7 +150,7 @@ fn fig_4_8_two_unicycles_meet_then_seek_the_source_together() {
 /// GIVEN two unicycles 1 m apart, one without a field sensor WHEN they seek THEN the
 /// blind one reaches the source's neighbourhood too, through the shared cost (Fig. 4.9).
 #[test]
-fn fig_4_9_the_blind_agent_reaches_the_source_through_the_shared_cost() {
+fn the_blind_agent_reaches_the_source_through_the_shared_cost() {
     let cost = FormationCost::Distance {
         weight: 5.0,
         distance: 1.0,
@@ -173,7 +173,7 @@ fn fig_4_9_the_blind_agent_reaches_the_source_through_the_shared_cost() {
 /// GIVEN sensors at the centres and the derivative in place of the high-pass filter
 /// WHEN the pair seeks THEN it converges to a neighbourhood of the source (Fig. 4.11).
 #[test]
-fn fig_4_11_sensors_at_the_centre_converge_with_the_derivative_filter() {
+fn sensors_at_the_centre_converge_with_the_derivative_filter() {
     let law = SourceSeeking::builder(1.0, FREQUENCY, 20.0, 1.0)
         .derivative(600.0)
         .formation(FormationCost::Distance {
@@ -195,7 +195,7 @@ fn fig_4_11_sensors_at_the_centre_converge_with_the_derivative_filter() {
 /// distance 1 m WHEN they seek THEN they hold the formation and its centre reaches the
 /// source.
 #[test]
-fn fig_4_12_and_4_13_formation_and_seeking_with_two_and_three_agents() {
+fn formation_and_seeking_with_two_and_three_agents_on_a_line() {
     let law = builder()
         .formation(FormationCost::Distance {
             weight: 5.0,
@@ -231,7 +231,7 @@ fn fig_4_12_and_4_13_formation_and_seeking_with_two_and_three_agents() {
 /// desired distance 1 m, in z = 1 − (x−1)² − 1.2(y−1)² − (z−1)² WHEN they seek THEN
 /// they hold the formation in 3-D and its centre reaches the source (Fig. 4.14–4.15).
 #[test]
-fn fig_4_14_formation_and_seeking_in_three_dimensions() {
+fn formation_and_seeking_in_three_dimensions() {
     let field = Quadratic::<f64, 3>::thesis_example();
     let law = SpatialSourceSeeking::builder([1.0, 1.0], [FREQUENCY, 73.0], 20.0, 1.0)
         .sensor_offset(0.1)
@@ -272,18 +272,36 @@ fn fig_4_14_formation_and_seeking_in_three_dimensions() {
     }
     let per_second = (1.0 / STEP).round() as usize;
     let mut track = Vec::new();
+    let mut cost = Vec::new();
     for _ in 0..300 {
         for _ in 0..per_second {
             net.step();
         }
         track.push(net.states.iter().map(|x| x.0).collect::<Vec<_>>());
+        let view = |i: usize| SeekingView {
+            point: net.states[i].0,
+            suboptimality: field.peak() - field.value(&net.states[i].0),
+        };
+        cost.push(net.figures(&law, view).lyapunov);
+    }
+    // the 10 s means of the network cost fall until the formation is within 1 m of the source
+    let target = Vector3::repeat(1.0);
+    let arrived = track
+        .iter()
+        .position(|r| (r.iter().sum::<Vector3<f64>>() / 3.0 - target).norm() < 1.0)
+        .unwrap();
+    let windows: Vec<f64> = cost[..arrived]
+        .chunks(10)
+        .map(|w| mean(w.iter().copied()))
+        .collect();
+    for w in windows.windows(2) {
+        assert!(w[1] < w[0], "cost rose: {windows:?}");
     }
     let late = &track[150..];
     for i in 0..2 {
         let gap = mean(late.iter().map(|r| (r[i] - r[i + 1]).norm()));
         assert!((gap - 1.0).abs() < 0.15, "edge {i} at {gap} m");
     }
-    let target = Vector3::repeat(1.0);
     let centre = mean(
         late.iter()
             .map(|r| (r.iter().sum::<Vector3<f64>>() / 3.0 - target).norm()),

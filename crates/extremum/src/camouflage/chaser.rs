@@ -52,6 +52,11 @@ pub enum CamouflageError {
         /// `1/(1 − ν)`.
         minimum: f64,
     },
+    /// The spatial seeker's two heading dithers share a frequency.
+    SameFrequency {
+        /// The frequency \[rad/s\].
+        frequency: f64,
+    },
 }
 
 impl fmt::Display for CamouflageError {
@@ -65,6 +70,10 @@ impl fmt::Display for CamouflageError {
             Self::RobustGain { gain, minimum } => {
                 write!(f, "robust gain = {gain}, expected ≥ 1/(1 − ν) = {minimum}")
             }
+            Self::SameFrequency { frequency } => write!(
+                f,
+                "both heading dithers at {frequency} rad/s, expected two distinct frequencies"
+            ),
         }
     }
 }

@@ -4,7 +4,7 @@ use formation_law::{AgentLaw, Certificate, Figures, Neighbor, Output, Real};
 use nalgebra::{SVector, Vector2, Vector3};
 
 use super::chaser::pursuit_figures;
-use super::{Target, camouflage_index};
+use super::{CamouflageError, Target, camouflage_index};
 use crate::ParameterError;
 use crate::error::{positive, to_f64};
 use crate::filter::HighPass;
@@ -140,7 +140,7 @@ impl<T: Real> Loop<T> {
 /// ```
 /// use formation_extremum::camouflage::CamouflageSeeker;
 /// let law = CamouflageSeeker::<f64>::builder(0.3, 10.0, 60.0, 1.0, 0.2).build()?;
-/// # Ok::<(), formation_extremum::ParameterError>(())
+/// # Ok::<(), formation_extremum::camouflage::CamouflageError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CamouflageSeeker<T> {
@@ -171,9 +171,9 @@ impl<T: Real> CamouflageSeekerBuilder<T> {
     /// The law.
     ///
     /// # Errors
-    /// [`ParameterError::NotPositive`] naming the first of `amplitude`, `frequency`,
+    /// [`CamouflageError::Parameter`] naming the first of `amplitude`, `frequency`,
     /// `gain`, `high_pass`, `chaser_speed` that is not finite and positive.
-    pub fn build(self) -> Result<CamouflageSeeker<T>, ParameterError> {
+    pub fn build(self) -> Result<CamouflageSeeker<T>, CamouflageError> {
         Ok(CamouflageSeeker {
             amplitude: positive("amplitude", self.amplitude)?,
             frequency: positive("frequency", self.frequency)?,
@@ -330,10 +330,10 @@ impl<T: Real> SpatialCamouflageSeekerBuilder<T> {
     /// The law.
     ///
     /// # Errors
-    /// [`super::CamouflageError::Parameter`] for a parameter that is not finite and
-    /// positive; [`super::CamouflageError::SpeedRatio`] is not used here.
-    /// Equal frequencies are refused as `frequency` out of range.
-    pub fn build(self) -> Result<SpatialCamouflageSeeker<T>, super::CamouflageError> {
+    /// [`CamouflageError::Parameter`] naming the first of `amplitude`, `frequency`,
+    /// `gain`, `high_pass`, `chaser_speed` that is not finite and positive;
+    /// [`CamouflageError::SameFrequency`] if the two frequencies are equal.
+    pub fn build(self) -> Result<SpatialCamouflageSeeker<T>, CamouflageError> {
         for a in self.amplitude {
             positive("amplitude", a)?;
         }
@@ -342,13 +342,9 @@ impl<T: Real> SpatialCamouflageSeekerBuilder<T> {
         }
         let [w1, w2] = self.frequency;
         if (w1 - w2).abs() <= w1.max(w2) * T::lit(1e-6) {
-            return Err(ParameterError::OutOfRange {
-                name: "frequency",
-                value: to_f64(w2),
-                low: to_f64(w1),
-                high: to_f64(w1),
-            }
-            .into());
+            return Err(CamouflageError::SameFrequency {
+                frequency: to_f64(w1),
+            });
         }
         Ok(SpatialCamouflageSeeker {
             inner: Loop::try_new(self.gain, self.high_pass, self.chaser_speed, self.cost)?,
