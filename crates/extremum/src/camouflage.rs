@@ -86,8 +86,8 @@ impl core::error::Error for CamouflageIndexError {}
 
 /// `P` and `I` (4.131) from the relative position `r̂ = r_c − r_e` and velocity `ṙ̂`.
 ///
-/// Each vector is scaled by its largest component first, so neither the norms nor
-/// the cross terms overflow or underflow.
+/// Vectors of extreme magnitude are scaled by their largest component first, so
+/// neither the norms nor the cross terms overflow or underflow.
 ///
 /// # Errors
 /// [`CamouflageIndexError::Coincident`] for `r̂ = 0`,
@@ -112,24 +112,36 @@ pub fn camouflage_index<T: Real, const N: usize>(
     relative_position: &SVector<T, N>,
     relative_velocity: &SVector<T, N>,
 ) -> Result<CamouflageMeasure<T>, CamouflageIndexError> {
-    let (sr, sv) = (relative_position.amax(), relative_velocity.amax());
-    if !(sr.is_finite() && sv.is_finite())
-        || relative_position
-            .iter()
-            .chain(relative_velocity.iter())
-            .any(|x| !x.is_finite())
-    {
-        return Err(CamouflageIndexError::NotFinite);
-    }
-    if sr == T::zero() {
-        return Err(CamouflageIndexError::Coincident);
-    }
-    if sv == T::zero() {
-        return Err(CamouflageIndexError::NoRelativeMotion);
-    }
-    let r = relative_position / sr;
-    let v = relative_velocity / sv;
-    let (rr, vv) = (r.norm_squared(), v.norm_squared());
+    let (r0, v0) = (
+        relative_position.norm_squared(),
+        relative_velocity.norm_squared(),
+    );
+    let (low, high) = (T::lit(1e-15), T::lit(1e15));
+    // Moderate magnitudes (squared norms in [1e-15, 1e15], so their product is normal in
+    // f32 too) go straight; others are scaled by their largest component first.
+    let (r, v, rr, vv) = if r0 >= low && r0 <= high && v0 >= low && v0 <= high {
+        (*relative_position, *relative_velocity, r0, v0)
+    } else {
+        let (sr, sv) = (relative_position.amax(), relative_velocity.amax());
+        if !(sr.is_finite() && sv.is_finite())
+            || relative_position
+                .iter()
+                .chain(relative_velocity.iter())
+                .any(|x| !x.is_finite())
+        {
+            return Err(CamouflageIndexError::NotFinite);
+        }
+        if sr == T::zero() {
+            return Err(CamouflageIndexError::Coincident);
+        }
+        if sv == T::zero() {
+            return Err(CamouflageIndexError::NoRelativeMotion);
+        }
+        let r = relative_position / sr;
+        let v = relative_velocity / sv;
+        let (rr, vv) = (r.norm_squared(), v.norm_squared());
+        (r, v, rr, vv)
+    };
     // Lagrange's identity: ‖r‖²‖v‖² − (r·v)² = Σ_{i<j} (rᵢvⱼ − rⱼvᵢ)².
     let mut cross = T::zero();
     for (i, (ri, vi)) in r.iter().zip(v.iter()).enumerate() {

@@ -168,6 +168,23 @@ impl<T: Real> Tone<T> {
         }
     }
 
+    /// `(S(t), Ṡ(t), M(t))` from one evaluation of the phase's sine and cosine.
+    #[inline]
+    pub fn signals(&self, t: T) -> (T, T, T) {
+        let (s, c) = self.angle(t);
+        match self.waveform {
+            Waveform::Sine => (
+                self.amplitude * s,
+                self.amplitude * self.frequency * c,
+                s * T::lit(2.0) / self.amplitude,
+            ),
+            Waveform::Square => {
+                let q = Self::square_of(s);
+                (self.amplitude * q, T::zero(), q / self.amplitude)
+            }
+        }
+    }
+
     /// The period average of `S²` (`a²/2` for a sine, `a²` for a square wave): the
     /// tone's contribution to the excitation `χ` of (4.110).
     pub fn mean_square(&self) -> T {
@@ -447,6 +464,29 @@ impl<T: Real, const N: usize> Dither<T, N> {
         }
     }
 
+    /// The probe `S(t)`, its rate `Ṡ(t)` and the demodulation `M(t)` together, one sine
+    /// and cosine per tone (what a law evaluates each step).
+    #[inline]
+    pub fn signals(&self, t: T) -> DitherSignals<T, N> {
+        let mut out = DitherSignals::<T, N> {
+            probe: SVector::zeros(),
+            rate: SVector::zeros(),
+            demodulation: SVector::zeros(),
+        };
+        for (((p, r), m), tone) in out
+            .probe
+            .iter_mut()
+            .zip(out.rate.iter_mut())
+            .zip(out.demodulation.iter_mut())
+            .zip(self.tones.iter())
+        {
+            if let Some(tone) = tone {
+                (*p, *r, *m) = tone.signals(t);
+            }
+        }
+        out
+    }
+
     /// `S(t)`, the probe (zero on coordinates without a tone).
     #[inline]
     pub fn probe(&self, t: T) -> SVector<T, N> {
@@ -481,9 +521,14 @@ impl<T: Real, const N: usize> Dither<T, N> {
     /// zero rows).
     #[inline]
     pub fn hessian_demodulation(&self, t: T) -> SMatrix<T, N, N> {
-        // sᵢ = (2/aᵢ) sin(ωᵢt + φᵢ) = Mᵢ: then Nᵢⱼ = Mᵢ Mⱼ off the diagonal and
-        // Nᵢᵢ = 4 (Mᵢ² − 2/aᵢ²).
-        let m = self.map(|tone| tone.demodulation(t));
+        self.hessian_demodulation_of(&self.demodulation(t))
+    }
+
+    /// `N` from the gradient demodulation `M` at the same time (see
+    /// [`Dither::hessian_demodulation`]): `Nᵢⱼ = Mᵢ Mⱼ` off the diagonal,
+    /// `Nᵢᵢ = 4 (Mᵢ² − 2/aᵢ²)` (for sine tones).
+    #[inline]
+    pub fn hessian_demodulation_of(&self, m: &SVector<T, N>) -> SMatrix<T, N, N> {
         let mut out = m * m.transpose();
         for (k, tone) in self.tones.iter().enumerate() {
             if let (Some(tone), Some(d)) = (tone, out.get_mut((k, k))) {
@@ -515,6 +560,17 @@ impl<T: Real, const N: usize> Dither<T, N> {
         }
         out
     }
+}
+
+/// The probe, its rate and the demodulation at one time ([`Dither::signals`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DitherSignals<T, const N: usize> {
+    /// `S(t)`.
+    pub probe: SVector<T, N>,
+    /// `Ṡ(t)`.
+    pub rate: SVector<T, N>,
+    /// `M(t)`.
+    pub demodulation: SVector<T, N>,
 }
 
 /// Searches an integer relation `Σ nᵢ ωᵢ = 0` with `Σ |nᵢ| ≤ budget` (the first nonzero
@@ -581,4 +637,84 @@ pub fn network_excitation<'a, T: Real, const N: usize>(
         None => Ok(()),
         Some(coordinate) => Err(DitherError::Undithered { coordinate }),
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Vector2};
+
+    macro_rules! averages {
+        ($name:ident, $hessian:ident, $t:ty, $tol:expr) => {
+            /// Over a common period, `avg M Sᵀ = Π` (here the identity) for a sine and
+            /// cosine at one frequency, and for two square waves at 10 and 20 rad/s (no odd
+            /// harmonics of one on the other; 10 and 14 would meet at 70); the
+            /// signals of one evaluation are those of the separate calls.
+            #[test]
+            fn $name() {
+                let pairs = [
+                    [
+                        Tone::<$t>::sine(0.2, 10.0).unwrap(),
+                        Tone::cosine(0.3, 10.0).unwrap(),
+                    ],
+                    [
+                        Tone::<$t>::square(0.2, 10.0).unwrap(),
+                        Tone::square(0.3, 20.0).unwrap(),
+                    ],
+                ];
+                for [a, b] in pairs {
+                    let d = Dither::try_new([Some(a), Some(b)]).unwrap();
+                    let n = 7000_u16;
+                    let period = core::f64::consts::PI; // common to 10 and 20 rad/s
+                    let mut pi = Matrix2::<f64>::zeros();
+                    for k in 0..n {
+                        #[allow(clippy::cast_possible_truncation)]
+                        let t = (period * (f64::from(k) + 0.5) / f64::from(n)) as $t;
+                        let s = d.signals(t);
+                        assert_eq!(s.probe, d.probe(t));
+                        assert_eq!(s.rate, d.probe_rate(t));
+                        assert_eq!(s.demodulation, d.demodulation(t));
+                        pi += (s.demodulation * s.probe.transpose()).map(f64::from) / f64::from(n);
+                    }
+                    assert!((pi - Matrix2::identity()).amax() < $tol, "{pi}");
+                }
+            }
+
+            /// Over a common period, `avg N(t) f(θ + S(t)) = H` for a quadratic with a full
+            /// Hessian.
+            #[test]
+            fn $hessian() {
+                let d = Dither::try_new([
+                    Some(Tone::<$t>::sine(0.1, 5.0).unwrap()),
+                    Some(Tone::sine(0.1, 7.0).unwrap()),
+                ])
+                .unwrap();
+                d.check_hessian_estimation().unwrap();
+                let h = Matrix2::new(-2.0, 0.7, 0.7, -1.0);
+                let n = 20_000_u16;
+                let period = 2.0 * core::f64::consts::PI; // common to 5 and 7 rad/s
+                let mut avg = Matrix2::<f64>::zeros();
+                for k in 0..n {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let t = (period * f64::from(k) / f64::from(n)) as $t;
+                    let s: Vector2<f64> = d.probe(t).map(f64::from) + Vector2::new(0.05, -0.02);
+                    let y = 3.0 + 0.5 * s.dot(&(h * s));
+                    avg += d.hessian_demodulation(t).map(f64::from) * y / f64::from(n);
+                }
+                assert!((avg - h).amax() < $tol * 10.0, "{avg}");
+            }
+        };
+    }
+    averages!(
+        demodulation_averages_to_the_identity_f64,
+        hessian_demodulation_averages_to_the_hessian_f64,
+        f64,
+        2e-3
+    );
+    averages!(
+        demodulation_averages_to_the_identity_f32,
+        hessian_demodulation_averages_to_the_hessian_f32,
+        f32,
+        2e-3
+    );
 }

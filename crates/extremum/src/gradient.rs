@@ -42,7 +42,7 @@
 use formation_law::{AgentLaw, Neighbor, Output, Real};
 use nalgebra::SVector;
 
-use crate::dither::Dither;
+use crate::dither::{Dither, DitherSignals};
 use crate::error::{non_negative, positive};
 use crate::filter::{HighPass, LowPass};
 use crate::saturation::{EstimateBox, saturate_norm};
@@ -301,17 +301,16 @@ pub(crate) fn consensus_term<T: Real, const N: usize>(
 /// The holonomic command `θ̂̇ + Ṡ + k_p (θ̂ + S − r)`, saturated.
 #[inline]
 pub(crate) fn holonomic_command<T: Real, const N: usize>(
-    t: T,
-    dither: &Dither<T, N>,
+    signals: &DitherSignals<T, N>,
     tracking: T,
     speed_limit: Option<T>,
     position: &SVector<T, N>,
     parameter: &SVector<T, N>,
     rate: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let mut u = rate + dither.probe_rate(t);
+    let mut u = rate + signals.rate;
     if tracking > T::zero() {
-        u += (parameter + dither.probe(t) - position) * tracking;
+        u += (parameter + signals.probe - position) * tracking;
     }
     match speed_limit {
         Some(v) => saturate_norm(&u, v),
@@ -336,7 +335,8 @@ impl<T: Real, const N: usize> AgentLaw<T> for GradientSeeker<T, N> {
         neighbours: &[Neighbor<T, SVector<T, N>>],
     ) -> Output<SVector<T, N>, GradientEstimate<T, N>> {
         let (y, measurement_rate) = self.high_passed(*reading, estimate.measurement);
-        let raw = self.dither.demodulate(t, y);
+        let signals = self.dither.signals(t);
+        let raw = signals.demodulation * y;
         let (gradient, gradient_rate) = match self.low_pass {
             Some(lp) => (estimate.gradient, lp.rate(&estimate.gradient, &raw)),
             None => (raw, SVector::zeros()),
@@ -348,8 +348,7 @@ impl<T: Real, const N: usize> AgentLaw<T> for GradientSeeker<T, N> {
         }
         Output {
             command: holonomic_command(
-                t,
-                &self.dither,
+                &signals,
                 self.tracking,
                 self.speed_limit,
                 own,

@@ -254,9 +254,11 @@ impl<T: Real, const N: usize> AgentLaw<T> for NewtonSeeker<T, N> {
         } else {
             (T::zero(), T::zero())
         };
-        let gradient = self.dither.demodulate(t, y);
-        let hessian_rate =
-            (self.dither.hessian_demodulation(t) * y - estimate.hessian) * self.hessian_cutoff;
+        let signals = self.dither.signals(t);
+        let gradient = signals.demodulation * y;
+        let hessian_rate = (self.dither.hessian_demodulation_of(&signals.demodulation) * y
+            - estimate.hessian)
+            * self.hessian_cutoff;
         let g = &estimate.inverse;
         let inverse_rate = (g - g * estimate.hessian * g) * self.riccati_rate;
         let mut rate = g * gradient * -self.gain
@@ -266,8 +268,7 @@ impl<T: Real, const N: usize> AgentLaw<T> for NewtonSeeker<T, N> {
         }
         Output {
             command: holonomic_command(
-                t,
-                &self.dither,
+                &signals,
                 self.tracking,
                 self.speed_limit,
                 own,
