@@ -49,6 +49,9 @@ pub enum FormationCost<T, const N: usize> {
 pub enum CostPoint {
     /// At the sensor point `r + q e` ahead of the centre, which the heading dither moves
     /// by `±q a`: the formation gradient is demodulated like the field's (the default).
+    /// The distance held is then between the sensor point and the neighbours' centres,
+    /// so the centres' distance differs from `δ` by up to `q` (about `−0.1 m` for
+    /// `δ = 1 m`, `q = 0.1 m` in the runs of Section 4.5).
     Sensor,
     /// At the centre `r`, as (4.118) writes it: the dither moves it only by `±U a/ω`,
     /// so the formation gradient is `ωq/U` times weaker (60 for the values of

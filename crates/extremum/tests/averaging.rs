@@ -316,10 +316,12 @@ fn single_unicycle_distances(
 /// for two steering gains c.
 ///
 /// The damping: with d = 0 the linearized averaged system is a centre; its damping
-/// rate grows with d (≈ 4dα²q²ρ²J₁(2a) for the oscillatory pair). d = 300 (c = 10)
-/// and d = 1000 (c = 50) put the slowest eigenvalue's real part at ≤ −0.07 s⁻¹ and
-/// −0.2 s⁻¹, so the orbit settles within the 400 s run, while d ξ² stays well below
-/// the dither frequency on the orbit (ξ ≈ 2αqρ ≤ 0.06).
+/// rate grows with d (≈ 2dα²q²ρ²J₁(2a) for the oscillatory pair while it is
+/// underdamped). d = 300 (c = 10) and d = 1000 (c = 50) put the slowest eigenvalue's
+/// real part at −0.30 s⁻¹ and −0.20 s⁻¹, so the orbit settles well within the 400 s
+/// run, while d ξ² stays well below the dither frequency on the orbit
+/// (ξ ≈ 2αqρ ≤ 0.06). Far from the orbit a large d reverses the steering (c − dξ < 0
+/// for ξ > c/d), so the runs start 1.1 m from the source.
 #[test]
 fn single_unicycle_orbit_radius_matches_the_averaged_orbit_within_2_percent() {
     for (c, d) in [(10.0, 300.0), (50.0, 1000.0)] {
