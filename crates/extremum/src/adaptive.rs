@@ -35,6 +35,8 @@
 //! # Misprints
 //! - (4.87) drops the regressor: the update is `r̂̇ = −γ V (Vᵀr̂ + η − m)`, as (4.88)
 //!   (`r̃̇ = −γ V Vᵀ r̃`) shows.
+//! - (4.91) and (4.93) drop the amplitudes `αₓ`, `α_y` on their right-hand sides (the
+//!   time-domain responses are of `s/(s + α)` applied to `αₓ sin ωt`).
 //! - (4.96), (4.99) and (4.100) are garbled (a factor `ωπ(1 + α²)` where the filtered
 //!   dither's mean square belongs; `α²ω²` in the denominator of (4.100)). (4.89)–(4.93)
 //!   treat `αₓ sin ωt` as a position offset while (4.88) adds it to the velocity; the
