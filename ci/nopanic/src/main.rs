@@ -6,17 +6,19 @@
 //! panic path, for `f32` and `f64`.
 //!
 //! So are the distributed estimators of `formation_consensus::estimation`
-//! (`estimation.rs`) and the linear consensus law (`consensus.rs`).
+//! (`estimation.rs`), the linear consensus law (`consensus.rs`) and the per-agent laws
+//! of `formation_extremum` (`extremum.rs`).
 //!
 //! Every wrapper below carries `#[no_panic]`: if the optimizer cannot remove every
 //! path to a panic from the wrapped function, linking this binary fails. Build with
 //! `cargo build --release` (the check needs optimization). Building with
 //! `--features deliberate-panic` adds a wrapper that indexes a slice and must fail.
 
-use formation_so3::rigid_body::AgentLaw;
 mod consensus;
 mod estimation;
+mod extremum;
 
+use formation_so3::rigid_body::AgentLaw;
 use formation_so3::rigid_body::{AttitudeNeighbor, Output, RigidBodyState, neighbor};
 use formation_so3::sync::{
     HalfAngleAdaptive, HalfAngleKnownInertia, HalfAngleRobustSign, HalfAngleRobustSmooth, SyncLaw,
@@ -498,6 +500,8 @@ fn main() {
     // The consensus commands are zero at consensus; the estimators' checksum is finite.
     let g = consensus::drive();
     let h = estimation::drive();
+    // The extremum laws' commands are finite.
+    let i = extremum::drive();
     std::process::exit(i32::from(
         a != 0.0
             || b != 0.0
@@ -506,6 +510,7 @@ fn main() {
             || e != 0.0
             || f != 0.0
             || g != 0.0
-            || !h.is_finite(),
+            || !h.is_finite()
+            || !i.is_finite(),
     ));
 }

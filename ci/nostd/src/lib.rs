@@ -2,12 +2,13 @@
 //!
 //! Every law (the eight synchronization laws, also through the `SyncLaw` dispatch of
 //! `SyncLawKind::ALL`, the tracking law, plain, input-dependent and through `AgentLaw`,
-//! linear consensus, and the distributed estimators of Section 4.2 with their filters
-//! and parametrizations) is called in `f32` and `f64`, so the build monomorphizes them
+//! linear consensus, the distributed estimators of Section 4.2 with their filters
+//! and parametrizations, and the extremum-seeking and camouflage laws) is called in `f32` and `f64`, so the build monomorphizes them
 //! all without std.
 #![no_std]
 
 mod consensus;
+mod extremum;
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
 use formation_so3::nalgebra::{Matrix3, Vector3};
@@ -300,14 +301,14 @@ fn estimators<T: formation_law::Real>(theta: Vector3<T>, y: T) -> T {
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f32(x: f32, y: f32, z: f32) -> f32 {
     let w = Vector3::new(x, y, z);
-    check(w) + consensus::check(w) + estimators(w, x * y)
+    check(w) + consensus::check(w) + estimators(w, x * y) + extremum::check(x)
 }
 
 /// The same in `f64`.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f64(x: f64, y: f64, z: f64) -> f64 {
     let w = Vector3::new(x, y, z);
-    check(w) + consensus::check(w) + estimators(w, x * y)
+    check(w) + consensus::check(w) + estimators(w, x * y) + extremum::check(x)
 }
 
 #[panic_handler]
