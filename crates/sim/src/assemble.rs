@@ -184,12 +184,10 @@ impl<'h> Assembler<'h> {
         }
     }
 
-    /// Hands on one complete instant (the samples of every agent present, index order)
-    /// and the events up to its time; for a runner that holds every agent (the
-    /// sequential one), which need not queue.
+    /// Hands on one complete instant (the samples of every agent present, index order);
+    /// for a runner that holds every agent (the sequential one), which need not queue.
     pub fn instant(&mut self, samples: &[AgentSample]) {
         let net = self.observer.observe(samples);
-        self.flush_events(Some(net.time));
         self.hooks.instant(samples, &net);
         self.totals.instants += 1;
     }
@@ -205,6 +203,12 @@ impl<'h> Assembler<'h> {
         self.totals.counts.rejected += c.rejected;
     }
 
+    ///
+    /// Events are handed on once, at the end, in (time, agent, kind, detail) order: an
+    /// event can reach the assembly after later instants (a death a neighbour notices a
+    /// step late, the drops an agent reports when it finishes), and when it does depends
+    /// on thread timing; held to the end, every transport and thread count gives the
+    /// same sequence. They are few (faults, rejections), so holding them costs little.
     fn flush_events(&mut self, upto: Option<f64>) {
         let (mut due, keep): (Vec<Event>, Vec<Event>) = std::mem::take(&mut self.events)
             .into_iter()

@@ -226,6 +226,7 @@ impl<'h> Session<'h> {
             list.push(&mut **h);
         }
         let mut hooks = Fanout(list);
+        #[cfg_attr(not(feature = "iceoryx2"), allow(unused_mut))]
         let mut exits = Vec::new();
         let outcome = match exchange {
             Exchange::Inproc { threads } if *threads <= 1 => runner.run(&mut hooks),

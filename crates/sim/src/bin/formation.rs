@@ -67,8 +67,8 @@ enum Command {
         #[arg(long, default_value = "formation_")]
         domain: String,
         /// Agent threads (agents dealt round-robin; the same result, bit for bit, as
-        /// one thread). With more than one, the recording is written after the run;
-        /// Ctrl-C still stops the run between steps (exit 130, the recording finished).
+        /// one thread). The recording streams as the run goes; Ctrl-C stops the run
+        /// between steps (exit 130, the recording finished).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
         threads: u32,
     },
