@@ -33,7 +33,7 @@
 //!
 //! The tracking law [`tracking::torque`] is (3.108),
 //! `M = −b₁e_R − d₁e_ω + Î a + ω × Îω + Σ ψ̇ᵢ Îᵢ (ω − ½s)` with `s = e_ω + b₂e_R`, and
-//! the adaptation (3.116), (3.137) or (3.154) of [`tracking::Adaptation`].
+//! the adaptation (3.116), (3.137) or (3.154) of [`tracking::TrackingAdaptation`].
 //!
 //! # Examples
 //! ```

@@ -1,7 +1,7 @@
 //! A rigid body as the attitude laws see it: its state, what it broadcasts, and the two
 //! forms of an attitude (rotation matrix, unit quaternion).
 //!
-//! Every law of this crate is an [`AgentLaw`](formation_law::AgentLaw): a pure function
+//! Every law of this crate is an [`AgentLaw`]: a pure function
 //! of what one vehicle knows (its own state and estimates, the messages its neighbours
 //! broadcast, its gains and the time) that returns the command and the time derivative
 //! of its estimates; integrating them is the caller's business (firmware, the

@@ -359,7 +359,7 @@ impl Recorder {
     /// Writes one agent's state and its frame transform.
     ///
     /// # Errors
-    /// [`RecordErrorKind::UnknownAgent`], [`RecordErrorKind::EstimateCount`],
+    /// [`RecordErrorKind::UnknownAgent`], [`RecordErrorKind::WordCount`],
     /// [`RecordErrorKind::InvalidTime`] for bad samples (nothing is written then);
     /// [`RecordErrorKind::Mcap`] if writing fails.
     pub fn record_agent(&mut self, sample: &AgentSample) -> Result<()> {

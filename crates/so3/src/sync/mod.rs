@@ -2,7 +2,7 @@
 //!
 //! Agent `k` knows its attitude `Rₖ`, body rate `Ωₖ` \[rad/s\], its inertia `Jₖ` or an
 //! estimate `Ĵₖ`, and from each neighbour `j` the message `(aₖⱼ, Rⱼ, Ωⱼ)`
-//! ([`AttitudeNeighbor`](crate::rigid_body::AttitudeNeighbor)). Every law is a pure function of these: no
+//! ([`AttitudeNeighbor`]). Every law is a pure function of these: no
 //! heap, no panic, `f32` and `f64`, gains validated once in blocks ([`SyncGains`],
 //! [`Inertia`], [`Adaptation`], [`SmoothRobust`], [`SignRobust`]).
 //!
