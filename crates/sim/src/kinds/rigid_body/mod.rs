@@ -51,11 +51,16 @@ use formation_so3::sync::{
     Adaptation, GainError, Inertia, SignRobust, SmoothRobust, SyncGains, SyncLaw, SyncLawKind,
     SyncParameters, SyncSums,
 };
-use rand::RngExt;
-use serde::Deserialize;
 
-use super::attitude::{AttitudeSpec, RateSpec, unit_quaternion_first};
-use super::disturbance::DisturbanceSpec;
+mod spec;
+
+use spec::{Agents, Spec, rejected};
+pub use spec::{
+    Antipodal, DisagreementKind, EstimateSpec, InertiaSpec, ObserverSpec, PairSet, RigidBodyAgents,
+    SyncSpec,
+};
+
+use super::attitude::unit_quaternion_first;
 use super::vehicle::{Model, Vehicle};
 use super::{
     Context, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel, Pose, Present,
@@ -65,7 +70,7 @@ use crate::agent::AgentCore;
 use crate::error::{ScenarioError, SimError};
 use crate::graph::Graph;
 use crate::sample::AgentSample;
-use crate::scenario::{Problems, Purpose, Scenario, stream};
+use crate::scenario::{Problems, Scenario};
 
 /// The registry entry of the kind.
 pub const ENTRY: KindEntry = KindEntry {
@@ -76,277 +81,6 @@ pub const ENTRY: KindEntry = KindEntry {
 
 /// The kind's tag on the wire.
 pub const TAG: u32 = 1;
-
-/// The kind's sections as written.
-#[derive(Clone, Debug, Deserialize)]
-struct Spec {
-    agents: Agents,
-    law: SyncSpec,
-    #[serde(default)]
-    disturbance: DisturbanceSpec,
-    #[serde(default)]
-    observer: ObserverSpec,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum Agents {
-    RigidBody(RigidBodyAgents),
-}
-
-/// A group of rigid-body agents (`[agents]`, `kind = "rigid_body"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RigidBodyAgents {
-    /// Number of agents.
-    pub count: u32,
-    /// Their inertias.
-    pub inertia: InertiaSpec,
-    /// Their initial attitudes.
-    #[serde(default)]
-    pub attitude: AttitudeSpec,
-    /// Their initial body rates.
-    #[serde(default)]
-    pub rate: RateSpec,
-}
-
-/// Inertia matrices `J` \[kg·m²\].
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum InertiaSpec {
-    /// The same principal moments for every agent, `J = diag(values)`.
-    Principal {
-        /// `J₁, J₂, J₃`.
-        values: [f64; 3],
-    },
-    /// The same full symmetric matrix for every agent (rows).
-    Matrix {
-        /// Rows of `J`.
-        values: [[f64; 3]; 3],
-    },
-    /// Principal moments per agent.
-    PerAgent {
-        /// One `[J₁, J₂, J₃]` per agent.
-        values: Vec<[f64; 3]>,
-    },
-    /// Principal moments drawn uniformly in `[min, max]` (seeded).
-    Uniform {
-        /// Lower bound.
-        min: f64,
-        /// Upper bound.
-        max: f64,
-    },
-}
-
-impl InertiaSpec {
-    /// The inertia of agent `k` under `seed`.
-    pub fn of(&self, seed: u64, k: u32) -> Matrix3<f64> {
-        match self {
-            Self::Principal { values } => Matrix3::from_diagonal(&Vector3::from(*values)),
-            Self::Matrix { values } => Matrix3::from_fn(|i, j| values[i][j]),
-            Self::PerAgent { values } => Matrix3::from_diagonal(&Vector3::from(
-                values.get(k as usize).copied().unwrap_or([1.0; 3]),
-            )),
-            Self::Uniform { min, max } => {
-                let mut rng = stream(seed, Purpose::Inertia, k);
-                let mut d = [0.0; 3];
-                for x in &mut d {
-                    *x = min + (max - min) * rng.random::<f64>();
-                }
-                Matrix3::from_diagonal(&Vector3::from(d))
-            }
-        }
-    }
-
-    fn validate(&self, v: &mut Problems, n: u32) {
-        match self {
-            Self::Principal { values } => v.principal("agents.inertia.values", values),
-            Self::Matrix { values } => {
-                let m = Matrix3::from_fn(|i, j| values[i][j]);
-                if let Err(e) = Inertia::try_new(m) {
-                    v.push(
-                        "agents.inertia.values",
-                        format!("{values:?}"),
-                        e.to_string(),
-                    );
-                }
-            }
-            Self::PerAgent { values } => {
-                v.count("agents.inertia.values", values.len(), n);
-                for (k, p) in values.iter().enumerate() {
-                    v.principal(&format!("agents.inertia.values[{k}]"), p);
-                }
-            }
-            Self::Uniform { min, max } => {
-                v.positive("agents.inertia.min", *min, "a positive moment of inertia");
-                if !(max >= min && max.is_finite()) {
-                    v.push(
-                        "agents.inertia.max",
-                        max,
-                        format!("a finite bound ≥ min = {min}"),
-                    );
-                }
-            }
-        }
-    }
-}
-
-/// Initial inertia estimates `Ĵ(0)` of an adaptive law.
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum EstimateSpec {
-    /// `Ĵ(0) = J` (no initial error).
-    True,
-    /// `Ĵ(0) = factor · J`.
-    Scaled {
-        /// The factor (> 0).
-        factor: f64,
-    },
-    /// `Ĵ(0) = diag(values)` for every agent.
-    Principal {
-        /// Diagonal of `Ĵ(0)`.
-        values: [f64; 3],
-    },
-    /// `Ĵ(0) = I`.
-    #[default]
-    Identity,
-}
-
-fn default_omega_d() -> [f64; 3] {
-    [0.0, 0.0, 1.0]
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-/// The synchronization law and its gains (`[law]`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SyncSpec {
-    /// The law: a name of [`SyncLawKind::name`].
-    pub kind: String,
-    /// `μ > 0`.
-    pub mu: f64,
-    /// `α > 0`.
-    pub alpha: f64,
-    /// `Ω_d` \[rad/s\], default `[0, 0, 1]`.
-    #[serde(default = "default_omega_d")]
-    pub omega_d: [f64; 3],
-    /// Backstepping weight `l > 0` of the Lyapunov function (default 1).
-    #[serde(default = "one")]
-    pub l: f64,
-    /// Adaptation gain `d_k > 0` (adaptive laws; default 1).
-    #[serde(default = "one")]
-    pub adaptation: f64,
-    /// Disturbance bound `Δ` \[N·m\] (robust laws).
-    #[serde(default)]
-    pub delta: Option<f64>,
-    /// Smoothing `ε > 0` (robust smooth laws).
-    #[serde(default)]
-    pub epsilon: Option<f64>,
-    /// σ-modification `σ ≥ 0` (robust adaptive laws).
-    #[serde(default)]
-    pub sigma: Option<f64>,
-    /// Boundary layer of the sign term (0: the exact sign).
-    #[serde(default)]
-    pub boundary_layer: Option<f64>,
-    /// Initial inertia estimates (adaptive laws).
-    #[serde(default)]
-    pub estimate: EstimateSpec,
-    /// What an exactly antipodal neighbour contributes (see the core's `AntipodalPolicy`).
-    #[serde(default)]
-    pub antipodal: Antipodal,
-}
-
-/// The policy at exactly `θ = π` of the half-angle laws.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Antipodal {
-    /// The printed "otherwise" branch of (3.47): no torque from an exact half-turn.
-    #[default]
-    Printed,
-    /// The unit axis of the half-turn.
-    Axis,
-}
-
-/// The disagreement function the observer reports.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum DisagreementKind {
-    /// `Σ (2 − √(1 + tr RᵢᵀRⱼ))`, the optimal norm (3.46).
-    #[default]
-    HalfAngle,
-    /// `Σ tr(I − RᵢᵀRⱼ)`, (3.177).
-    Trace,
-}
-
-/// Which pairs the disagreement sums over.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum PairSet {
-    /// `Σᵢ Σ_{j∈Nᵢ}`: each edge counted twice (as Ψ₂ of Fig. 3.12), `O(edges)`.
-    #[default]
-    Edges,
-    /// `Σᵢ Σⱼ` over all ordered pairs (as (3.177)), `O(agents²)`.
-    All,
-}
-
-fn yes() -> bool {
-    true
-}
-
-/// The observer's metrics (`[observer]`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ObserverSpec {
-    /// The disagreement function.
-    #[serde(default)]
-    pub disagreement: DisagreementKind,
-    /// The pairs it sums over.
-    #[serde(default)]
-    pub pairs: PairSet,
-    /// Whether to evaluate the law's Lyapunov function (reported as 0 otherwise).
-    #[serde(default = "yes")]
-    pub lyapunov: bool,
-}
-
-impl Default for ObserverSpec {
-    fn default() -> Self {
-        Self {
-            disagreement: DisagreementKind::default(),
-            pairs: PairSet::default(),
-            lyapunov: true,
-        }
-    }
-}
-
-/// The scenario key of a gain the core names.
-fn key_of(gain: &str) -> String {
-    match gain {
-        "d" => "law.adaptation".to_owned(),
-        "inertia" => "agents.inertia".to_owned(),
-        g => format!("law.{g}"),
-    }
-}
-
-/// The key path a core's gain error is about.
-fn path_of(e: &GainError) -> String {
-    match e {
-        GainError::NotFinite { gain, .. }
-        | GainError::NotPositive { gain, .. }
-        | GainError::Negative { gain, .. }
-        | GainError::Missing { gain, .. } => key_of(gain),
-        GainError::InertiaNotSymmetric { .. } | GainError::InertiaNotPositiveDefinite { .. } => {
-            key_of("inertia")
-        }
-        _ => "law.mu".to_owned(),
-    }
-}
-
-fn rejected(v: &mut Problems, e: &GainError, value: impl std::fmt::Display) {
-    v.push(&path_of(e), value, e.to_string());
-}
 
 /// The validated kind.
 #[derive(Debug)]
