@@ -1,5 +1,5 @@
 //! Every bundled Chapter 3 scenario checks the claim of its thesis figure from its
-//! summary (SCENARIOS.md, Chapter 3 rows).
+//! summary.
 #![allow(clippy::unwrap_used, clippy::panic, clippy::unnecessary_wraps)] // test helpers
 
 mod sections;

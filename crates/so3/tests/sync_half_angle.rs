@@ -1,5 +1,5 @@
 //! Closed-loop claims of Section 3.3: Theorem 3.1 for (3.47) and Theorem 3.2 for
-//! (3.67)+(3.73), on the SCENARIOS.md Chapter 3 setup (`Ω_d = [0, 0, 1]` rad/s,
+//! (3.67)+(3.73), on the setup of the thesis's Chapter 3 simulations (`Ω_d = [0, 0, 1]` rad/s,
 //! `μ = 5`, `α = 1`), in `f64` and `f32`.
 //!
 //! Tolerances: `V` may rise by at most `tol_v · V(0)` in one step (integration and

@@ -1,5 +1,5 @@
-//! Closed-loop claims of Section 3.2 for the trace-error laws on the SCENARIOS.md
-//! Chapter 3 setup (`Ω_d = [0, 0, 1]` rad/s), in `f64` and `f32`:
+//! Closed-loop claims of Section 3.2 for the trace-error laws on the setup of the
+//! thesis's Chapter 3 simulations (`Ω_d = [0, 0, 1]` rad/s), in `f64` and `f32`:
 //! (3.13)+(3.20) (Figs. 3.6–3.7), (3.24)+(3.25) (Figs. 3.8–3.9), (3.32)–(3.34).
 //!
 //! Tolerances: per step `V` may rise by `h·r + tol_v·V(0)`, where `r` is the residual
