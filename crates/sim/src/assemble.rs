@@ -209,11 +209,8 @@ impl<'h> Assembler<'h> {
     /// step late, the drops an agent reports when it finishes), and when it does depends
     /// on thread timing; held to the end, every transport and thread count gives the
     /// same sequence. They are few (faults, rejections), so holding them costs little.
-    fn flush_events(&mut self, upto: Option<f64>) {
-        let (mut due, keep): (Vec<Event>, Vec<Event>) = std::mem::take(&mut self.events)
-            .into_iter()
-            .partition(|e| upto.is_none_or(|t| e.time <= t));
-        self.events = keep;
+    fn flush_events(&mut self) {
+        let mut due = std::mem::take(&mut self.events);
         due.sort_by(event_order);
         for e in &due {
             self.hooks.event(e);
@@ -227,7 +224,7 @@ impl<'h> Assembler<'h> {
             *d = true;
         }
         self.emit_ready();
-        self.flush_events(None);
+        self.flush_events();
         self.totals
     }
 }

@@ -394,8 +394,6 @@ fn zero_threads_is_a_usage_error() {
 }
 
 #[test]
-#[ignore = "the rigid_body kind reports the first type error of the tracking law's fields \
-            (`law.adaptation: invalid type: map, expected f64`) before its `law.kind` check"]
 fn tracking_law_on_rigid_body_agents_is_one_line_naming_law_kind_and_exit_2() {
     let text = GOOD.replace(
         "[law]\nkind = \"optimal_norm_adaptive\"\nmu = 5.0\nalpha = 1.0\n",

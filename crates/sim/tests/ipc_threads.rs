@@ -297,6 +297,21 @@ fn a_garbage_publishing_agent_is_rejected_and_the_rest_synchronizes() {
         "{n}"
     );
     assert!(rejections.iter().all(|e| e.agent == bad as u32));
+    // Each of the six faults is named: the other kind's and the other schema's messages
+    // (one step in six each, from both neighbours) are refused as such.
+    for reason in [
+        "(non_finite)",
+        "(content)",
+        "(length)",
+        "(wrong_kind)",
+        "(wrong_schema)",
+    ] {
+        let count = rejections
+            .iter()
+            .filter(|e| e.detail.contains(reason))
+            .count();
+        assert!(count + 2 >= 2 * steps as usize / 6, "{reason}: {count}");
+    }
     let deaths: Vec<&Event> = run
         .events
         .iter()

@@ -75,7 +75,9 @@ fn lcg(state: &mut u64) -> f64 {
 pub struct ConsensusAgent {
     pub index: u32,
     pub attitude: SO3<f64>,
-    /// A misbehaving agent publishes NaN and garbage instead of its state.
+    /// A misbehaving agent publishes NaN and garbage instead of its state, in turn:
+    /// NaN, a non-unit quaternion, an infinite rate, a bad length, another kind's tag
+    /// and another schema version.
     pub garbage: bool,
 }
 
@@ -107,11 +109,16 @@ impl ConsensusAgent {
         };
         msg.words[..7].copy_from_slice(&[q.w, q.i, q.j, q.k, omega.x, omega.y, omega.z]);
         if self.garbage {
-            match step % 4 {
+            match step % 6 {
                 0 => msg.words[..4].copy_from_slice(&[f64::NAN; 4]),
                 1 => msg.words[..4].copy_from_slice(&[3.0, 0.0, 0.0, 0.0]),
                 2 => msg.words[5] = f64::INFINITY,
-                _ => msg.len = 1000,
+                3 => msg.len = 1000,
+                // A well-formed message of another kind (its words are a valid
+                // attitude, so only the tag can give it away) …
+                4 => msg.kind = schema.kind + 1,
+                // … and of another schema version of this kind.
+                _ => msg.schema = schema.version + 1,
             }
         }
         msg

@@ -38,6 +38,7 @@
 //! `rate_error` = `max_k ‖Ω_k − Ω_d‖` and its components `rate_error_x/y/z`
 //! = `max_k |Ω_k,i − Ω_d,i|`.
 
+use serde::Deserialize;
 use std::marker::PhantomData;
 use std::sync::Arc;
 
@@ -127,18 +128,7 @@ impl Form for SO3<f64> {
 fn law_parameters(g: &SyncSpec, v: &mut Problems) -> Option<(SyncLawKind, SyncParameters<f64>)> {
     let kind = SyncLawKind::from_name(&g.kind);
     if kind.is_none() {
-        v.push(
-            "law.kind",
-            format!("\"{}\"", g.kind),
-            format!(
-                "one of {} for agents of kind \"rigid_body\"",
-                SyncLawKind::ALL
-                    .iter()
-                    .map(|k| format!("\"{}\"", k.name()))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        );
+        v.push("law.kind", format!("\"{}\"", g.kind), known_laws());
     }
     if let EstimateSpec::Scaled { factor } = g.estimate {
         v.positive("law.estimate.factor", factor, "a positive factor");
@@ -194,7 +184,43 @@ fn law_parameters(g: &SyncSpec, v: &mut Problems) -> Option<(SyncLawKind, SyncPa
     Some((kind, params))
 }
 
+/// What `law.kind` must be, for its error message.
+fn known_laws() -> String {
+    format!(
+        "one of {} for agents of kind \"rigid_body\"",
+        SyncLawKind::ALL
+            .iter()
+            .map(|k| format!("\"{}\"", k.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// Only the law's name, read before the whole law: another kind's law (the tracking
+/// law, say) is refused by its name, not by the first of its fields that the
+/// synchronization laws lack or type differently.
+#[derive(Deserialize)]
+struct LawName {
+    law: Option<LawNameOnly>,
+}
+
+#[derive(Deserialize)]
+struct LawNameOnly {
+    kind: Option<String>,
+}
+
 fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError> {
+    if let Ok(LawName {
+        law: Some(LawNameOnly { kind: Some(kind) }),
+    }) = toml::from_str::<LawName>(text)
+        && SyncLawKind::from_name(&kind).is_none()
+    {
+        return Err(ScenarioError::invalid(
+            "law.kind",
+            format!("\"{kind}\""),
+            known_laws(),
+        ));
+    }
     let spec: Spec = toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
     let Agents::RigidBody(agents) = &spec.agents;
     let n = agents.count;
