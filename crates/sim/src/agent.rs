@@ -158,6 +158,8 @@ pub struct AgentRunner<T: Transport> {
     step: u64,
     counts: Counts,
     events: Vec<Event>,
+    /// The last step to carry out, as far as this agent knows ([`StateMessage::stop`]).
+    stop_at: u64,
 }
 
 impl<T: Transport> AgentRunner<T> {
@@ -174,6 +176,7 @@ impl<T: Transport> AgentRunner<T> {
             step: 0,
             counts: Counts::default(),
             events: Vec::new(),
+            stop_at: StateMessage::NO_STOP,
         })
     }
 
@@ -224,6 +227,7 @@ impl<T: Transport> AgentRunner<T> {
             schema: self.schema.version,
             len: self.schema.len,
             step: self.step,
+            stop: self.stop_at,
             time: t,
             ..StateMessage::default()
         };
@@ -252,6 +256,7 @@ impl<T: Transport> AgentRunner<T> {
             transport,
             counts,
             events,
+            stop_at,
             ..
         } = self;
         let core = &mut config.core;
@@ -263,11 +268,15 @@ impl<T: Transport> AgentRunner<T> {
             .find(|(s, _)| *s <= k)
             .map_or(&config.neighbors, |(_, l)| l);
         let mut got = 0;
+        let mut stop = *stop_at;
         for link in links {
             let mut refused = None;
             let heard =
                 transport.receive_with(link.agent, k, &mut |m| match accepts(schema, m) {
-                    Ok(words) => core.hear(link.weight, words),
+                    Ok(words) => {
+                        stop = stop.min(m.stop);
+                        core.hear(link.weight, words);
+                    }
                     Err(r) => refused = Some(r),
                 })?;
             if let Some(r) = refused {
@@ -284,6 +293,7 @@ impl<T: Transport> AgentRunner<T> {
             }
         }
         counts.missed += links.len() as u64 - got;
+        *stop_at = stop;
         Ok(())
     }
 
@@ -393,11 +403,34 @@ impl<T: Transport> AgentRunner<T> {
         &mut self,
         every: u64,
         kill_after: Option<u64>,
+        record: impl FnMut(Record),
+    ) -> Result<bool, SimError> {
+        self.run_until(every, kill_after, |_, _| true, record)
+    }
+
+    /// [`AgentRunner::run`], asking `allows(k, stop)` before step `k` (the first is
+    /// step 1) and ending the loop as a finished run ends (final sample, counts) at
+    /// the first step it refuses: a cancelled run whose agents agreed on its last step.
+    /// `stop` is the last step this agent will carry out as far as it knows (the
+    /// smallest it has heard from its neighbours, [`StateMessage::NO_STOP`] while it
+    /// has heard none); `allows` may lower it (propose a stop), and it goes out with
+    /// every message ([`crate::stop`] explains both agreements).
+    ///
+    /// # Errors
+    /// As [`AgentRunner::run`].
+    pub fn run_until(
+        &mut self,
+        every: u64,
+        kill_after: Option<u64>,
+        mut allows: impl FnMut(u64, &mut u64) -> bool,
         mut record: impl FnMut(Record),
     ) -> Result<bool, SimError> {
         self.start()?;
         let every = every.max(1);
         for _ in 0..self.config.steps {
+            if !allows(self.step + 1, &mut self.stop_at) || self.step >= self.stop_at {
+                break;
+            }
             if kill_after == Some(self.step) {
                 let killed = self.kill();
                 self.finish(Some(killed), &mut record);

@@ -59,6 +59,9 @@ pub struct Assembled {
     pub events: u64,
     /// The agents' counts, summed.
     pub counts: Counts,
+    /// The step of the last instant handed on (by an assembly
+    /// [`with_progress`](Assembler::with_progress); 0 otherwise).
+    pub last_step: u64,
 }
 
 /// Assembles the records of `n` agents into instants for `hooks`.
@@ -70,6 +73,8 @@ pub struct Assembler<'h> {
     events: Vec<Event>,
     scratch: Vec<AgentSample>,
     totals: Assembled,
+    /// The step `h` and the number of steps, to report progress from sample times.
+    clock: Option<(f64, u64)>,
 }
 
 impl std::fmt::Debug for Assembler<'_> {
@@ -106,7 +111,17 @@ impl<'h> Assembler<'h> {
             events: known,
             scratch: Vec::with_capacity(agents),
             totals: Assembled::default(),
+            clock: None,
         }
+    }
+
+    /// Reports [`RunHooks::progress`] at every instant it assembles from queued
+    /// records (runners whose agents step on their own threads or processes), as the
+    /// step of the instant's time on a run of `total` steps of `h`.
+    #[must_use]
+    pub fn with_progress(mut self, h: f64, total: u64) -> Self {
+        self.clock = Some((h, total));
+        self
     }
 
     /// The run's hooks.
@@ -181,6 +196,13 @@ impl<'h> Assembler<'h> {
             }
             self.instant(&samples);
             self.scratch = samples;
+            if let Some((h, total)) = self.clock {
+                // Sample times are whole steps, so the quotient rounds to the step.
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let step = ((t / h).round().max(0.0) as u64).min(total);
+                self.hooks.progress(step, total);
+                self.totals.last_step = step;
+            }
         }
     }
 

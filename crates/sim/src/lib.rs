@@ -19,6 +19,7 @@ pub mod runner;
 pub mod sample;
 pub mod scenario;
 pub mod session;
+pub mod stop;
 pub mod summary;
 pub mod supervisor;
 pub mod transport;

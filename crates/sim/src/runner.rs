@@ -10,7 +10,7 @@
 //! [`AgentRunner::step`] and hand their records to the same [`Assembler`], so they
 //! give bit-identical runs.
 
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, mpsc};
 
 use crate::agent::{AgentConfig, AgentRunner, Counts, Record};
@@ -20,6 +20,7 @@ use crate::graph::Graph;
 use crate::kinds::Layout;
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
 use crate::scenario::Scenario;
+use crate::stop::StopAgreement;
 use crate::transport::Transport;
 use crate::transport::faults::LinkFaults;
 use crate::transport::inproc::{InprocBus, InprocEndpoint};
@@ -247,6 +248,13 @@ impl Runner {
         )
     }
 
+    /// [`Runner::assembler`] reporting progress from the instants it assembles (for
+    /// runners whose agents step elsewhere: threads, processes).
+    pub fn assembler_with_progress<'h>(&self, hooks: &'h mut dyn RunHooks) -> Assembler<'h> {
+        self.assembler(hooks)
+            .with_progress(self.scenario.step, self.scenario.steps())
+    }
+
     /// Agent `k`'s slice of the scenario: all that its step loop needs, computed from
     /// the scenario and `k` alone (so a process running only agent `k` builds it too).
     ///
@@ -421,7 +429,7 @@ impl Runner {
         let stop = StopAgreement::new(cancel, threads);
         let stop = &stop;
         let (tx, rx) = mpsc::sync_channel::<(u32, Record)>(4 * n + 64);
-        let mut assembler = self.assembler(hooks);
+        let mut assembler = self.assembler_with_progress(hooks);
         let result = std::thread::scope(|scope| {
             let handles: Vec<_> = groups
                 .into_iter()
@@ -521,78 +529,4 @@ fn fill<'a, T: Transport + 'a>(
         used += 1;
     }
     out.truncate(used);
-}
-
-/// How the agent threads of [`Runner::run_threaded_until`] agree on the last step of a
-/// cancelled run without a barrier per step.
-///
-/// In lockstep a thread that stops early leaves its neighbours waiting for its next
-/// exchange, so every thread must stop after the same step `P`, one that none has
-/// passed yet. Before step `k` a thread records `k` in its own slot and then reads
-/// `frozen`; the first thread to see `cancel` sets `frozen`, then reads every slot and
-/// publishes their maximum as `P`. With sequentially consistent operations either a
-/// thread read `frozen` before it was set — then its slot was written before it was
-/// read, so `k ≤ P` — or it saw `frozen` and waits for `P`: no thread goes beyond
-/// `P`, and every thread carries out all steps up to `P`, whose exchanges its
-/// neighbours therefore publish.
-struct StopAgreement<'a> {
-    cancel: &'a AtomicBool,
-    frozen: AtomicBool,
-    /// `P`, `u64::MAX` until decided.
-    last: AtomicU64,
-    /// The step each thread started last.
-    started: Vec<Slot>,
-}
-
-/// One thread's counter, alone on its cache line.
-#[repr(align(128))]
-struct Slot(AtomicU64);
-
-impl<'a> StopAgreement<'a> {
-    fn new(cancel: &'a AtomicBool, threads: usize) -> Self {
-        Self {
-            cancel,
-            frozen: AtomicBool::new(false),
-            last: AtomicU64::new(u64::MAX),
-            started: (0..threads).map(|_| Slot(AtomicU64::new(0))).collect(),
-        }
-    }
-
-    /// Whether thread `thread` may carry out step `k`.
-    fn allows(&self, thread: usize, k: u64) -> bool {
-        if let Some(slot) = self.started.get(thread) {
-            slot.0.store(k, Ordering::SeqCst);
-        }
-        if !self.frozen.load(Ordering::SeqCst) {
-            if !self.cancel.load(Ordering::Relaxed) {
-                return true;
-            }
-            if self
-                .frozen
-                .compare_exchange(false, true, Ordering::SeqCst, Ordering::SeqCst)
-                .is_ok()
-            {
-                let p = self
-                    .started
-                    .iter()
-                    .map(|s| s.0.load(Ordering::SeqCst))
-                    .max()
-                    .unwrap_or(k);
-                self.last.store(p, Ordering::SeqCst);
-            }
-        }
-        loop {
-            let last = self.last.load(Ordering::SeqCst);
-            if last != u64::MAX {
-                return k <= last;
-            }
-            std::thread::yield_now();
-        }
-    }
-
-    /// `P`, if the run was cancelled.
-    fn last(&self) -> Option<u64> {
-        let last = self.last.load(Ordering::SeqCst);
-        (last != u64::MAX).then_some(last)
-    }
 }

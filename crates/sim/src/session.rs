@@ -237,7 +237,12 @@ impl<'h> Session<'h> {
             ),
             #[cfg(feature = "iceoryx2")]
             Exchange::Iceoryx2Threads { ipc } => {
-                crate::transport::iceoryx2::run::run_threads(&runner, ipc, &mut hooks)
+                crate::transport::iceoryx2::run::run_threads_until(
+                    &runner,
+                    ipc,
+                    &self.cancel,
+                    &mut hooks,
+                )
             }
             #[cfg(feature = "iceoryx2")]
             Exchange::Iceoryx2Processes {

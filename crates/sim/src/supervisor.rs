@@ -192,10 +192,24 @@ impl Supervisor {
     ///
     /// # Errors
     /// [`SupervisorError::Wait`] if a process cannot be queried or killed.
-    pub fn wait(mut self, timeout: Duration) -> Result<Vec<AgentExit>, SupervisorError> {
+    pub fn wait(self, timeout: Duration) -> Result<Vec<AgentExit>, SupervisorError> {
+        self.wait_with(timeout, || {})
+    }
+
+    /// [`Supervisor::wait`], calling `each` at every poll (every few milliseconds):
+    /// to pass a stop request on, for example.
+    ///
+    /// # Errors
+    /// As [`Supervisor::wait`].
+    pub fn wait_with(
+        mut self,
+        timeout: Duration,
+        mut each: impl FnMut(),
+    ) -> Result<Vec<AgentExit>, SupervisorError> {
         let deadline = Instant::now() + timeout;
         while !self.all_ended() && Instant::now() < deadline {
             self.poll()?;
+            each();
             std::thread::sleep(Duration::from_millis(2));
         }
         let started = self.started;

@@ -88,3 +88,268 @@ fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
     assert_eq!(back.agents.len(), 13);
     assert_eq!(back, inproc.log);
 }
+
+/// Cancels the sequential run once `after` steps are done.
+struct StopAfter {
+    after: u64,
+    stop: bool,
+}
+
+impl formation_sim::runner::RunHooks for StopAfter {
+    fn progress(&mut self, done: u64, _total: u64) {
+        self.stop |= done >= self.after;
+    }
+
+    fn cancelled(&mut self) -> bool {
+        self.stop
+    }
+}
+
+/// Counts the progress reports of a run.
+#[derive(Default)]
+struct Reports {
+    last: u64,
+    count: u64,
+}
+
+impl formation_sim::runner::RunHooks for Reports {
+    fn progress(&mut self, done: u64, _total: u64) {
+        assert!(
+            done >= self.last,
+            "progress went back from {} to {done}",
+            self.last
+        );
+        self.last = done;
+        self.count += 1;
+    }
+}
+
+#[test]
+fn a_cancelled_iceoryx2_thread_run_stops_every_agent_after_the_same_step() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let runner =
+        Runner::new(Scenario::from_toml(include_str!("data/long_ring4.toml")).unwrap()).unwrap();
+    let total = runner.scenario().steps();
+    let domain = Domain::unique("fmt_rcancel").unwrap();
+    // GIVEN a run over iceoryx2 threads, cancelled from another thread while it runs
+    let cancel = AtomicBool::new(false);
+    let (run, log, reports) = std::thread::scope(|scope| {
+        let handle = scope.spawn(|| {
+            let mut log = LogCollector::new(4);
+            let mut reports = Reports::default();
+            let run = formation_sim::transport::iceoryx2::run::run_threads_until(
+                &runner,
+                &IpcRun::new(domain.clone()),
+                &cancel,
+                &mut Fanout(vec![&mut log, &mut reports]),
+            );
+            (run, log.log, reports)
+        });
+        std::thread::sleep(Duration::from_millis(500));
+        cancel.store(true, Ordering::SeqCst);
+        handle.join().unwrap()
+    });
+    let run = run.unwrap();
+    // THEN it stopped between steps, well before its end, every agent after the same
+    // step, and reported its progress on the way
+    assert!(run.interrupted);
+    assert!(run.steps >= 1 && run.steps < total, "{} steps", run.steps);
+    let n = log.network.len();
+    assert!(log.agents.iter().all(|a| a.len() == n));
+    assert!(
+        reports.count > 1 && reports.last <= run.steps,
+        "{} reports",
+        reports.count
+    );
+    assert_eq!(shm_leftovers(&domain), Vec::<String>::new());
+    // AND its log is the sequential run's stopped after the same step, bit for bit
+    let mut stop = StopAfter {
+        after: run.steps,
+        stop: false,
+    };
+    let mut sequential_log = LogCollector::new(4);
+    let sequential = runner
+        .run(&mut Fanout(vec![&mut stop, &mut sequential_log]))
+        .unwrap();
+    assert_eq!(sequential.steps, run.steps);
+    assert_eq!(sequential_log.log.agents, log.agents);
+    assert_eq!(sequential_log.log.network, log.network);
+}
+
+/// Cancels a run once `after` has passed since its first question.
+struct CancelAfter {
+    after: Duration,
+    since: Option<std::time::Instant>,
+}
+
+impl formation_sim::runner::RunHooks for CancelAfter {
+    fn cancelled(&mut self) -> bool {
+        self.since
+            .get_or_insert_with(std::time::Instant::now)
+            .elapsed()
+            >= self.after
+    }
+}
+
+/// The sequential run of `runner` stopped after `steps` steps.
+fn sequential_stopped(runner: &Runner, steps: u64) -> formation_sim::sample::RunLog {
+    let mut stop = StopAfter {
+        after: steps,
+        stop: false,
+    };
+    let mut log = LogCollector::new(runner.scenario().agent_count() as usize);
+    let outcome = runner.run(&mut Fanout(vec![&mut stop, &mut log])).unwrap();
+    assert_eq!(outcome.steps, steps);
+    log.log
+}
+
+#[test]
+fn a_cancelled_iceoryx2_process_run_stops_every_agent_after_the_same_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("long.toml");
+    std::fs::write(&file, include_str!("data/long_ring4.toml")).unwrap();
+    let runner =
+        Runner::new(Scenario::from_toml(include_str!("data/long_ring4.toml")).unwrap()).unwrap();
+    let total = runner.scenario().steps();
+    let ipc = IpcRun::new(Domain::unique("fmt_pcancel").unwrap());
+    // GIVEN agent processes of a run far longer than the test, cancelled after 1.5 s
+    let mut cancel = CancelAfter {
+        after: Duration::from_millis(1500),
+        since: None,
+    };
+    let mut log = LogCollector::new(4);
+    let (outcome, exits) = run_processes(
+        &runner,
+        &ipc,
+        dir.path(),
+        Duration::from_secs(120),
+        |k, log| {
+            let mut c = Command::new(env!("CARGO_BIN_EXE_formation"));
+            c.arg("agent")
+                .arg(&file)
+                .args(["--agent", &k.to_string()])
+                .args(["--domain", ipc.domain.prefix()])
+                .args(["--run", &ipc.run])
+                .arg("--log")
+                .arg(log);
+            c
+        },
+        &mut Fanout(vec![&mut log, &mut cancel]),
+    )
+    .unwrap();
+    // THEN every process ended cleanly, after the same step, well before the end
+    assert!(
+        exits
+            .iter()
+            .all(formation_sim::supervisor::AgentExit::succeeded),
+        "{exits:?}"
+    );
+    assert!(outcome.interrupted);
+    assert!(
+        outcome.steps > 1 && outcome.steps < total,
+        "{}",
+        outcome.steps
+    );
+    assert!(log.log.events.is_empty(), "{:?}", log.log.events);
+    let n = log.log.network.len();
+    assert!(log.log.agents.iter().all(|a| a.len() == n));
+    assert_eq!(ipc.domain.node_counts().unwrap(), (0, 0));
+    // AND the log is the sequential run's stopped after that step, bit for bit
+    let expected = sequential_stopped(&runner, outcome.steps);
+    assert_eq!(log.log.agents, expected.agents);
+    assert_eq!(log.log.network, expected.network);
+}
+
+/// `formation run long.toml --transport iceoryx2 [--processes] --record …`, sent SIGINT
+/// after a second (to the command alone, or to its whole process group as a terminal's
+/// Ctrl-C does): exit status, the recording, and whether any process is left.
+fn interrupt_cli(
+    group: bool,
+    processes: bool,
+    prefix: &str,
+) -> (Option<i32>, formation_sim::sample::RunLog) {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("long.toml");
+    std::fs::write(&file, include_str!("data/long_ring4.toml")).unwrap();
+    let rec = dir.path().join("run.mcap");
+    let domain = Domain::unique(prefix).unwrap();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_formation"));
+    cmd.arg("run")
+        .arg(&file)
+        .args(["--transport", "iceoryx2"])
+        .args(if processes { &["--processes"][..] } else { &[] })
+        .args(["--domain", domain.prefix()])
+        .arg("--record")
+        .arg(&rec)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null());
+    if group {
+        cmd.process_group(0);
+    }
+    let mut child = cmd.spawn().unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let target = if group {
+        format!("-{}", child.id())
+    } else {
+        child.id().to_string()
+    };
+    let sent = Command::new("kill")
+        .args(["-INT", "--", &target])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(20),
+            "no exit 20 s after SIGINT"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(
+        started.elapsed() < Duration::from_secs(5),
+        "{:?} to stop",
+        started.elapsed()
+    );
+    assert_eq!(domain.node_counts().unwrap(), (0, 0), "agents left running");
+    (status.code(), record::read(&rec).unwrap())
+}
+
+fn check_interrupted_recording(log: &formation_sim::sample::RunLog) {
+    let runner =
+        Runner::new(Scenario::from_toml(include_str!("data/long_ring4.toml")).unwrap()).unwrap();
+    let n = log.network.len();
+    assert!(n > 1);
+    assert!(log.agents.iter().all(|a| a.len() == n));
+    let last = log.network.last().unwrap().time;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let steps = (last / runner.scenario().step).round() as u64;
+    let expected = sequential_stopped(&runner, steps);
+    assert_eq!(log.agents, expected.agents);
+    assert_eq!(log.network, expected.network);
+}
+
+#[test]
+fn sigint_to_a_process_run_stops_it_between_steps_with_exit_130_and_a_whole_recording() {
+    let (code, log) = interrupt_cli(false, true, "fmt_sigint");
+    assert_eq!(code, Some(130));
+    check_interrupted_recording(&log);
+}
+
+#[test]
+fn a_terminal_ctrl_c_to_a_process_run_stops_every_agent_after_the_same_step() {
+    let (code, log) = interrupt_cli(true, true, "fmt_sigpg");
+    assert_eq!(code, Some(130));
+    check_interrupted_recording(&log);
+}
+
+#[test]
+fn sigint_to_a_thread_run_over_iceoryx2_stops_it_between_steps_with_exit_130() {
+    let (code, log) = interrupt_cli(false, false, "fmt_sigthr");
+    assert_eq!(code, Some(130));
+    check_interrupted_recording(&log);
+}

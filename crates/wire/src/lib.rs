@@ -18,7 +18,7 @@
 //! ```
 //! use formation_wire::StateMessage;
 //! let msg = StateMessage { agent: 3, step: 7, sequence: 8, len: 7, ..StateMessage::default() };
-//! assert_eq!(core::mem::size_of::<StateMessage>(), 296);
+//! assert_eq!(core::mem::size_of::<StateMessage>(), 304);
 //! assert_eq!(msg.payload().map(<[f64]>::len), Some(7));
 //! ```
 #![no_std]

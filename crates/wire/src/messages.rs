@@ -20,7 +20,7 @@ pub const WORDS: usize = 32;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "iceoryx2", derive(ZeroCopySend))]
-#[cfg_attr(feature = "iceoryx2", type_name("formation::wire::StateMessage/v2"))]
+#[cfg_attr(feature = "iceoryx2", type_name("formation::wire::StateMessage/v3"))]
 pub struct StateMessage {
     /// Index of the sending agent in the scenario.
     pub agent: u32,
@@ -34,6 +34,10 @@ pub struct StateMessage {
     pub step: u64,
     /// Sequence number, strictly increasing per sender.
     pub sequence: u64,
+    /// The last step its sender will carry out, [`StateMessage::NO_STOP`] while it
+    /// knows of none: how the agents of a cancelled run, flooding the smallest value
+    /// they have heard, agree on where to end.
+    pub stop: u64,
     /// Simulation time of the state \[s\].
     pub time: f64,
     /// The kind's message, the first `len` words meaningful.
@@ -42,7 +46,10 @@ pub struct StateMessage {
 
 impl StateMessage {
     /// The versioned type name under which the message travels over shared memory.
-    pub const TYPE_NAME: &'static str = "formation::wire::StateMessage/v2";
+    pub const TYPE_NAME: &'static str = "formation::wire::StateMessage/v3";
+
+    /// [`StateMessage::stop`] of a sender that knows of no stop.
+    pub const NO_STOP: u64 = u64::MAX;
 
     /// The meaningful words, `None` if `len` exceeds the capacity.
     pub fn payload(&self) -> Option<&[f64]> {
@@ -61,6 +68,7 @@ impl Default for StateMessage {
             len: 0,
             step: 0,
             sequence: 0,
+            stop: Self::NO_STOP,
             time: 0.0,
             words: [0.0; WORDS],
         }
@@ -194,7 +202,7 @@ mod tests {
 
     #[test]
     fn state_message_layout_is_pinned() {
-        assert_eq!(size_of::<StateMessage>(), 296);
+        assert_eq!(size_of::<StateMessage>(), 304);
         assert_eq!(align_of::<StateMessage>(), 8);
         assert_eq!(offset_of!(StateMessage, agent), 0);
         assert_eq!(offset_of!(StateMessage, kind), 4);
@@ -202,8 +210,9 @@ mod tests {
         assert_eq!(offset_of!(StateMessage, len), 12);
         assert_eq!(offset_of!(StateMessage, step), 16);
         assert_eq!(offset_of!(StateMessage, sequence), 24);
-        assert_eq!(offset_of!(StateMessage, time), 32);
-        assert_eq!(offset_of!(StateMessage, words), 40);
+        assert_eq!(offset_of!(StateMessage, stop), 32);
+        assert_eq!(offset_of!(StateMessage, time), 40);
+        assert_eq!(offset_of!(StateMessage, words), 48);
     }
 
     #[test]
@@ -282,7 +291,7 @@ mod tests {
                 FaultNotice::TYPE_NAME
             ]
         );
-        assert!(names[0].ends_with("/v2"), "{}", names[0]);
+        assert!(names[0].ends_with("/v3"), "{}", names[0]);
         for name in &names[1..] {
             assert!(name.ends_with("/v1"), "{name}");
         }

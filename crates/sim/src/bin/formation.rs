@@ -266,13 +266,18 @@ struct Progress {
     shown: bool,
     start: Instant,
     interactive: bool,
+    /// The next step worth drawing.
+    next: u64,
 }
 
 impl RunHooks for Progress {
     fn progress(&mut self, done: u64, total: u64) {
-        if !self.interactive || (!done.is_multiple_of(64) && done != total) {
+        // At most one update per 64 steps (runners over threads and processes report
+        // at their sample times, which need not be multiples of 64).
+        if !self.interactive || (done < self.next && done != total) {
             return;
         }
+        self.next = done.saturating_add(64);
         if !self.shown && self.start.elapsed() > Duration::from_secs(1) {
             self.bar.set_length(total);
             self.bar.set_draw_target(ProgressDrawTarget::stderr());
@@ -316,7 +321,11 @@ fn agent_process(
     let runner = prepare(source, load(source)?)?;
     let mut ipc = ipc_run(domain)?;
     run.clone_into(&mut ipc.run);
-    ipc_runs::run_agent_process(&runner, &ipc, agent, log)?;
+    // A terminal's Ctrl-C reaches every process of the group: the agent then proposes
+    // to stop, as its supervisor's request would have it do.
+    let cancel = formation_sim::record::interrupt_flag()
+        .unwrap_or_else(|_| Arc::new(AtomicBool::new(false)));
+    ipc_runs::run_agent_process_until(&runner, &ipc, agent, log, &cancel)?;
     Ok(())
 }
 
@@ -446,6 +455,7 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
     );
     let mut progress = Progress {
         bar,
+        next: 0,
         shown: false,
         start: Instant::now(),
         interactive: std::io::stderr().is_terminal(),

@@ -13,6 +13,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -21,9 +22,11 @@ use crate::agent::{AgentRunner, Record};
 use crate::error::SimError;
 use crate::runner::{RunHooks, RunOutcome, Runner};
 use crate::sample::Event;
+use crate::stop::StopAgreement;
 use crate::supervisor::{AgentExit, AgentLog, AgentLogReader, Supervisor};
 use crate::transport::faults::LinkFaults;
 use crate::transport::{Transport, TransportError};
+use formation_wire::StateMessage;
 
 /// Where and how a run over iceoryx2 takes place.
 #[derive(Clone, Debug, PartialEq)]
@@ -95,11 +98,31 @@ pub fn run_threads(
     ipc: &IpcRun,
     hooks: &mut dyn RunHooks,
 ) -> Result<RunOutcome, SimError> {
+    run_threads_until(runner, ipc, &AtomicBool::new(false), hooks)
+}
+
+/// [`run_threads`], stopping between steps once `cancel` is set (Ctrl-C) or `hooks`
+/// cancel: the agents agree on a last step none has passed
+/// ([`StopAgreement`]), each carries it out and ends as a finished run ends, and the
+/// outcome says [`RunOutcome::interrupted`] — the hooks saw what they see from the
+/// sequential run stopped after the same step.
+///
+/// # Errors
+/// As [`run_threads`].
+pub fn run_threads_until(
+    runner: &Runner,
+    ipc: &IpcRun,
+    cancel: &AtomicBool,
+    hooks: &mut dyn RunHooks,
+) -> Result<RunOutcome, SimError> {
     let links = links_of(runner)?;
     let n = runner.scenario().agent_count();
+    let total = runner.scenario().steps();
     let every = runner.scenario().record.every.max(1);
     let (tx, rx) = mpsc::sync_channel::<(u32, Record)>(4 * n as usize + 64);
-    let mut assembler = runner.assembler(hooks);
+    let stop = StopAgreement::new(cancel, n as usize);
+    let stop = &stop;
+    let mut assembler = runner.assembler_with_progress(hooks);
     let result = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..n)
             .map(|k| {
@@ -110,9 +133,14 @@ pub fn run_threads(
                         faulty(runner, IceoryxTransport::connect(options, links, k)?, k)?;
                     let mut agent = AgentRunner::new(runner.agent_config(k)?, transport)?;
                     let kill = runner.scenario().kill_step(k);
-                    agent.run(every, kill, |r| {
-                        let _ = tx.send((k, r));
-                    })?;
+                    agent.run_until(
+                        every,
+                        kill,
+                        |step, _| stop.allows(k as usize, step),
+                        |r| {
+                            let _ = tx.send((k, r));
+                        },
+                    )?;
                     // Dropping the agent closes its node: its neighbours see it gone.
                     Ok(())
                 });
@@ -122,6 +150,9 @@ pub fn run_threads(
         drop(tx);
         for (k, r) in rx {
             assembler.push(k, r);
+            if assembler.hooks().cancelled() {
+                cancel.store(true, Ordering::Relaxed);
+            }
         }
         let mut first = Ok(());
         for (k, h) in handles {
@@ -139,9 +170,10 @@ pub fn run_threads(
     // effort; a failure here does not spoil the run).
     let _ = ipc.domain.release();
     result?;
+    let steps = stop.last().map_or(total, |last| last.min(total));
     Ok(RunOutcome {
-        steps: runner.scenario().steps(),
-        interrupted: false,
+        steps,
+        interrupted: steps < total,
         ..outcome(assembler.finish())
     })
 }
@@ -167,6 +199,26 @@ pub fn run_agent_process(
     k: u32,
     log: &Path,
 ) -> Result<(), SimError> {
+    run_agent_process_until(runner, ipc, k, log, &AtomicBool::new(false))
+}
+
+/// [`run_agent_process`], stopping the run between steps when `cancel` is raised (the
+/// process's own Ctrl-C) or the supervisor asks for it (its [`stop_request`] file,
+/// looked for every [`REQUEST_EVERY`] steps): the agent proposes a last step
+/// [`flood_margin`] steps ahead, floods it to its neighbours in its messages, and
+/// every agent ends after the smallest step proposed (see [`crate::stop`]).
+///
+/// # Errors
+/// As [`run_agent_process`].
+pub fn run_agent_process_until(
+    runner: &Runner,
+    ipc: &IpcRun,
+    k: u32,
+    log: &Path,
+    cancel: &AtomicBool,
+) -> Result<(), SimError> {
+    let request = stop_request(log.parent().unwrap_or(Path::new(".")), &ipc.run);
+    let margin = flood_margin(runner.scenario());
     let links = links_of(runner)?;
     let every = runner.scenario().record.every.max(1);
     let mut file = AgentLog::create(log).map_err(log_error)?;
@@ -178,7 +230,15 @@ pub fn run_agent_process(
     let mut agent = AgentRunner::new(runner.agent_config(k)?, transport)?;
     let mut failure = None;
     let kill = runner.scenario().kill_step(k);
-    let killed = agent.run(every, kill, |r| {
+    let asks = |step: u64, stop: &mut u64| {
+        if *stop == StateMessage::NO_STOP
+            && (cancel.load(Ordering::Relaxed) || (step % REQUEST_EVERY == 1 && request.exists()))
+        {
+            *stop = step.saturating_add(margin);
+        }
+        true
+    };
+    let killed = agent.run_until(every, kill, asks, |r| {
         let flush = !matches!(r, Record::Event(_));
         let w = file
             .record(&r)
@@ -196,6 +256,34 @@ pub fn run_agent_process(
         std::process::exit(KILLED_EXIT);
     }
     Ok(())
+}
+
+/// The file by which the supervisor of run `run`, whose logs are in `dir`, asks its
+/// agent processes to stop.
+pub fn stop_request(dir: &Path, run: &str) -> PathBuf {
+    dir.join(format!("{run}.stop"))
+}
+
+/// How often (in steps) an agent process looks for its [`stop_request`].
+pub const REQUEST_EVERY: u64 = 8;
+
+/// How far ahead of its current step an agent proposes to stop, so that the proposal
+/// reaches every agent before any passes it. In lockstep an agent is at most
+/// `1 + delay` steps ahead of a neighbour and a proposal travels one hop per
+/// `1 + delay` steps, so over any path of the graph (at most `n − 1` hops, whatever
+/// the topology switches and deaths make of it) both the skew and the travel are
+/// bounded by `(n − 1)(1 + delay)`; twice that, plus the [`REQUEST_EVERY`] the agents
+/// may be apart in seeing the request and a few steps for dropped messages, is the
+/// margin.
+pub fn flood_margin(scenario: &crate::Scenario) -> u64 {
+    let n = u64::from(scenario.agent_count());
+    let delay = scenario
+        .faults
+        .link
+        .iter()
+        .filter_map(|l| l.delay)
+        .fold(scenario.faults.delay, u64::max);
+    2 * n.saturating_sub(1) * (1 + delay) + 2 * REQUEST_EVERY + 8
 }
 
 /// Exit status of an agent process killed by its scenario.
@@ -233,12 +321,32 @@ pub fn run_processes(
         .zip(0..n)
         .map(|(log, k)| (k, command(k, log)))
         .collect();
+    let request = stop_request(dir, &ipc.run);
+    let _ = std::fs::remove_file(&request);
     let supervisor = Supervisor::launch(commands).map_err(log_error)?;
-    let exits = supervisor.wait(timeout).map_err(log_error)?;
+    let mut requested = false;
+    let mut failed = None;
+    let exits = supervisor
+        .wait_with(timeout, || {
+            if !requested && hooks.cancelled() {
+                requested = true;
+                if let Err(e) = std::fs::write(&request, b"stop\n") {
+                    failed = Some(e);
+                }
+            }
+        })
+        .map_err(log_error)?;
+    let _ = std::fs::remove_file(&request);
+    if let Some(e) = failed {
+        return Err(SimError::Transport(TransportError::Backend(format!(
+            "cannot ask the agents to stop ({}): {e}",
+            request.display()
+        ))));
+    }
     // Removes killed agents' stale nodes and, the domain then empty, its management
     // segment (best effort; a failure here does not spoil the run).
     let _ = ipc.domain.release();
-    let mut assembler = runner.assembler(hooks);
+    let mut assembler = runner.assembler_with_progress(hooks);
     let mut readers: Vec<Option<AgentLogReader>> =
         logs.iter().map(|p| AgentLogReader::open(p).ok()).collect();
     for e in exits.iter().filter(|e| !e.succeeded()) {
@@ -283,10 +391,18 @@ pub fn run_processes(
     for log in &logs {
         let _ = std::fs::remove_file(log);
     }
+    let total = runner.scenario().steps();
+    let assembled = assembler.finish();
+    let steps = if requested {
+        // The agents ended after the step they agreed on: the last instant's.
+        assembled.last_step.min(total)
+    } else {
+        total
+    };
     let run = RunOutcome {
-        steps: runner.scenario().steps(),
-        interrupted: false,
-        ..outcome(assembler.finish())
+        steps,
+        interrupted: steps < total,
+        ..outcome(assembled)
     };
     Ok((run, exits))
 }

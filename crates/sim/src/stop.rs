@@ -1,0 +1,96 @@
+//! Stopping a lockstep run between steps: every agent carries out the same last step.
+//!
+//! In lockstep an agent that stops early leaves its neighbours waiting for its next
+//! exchange, so a cancelled run must end with every agent after one agreed step `P`
+//! that none has passed. Two agreements reach it:
+//! - **Threads of one process** (in-process threads, agents as threads over
+//!   iceoryx2): [`StopAgreement`], over shared atomics, decides `P` at once, without a
+//!   barrier per step.
+//! - **Agent processes** (over iceoryx2): nothing is shared but the messages, so the
+//!   agreement travels in them. An agent that learns of the stop (its own Ctrl-C, or
+//!   its supervisor's request file) before step `k` proposes `P = k + margin`; every
+//!   message carries the smallest `P` its sender has proposed or heard
+//!   ([`StateMessage::stop`](formation_wire::StateMessage::stop)), and every agent
+//!   ends after the smallest it knows. The margin (the iceoryx2 transport's
+//!   `flood_margin`) exceeds the steps a proposal needs to reach the whole graph, so
+//!   the smallest proposal reaches every agent before any passes it.
+//!
+//! Either way the agents then end as a finished run ends (final samples, counts), and
+//! the run is the sequential run stopped after `P`, bit for bit.
+
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// How the threads of a lockstep run agree on the last step of a cancelled run without
+/// a barrier per step (in-process threads, and agents as threads over iceoryx2).
+///
+/// In lockstep a thread that stops early leaves its neighbours waiting for its next
+/// exchange, so every thread must stop after the same step `P`, one that none has
+/// passed yet. Before step `k` a thread records `k` in its own slot and then reads
+/// `frozen`; the first thread to see `cancel` sets `frozen`, then reads every slot and
+/// publishes their maximum as `P`. With sequentially consistent operations either a
+/// thread read `frozen` before it was set — then its slot was written before it was
+/// read, so `k ≤ P` — or it saw `frozen` and waits for `P`: no thread goes beyond
+/// `P`, and every thread carries out all steps up to `P`, whose exchanges its
+/// neighbours therefore publish.
+pub struct StopAgreement<'a> {
+    cancel: &'a AtomicBool,
+    frozen: AtomicBool,
+    /// `P`, `u64::MAX` until decided.
+    last: AtomicU64,
+    /// The step each thread started last.
+    started: Vec<Slot>,
+}
+
+/// One thread's counter, alone on its cache line.
+#[repr(align(128))]
+struct Slot(AtomicU64);
+
+impl<'a> StopAgreement<'a> {
+    /// An agreement of `threads` threads, triggered by `cancel`.
+    pub fn new(cancel: &'a AtomicBool, threads: usize) -> Self {
+        Self {
+            cancel,
+            frozen: AtomicBool::new(false),
+            last: AtomicU64::new(u64::MAX),
+            started: (0..threads).map(|_| Slot(AtomicU64::new(0))).collect(),
+        }
+    }
+
+    /// Whether thread `thread` may carry out step `k`.
+    pub fn allows(&self, thread: usize, k: u64) -> bool {
+        if let Some(slot) = self.started.get(thread) {
+            slot.0.store(k, Ordering::SeqCst);
+        }
+        if !self.frozen.load(Ordering::SeqCst) {
+            if !self.cancel.load(Ordering::Relaxed) {
+                return true;
+            }
+            if self
+                .frozen
+                .compare_exchange(false, true, Ordering::SeqCst, Ordering::SeqCst)
+                .is_ok()
+            {
+                let p = self
+                    .started
+                    .iter()
+                    .map(|s| s.0.load(Ordering::SeqCst))
+                    .max()
+                    .unwrap_or(k);
+                self.last.store(p, Ordering::SeqCst);
+            }
+        }
+        loop {
+            let last = self.last.load(Ordering::SeqCst);
+            if last != u64::MAX {
+                return k <= last;
+            }
+            std::thread::yield_now();
+        }
+    }
+
+    /// `P`, if the run was cancelled.
+    pub fn last(&self) -> Option<u64> {
+        let last = self.last.load(Ordering::SeqCst);
+        (last != u64::MAX).then_some(last)
+    }
+}
