@@ -46,7 +46,7 @@ use std::time::{Duration, Instant};
 
 use formation_wire::StateMessage;
 use iceoryx2::node::NodeView;
-use iceoryx2::port::listener::Listener;
+use iceoryx2::port::listener::{Listener, ListenerWaitError};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
@@ -564,10 +564,16 @@ impl IceoryxTransport {
     fn wait_wake(&mut self, timeout: Duration) -> Result<(), TransportError> {
         self.woken_by.clear();
         let ids = &mut self.woken_by;
-        let woken = self
+        let woken = match self
             .listener
             .timed_wait(|a| ids.push(a.id.as_value()), timeout)
-            .map_err(backend)?;
+        {
+            Ok(n) => n,
+            // A signal (a Ctrl-C this process handles, a SIGSTOP/SIGCONT) interrupted
+            // the wait: nothing arrived, the caller waits again.
+            Err(ListenerWaitError::InterruptSignal) => 0,
+            Err(e) => return Err(backend(e)),
+        };
         self.waits.waits += 1;
         if woken == 0 {
             self.waits.timeouts += 1;

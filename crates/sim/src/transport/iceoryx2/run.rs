@@ -11,6 +11,7 @@
 //! its node, as a process it exits at once without clean-up (status [`KILLED_EXIT`]),
 //! as a crash would.
 
+use std::os::unix::process::parent_id;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -203,8 +204,9 @@ pub fn run_agent_process(
 }
 
 /// [`run_agent_process`], stopping the run between steps when `cancel` is raised (the
-/// process's own Ctrl-C) or the supervisor asks for it (its [`stop_request`] file,
-/// looked for every [`REQUEST_EVERY`] steps): the agent proposes a last step
+/// process's own Ctrl-C), the supervisor asks for it (its [`stop_request`] file) or
+/// the supervisor is gone (the process's parent changed), both looked for every
+/// [`REQUEST_EVERY`] steps: the agent proposes a last step
 /// [`flood_margin`] steps ahead, floods it to its neighbours in its messages, and
 /// every agent ends after the smallest step proposed (see [`crate::stop`]).
 ///
@@ -230,9 +232,13 @@ pub fn run_agent_process_until(
     let mut agent = AgentRunner::new(runner.agent_config(k)?, transport)?;
     let mut failure = None;
     let kill = runner.scenario().kill_step(k);
+    // An agent whose supervisor is gone (killed, say) ends the run with its neighbours
+    // as if asked to: nobody is left to read what it writes.
+    let supervisor = parent_id();
     let asks = |step: u64, stop: &mut u64| {
         if *stop == StateMessage::NO_STOP
-            && (cancel.load(Ordering::Relaxed) || (step % REQUEST_EVERY == 1 && request.exists()))
+            && (cancel.load(Ordering::Relaxed)
+                || (step % REQUEST_EVERY == 1 && (request.exists() || parent_id() != supervisor)))
         {
             *stop = step.saturating_add(margin);
         }
@@ -393,12 +399,9 @@ pub fn run_processes(
     }
     let total = runner.scenario().steps();
     let assembled = assembler.finish();
-    let steps = if requested {
-        // The agents ended after the step they agreed on: the last instant's.
-        assembled.last_step.min(total)
-    } else {
-        total
-    };
+    // The agents ended after the last step they agreed on (all of them, if no stop was
+    // asked for, by the supervisor or by an agent's own signal): the last instant's.
+    let steps = assembled.last_step.min(total);
     let run = RunOutcome {
         steps,
         interrupted: steps < total,
