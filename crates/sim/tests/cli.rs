@@ -16,6 +16,21 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The temporary file a run writes its output `stem.*` to until it is complete
+/// (`.stem.partial-XXXXXX.ext`), or a path that does not exist.
+fn partial(dir: &Path, stem: &str) -> std::path::PathBuf {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.file_name().is_some_and(|n| {
+                n.to_string_lossy()
+                    .starts_with(&format!(".{stem}.partial-"))
+            })
+        })
+        .unwrap_or_else(|| dir.join("none"))
+}
+
 /// Sends SIGINT to a running `formation` once and waits (at most 2 min) for it to exit.
 fn interrupt(mut child: std::process::Child) -> std::process::Output {
     let pid = child.id().to_string();
@@ -268,9 +283,10 @@ fn sigint_mid_run_exits_130_with_a_readable_recording_and_quiet_stderr() {
         .spawn()
         .unwrap();
     // GIVEN a run that has been recording for a while (the handler is installed
-    // before the recording is created, and chunks have reached the file)
+    // before the recording is created, and chunks have reached the file, which has
+    // its temporary name until the run ends)
     let deadline = Instant::now() + Duration::from_secs(120);
-    while std::fs::metadata(&rec).map_or(0, |m| m.len()) < 256 * 1024 {
+    while std::fs::metadata(partial(dir.path(), "long")).map_or(0, |m| m.len()) < 256 * 1024 {
         assert!(child.try_wait().unwrap().is_none(), "run ended early");
         assert!(Instant::now() < deadline, "the recording never grew");
         std::thread::sleep(Duration::from_millis(20));
@@ -315,7 +331,7 @@ fn sigint_mid_threaded_run_exits_130_with_a_finished_recording() {
     // GIVEN a run on two agent threads under way (the recording, created after the
     // handler is installed, exists)
     let deadline = Instant::now() + Duration::from_secs(120);
-    while !rec.exists() {
+    while !partial(dir.path(), "long").exists() {
         assert!(child.try_wait().unwrap().is_none(), "run ended early");
         assert!(Instant::now() < deadline, "the recording was never created");
         std::thread::sleep(Duration::from_millis(20));

@@ -3,7 +3,7 @@
 //! Exit codes: 0 success, 2 a bad scenario or bad arguments (one line on stderr),
 //! 1 any other failure.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand, ValueEnum};
+use formation_sim::output::{Output, check_distinct};
 use formation_sim::plot::{self, PlotOptions};
 use formation_sim::runner::RunHooks;
 use formation_sim::scenario::{ALIASES, BUNDLED, bundled};
@@ -21,6 +22,14 @@ use formation_sim::transport::iceoryx2::Domain;
 use formation_sim::transport::iceoryx2::run::{self as ipc_runs, IpcRun};
 use formation_sim::{Runner, Scenario, SimError, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// A line on standard output; a closed one (`| head`, a broken pipe) is no failure:
+/// the command goes on and writes its files.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
 
 #[derive(Parser)]
 #[command(
@@ -205,8 +214,12 @@ fn main() -> ExitCode {
 /// Reads a scenario file, or a bundled scenario by name; prefixes errors with the source.
 fn load(source: &str) -> Result<Scenario, Failure> {
     let path = Path::new(source);
+    // A name with a directory or an extension is a file, never a bundled scenario.
+    let file_like = path.extension().is_some() || path.components().count() > 1;
     let text = if path.is_file() {
         std::fs::read_to_string(path).map_err(|e| fail(2, format!("{source}: {e}")))?
+    } else if file_like {
+        return Err(fail(2, format!("{source}: no such file")));
     } else if let Some(t) = bundled(source) {
         t.to_owned()
     } else {
@@ -240,7 +253,7 @@ fn list() {
             .iter()
             .find(|(_, n)| n == name)
             .map_or(String::new(), |(a, _)| format!(" (alias: {a})"));
-        println!("{name:width$}  {description}{alias}");
+        out!("{name:width$}  {description}{alias}");
     }
 }
 
@@ -248,7 +261,7 @@ fn validate(source: &str) -> Result<(), Failure> {
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
     let s = runner.scenario();
-    println!(
+    out!(
         "{source}: ok — {} {} agents, {} edges, law {}, {} steps of {} s",
         s.agent_count(),
         s.kind().name(),
@@ -357,7 +370,7 @@ fn available(transport: TransportKind) -> Result<(), Failure> {
 fn exchange_of(
     source: &str,
     exchange: &ExchangeArgs,
-) -> Result<(Exchange, Option<PathBuf>), Failure> {
+) -> Result<(Exchange, Option<tempfile::TempDir>), Failure> {
     if !matches!(exchange.transport, TransportKind::Iceoryx2) {
         return Ok((
             Exchange::Inproc {
@@ -384,7 +397,7 @@ fn exchange_of(
     Ok((
         Exchange::Iceoryx2Processes {
             ipc,
-            dir: dir.clone(),
+            dir: dir.path().to_path_buf(),
             timeout: Duration::from_secs(24 * 3600),
             command: Box::new(move |k, log| {
                 let mut c = std::process::Command::new(&exe);
@@ -407,7 +420,7 @@ fn exchange_of(
 fn exchange_of(
     _source: &str,
     exchange: &ExchangeArgs,
-) -> Result<(Exchange, Option<PathBuf>), Failure> {
+) -> Result<(Exchange, Option<tempfile::TempDir>), Failure> {
     available(exchange.transport)?;
     Ok((
         Exchange::Inproc {
@@ -417,11 +430,14 @@ fn exchange_of(
     ))
 }
 
+/// A private directory for the agent processes' logs (mode 0700, an unpredictable
+/// name, removed when the run ends).
 #[cfg(feature = "iceoryx2")]
-fn tempfile_dir() -> Result<PathBuf, Failure> {
-    let dir = std::env::temp_dir().join(format!("formation-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| fail(1, format!("{}: {e}", dir.display())))?;
-    Ok(dir)
+fn tempfile_dir() -> Result<tempfile::TempDir, Failure> {
+    tempfile::Builder::new()
+        .prefix("formation-")
+        .tempdir()
+        .map_err(|e| fail(1, format!("a directory for the agents' logs: {e}")))
 }
 
 /// The files a run writes.
@@ -431,6 +447,24 @@ struct Outputs<'a> {
     summary: Option<&'a Path>,
 }
 
+/// Every output (recording, plot, summary) checked and reserved before the run (exit
+/// 2), distinct from the others and from the scenario file: written under temporary
+/// names, renamed when complete.
+fn reserve(source: &str, paths: [Option<&Path>; 3]) -> Result<[Option<Output>; 3], Failure> {
+    let roles = ["--record", "--plot", "--summary"];
+    let mut out = [None, None, None];
+    for ((slot, role), path) in out.iter_mut().zip(roles).zip(paths) {
+        if let Some(p) = path {
+            *slot = Some(Output::new(role, p).map_err(|e| fail(2, e.to_string()))?);
+        }
+    }
+    let reserved: Vec<&Output> = out.iter().flatten().collect();
+    let input = Path::new(source);
+    check_distinct(&reserved, input.is_file().then_some(input))
+        .map_err(|e| fail(2, e.to_string()))?;
+    Ok(out)
+}
+
 fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), Failure> {
     let (record, plot_path, summary) = (out.record, out.plot, out.summary);
     available(exchange.transport)?;
@@ -438,6 +472,7 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
         plot::check_path(p).map_err(|e| fail(2, e.to_string()))?;
     }
     let scenario = load(source)?;
+    let [record_out, plot_out, summary_out] = reserve(source, [record, plot_path, summary])?;
     let mut session = Session::new(scenario).map_err(|e| {
         let f = Failure::from(e);
         Failure {
@@ -463,8 +498,8 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
     let (ex, tmp) = exchange_of(source, exchange)?;
     let scenario = session.runner().scenario().clone();
     let law = session.runner().law_name();
-    if let Some(path) = record {
-        session = session.record(path);
+    if let Some(out) = &record_out {
+        session = session.record(out.partial());
     }
     let started = Instant::now();
     let result = session
@@ -472,10 +507,21 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
         .cancel_on(stop)
         .hooks(&mut progress)
         .run(&ex);
-    if let Some(dir) = tmp {
-        let _ = std::fs::remove_dir(&dir);
-    }
-    let result = result?;
+    drop(tmp);
+    let commit = |out: &Output| out.commit().map_err(|e| fail(1, e.to_string()));
+    let result = match result {
+        Ok(r) => r,
+        Err(e) => {
+            // The recording holds the run as far as it went: keep it.
+            progress.bar.finish_and_clear();
+            if let Some(out) = &record_out
+                && std::fs::metadata(out.partial()).is_ok_and(|m| m.len() > 0)
+            {
+                commit(out)?;
+            }
+            return Err(e.into());
+        }
+    };
     progress.bar.finish_and_clear();
     for e in result.exits.iter().filter(|e| !e.succeeded()) {
         eprintln!("agent {} process ended abnormally: {:?}", e.agent, e.status);
@@ -493,22 +539,26 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
         s.agent_count(),
         elapsed.as_secs_f64()
     );
-    print_summary(s, sum);
-    if let Some(path) = summary {
-        std::fs::write(path, sum.to_json() + "\n")
-            .map_err(|e| fail(1, format!("{}: {e}", path.display())))?;
+    if let (Some(out), Some(stats)) = (&record_out, result.record) {
+        commit(out)?;
+        eprintln!("{}: {} messages", out.path().display(), stats.messages);
     }
-    if let (Some(path), Some(stats)) = (record, result.record) {
-        eprintln!("{}: {} messages", path.display(), stats.messages);
+    if let Some(out) = &summary_out {
+        std::fs::write(out.partial(), sum.to_json() + "\n")
+            .map_err(|e| fail(1, format!("{}: {e}", out.path().display())))?;
+        commit(out)?;
     }
-    if let (Some(path), Some(data)) = (plot_path, result.plot.as_ref()) {
+    if let (Some(out), Some(data)) = (&plot_out, result.plot.as_ref()) {
         let options = PlotOptions {
             title: Some(format!("{} — {law}", s.name)),
             ..PlotOptions::default()
         };
-        plot::render(data, path, &options).map_err(|e| fail(1, e.to_string()))?;
-        eprintln!("{}: plot written", path.display());
+        plot::render(data, out.partial(), &options).map_err(|e| fail(1, e.to_string()))?;
+        commit(out)?;
+        eprintln!("{}: plot written", out.path().display());
     }
+    // Last, so that a closed standard output (`| head`) loses only this line.
+    print_summary(s, sum);
     if result.outcome.interrupted {
         return Err(fail(130, "interrupted"));
     }
@@ -539,7 +589,7 @@ fn print_summary(s: &Scenario, sum: &Summary) {
                 .map_or_else(|| "never".to_owned(), |t| format!("{t} s"))
         ));
     }
-    println!("{}: {}", s.name, parts.join(", "));
+    out!("{}: {}", s.name, parts.join(", "));
 }
 
 /// One seed's outcome in a sweep.
@@ -603,13 +653,17 @@ fn sweep(source: &str, seeds: u64, threads: Option<usize>) -> Result<(), Failure
         outcomes.len(),
         started.elapsed().as_secs_f64()
     );
-    println!(
+    out!(
         "{:>20}  {:>14}  {:>14}  {:>12}  {:>12}",
-        "seed", "Ψ(0)", "Ψ(end)", "t_rate [s]", "t_Ψ [s]"
+        "seed",
+        "Ψ(0)",
+        "Ψ(end)",
+        "t_rate [s]",
+        "t_Ψ [s]"
     );
     let fmt_t = |t: Option<f64>| t.map_or_else(|| "never".to_owned(), |t| format!("{t:.3}"));
     for o in &outcomes {
-        println!(
+        out!(
             "{:>20}  {:>14.6e}  {:>14.6e}  {:>12}  {:>12}",
             o.seed,
             o.initial,
@@ -624,7 +678,7 @@ fn sweep(source: &str, seeds: u64, threads: Option<usize>) -> Result<(), Failure
     let mean = settled.iter().sum::<f64>() / n.max(1.0);
     let max = settled.iter().copied().fold(0.0, f64::max);
     let worst = outcomes.iter().map(|o| o.last).fold(0.0, f64::max);
-    println!(
+    out!(
         "converged (rate): {}/{}   t_rate mean {:.3} s, max {:.3} s   worst final Ψ {:.3e}",
         settled.len(),
         outcomes.len(),
