@@ -16,6 +16,7 @@
 //! | `time_varying_inertia` | body with inertia `I(ψ)` (3.90)–(3.99) | tracking (3.108) |
 //! | `single_integrator` | `ẋ = u` in ℝ³ | linear consensus `uᵢ = −k Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
 //! | `unicycle` | unicycle at constant speed | heading consensus at a common turning rate |
+//! | `sensing` | `θ̇ = u` in ℝ² or ℝ³ on paths or an orbit law, reading a quadratic field | the source-localization estimators of Section 4.2 |
 //!
 //! A new kind is a new module with a [`KindEntry`] listed in [`KINDS`]; its per-agent
 //! dynamics are [`vehicle::Vehicle`] over its [`vehicle::Model`], so the integrator, the
@@ -25,6 +26,7 @@ pub mod attitude;
 pub mod disturbance;
 pub mod points;
 pub mod rigid_body;
+pub mod sensing;
 pub mod single_integrator;
 pub mod tracking;
 pub mod unicycle;
@@ -268,6 +270,7 @@ pub const KINDS: &[KindEntry] = &[
     tracking::ENTRY,
     single_integrator::ENTRY,
     unicycle::ENTRY,
+    sensing::ENTRY,
 ];
 
 /// The kind named `name`.

@@ -66,6 +66,30 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "unicycles_circle4",
         include_str!("../../../../scenarios/unicycles_circle4.toml"),
     ),
+    (
+        "loc4_lines_consensus",
+        include_str!("../../../../scenarios/loc4_lines_consensus.toml"),
+    ),
+    (
+        "loc4_lines_selfish",
+        include_str!("../../../../scenarios/loc4_lines_selfish.toml"),
+    ),
+    (
+        "loc4_lines_consensus_drop20",
+        include_str!("../../../../scenarios/loc4_lines_consensus_drop20.toml"),
+    ),
+    (
+        "loc4_lines_two_time_scale",
+        include_str!("../../../../scenarios/loc4_lines_two_time_scale.toml"),
+    ),
+    (
+        "loc4_recorded_data",
+        include_str!("../../../../scenarios/loc4_recorded_data.toml"),
+    ),
+    (
+        "drift4_circles_source",
+        include_str!("../../../../scenarios/drift4_circles_source.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
