@@ -90,6 +90,10 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "drift4_circles_source",
         include_str!("../../../../scenarios/drift4_circles_source.toml"),
     ),
+    (
+        "loc4_space_circles_consensus",
+        include_str!("../../../../scenarios/loc4_space_circles_consensus.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
