@@ -5,7 +5,7 @@
 //! a fifth of the messages lost changes nothing, the two-time-scale estimator tracks the
 //! network average within O(ε), recorded data need no live excitation, and a drifting
 //! source is tracked within O(ε) of its speed.
-#![allow(clippy::unwrap_used, clippy::panic)] // test helpers
+#![allow(clippy::unwrap_used, clippy::panic, clippy::float_cmp)] // test helpers; exact source
 
 use std::process::Command;
 

@@ -115,6 +115,7 @@ pub const TAG: u32 = estimator::ESTIMATE_TAG;
 pub const AVERAGE_TAG: u32 = estimator::AVERAGE_TAG;
 
 fn parse(text: &str, context: &Context) -> Result<Box<dyn Kind>, ScenarioError> {
+    use ParametrizationKind as K;
     let spec: Spec = toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
     let drifting = spec.law.kind == EstimatorKind::DriftingSource;
     let q = spec.law.parametrization.unwrap_or(if drifting {
@@ -122,7 +123,6 @@ fn parse(text: &str, context: &Context) -> Result<Box<dyn Kind>, ScenarioError> 
     } else {
         ParametrizationKind::Full
     });
-    use ParametrizationKind as K;
     match (spec.source.position.len(), q) {
         (2, K::Full) => build::<Full<2>, 2, 5>(&spec, context),
         (3, K::Full) => build::<Full<3>, 3, 9>(&spec, context),

@@ -182,6 +182,7 @@ fn plane<const N: usize>(
 }
 
 /// Validates one motion entry, keys under `path`.
+#[allow(clippy::too_many_lines)] // one flat list of checks per kind reads best
 pub(super) fn motion<const N: usize>(
     v: &mut Problems,
     path: &str,

@@ -100,12 +100,11 @@ where
             self.law.accumulate(&mut sums, o, heard);
             let eta = L::eta(&o.estimate);
             error = error.max((eta - truth).norm());
-            match self.parametrization.recover(&eta) {
-                Ok(r) => {
-                    source_error = worst(source_error, (r.position - source).norm());
-                    hessian_error = worst(hessian_error, (r.hessian - self.field.hessian()).norm());
-                }
-                Err(_) => (source_error, hessian_error) = (f64::NAN, f64::NAN),
+            if let Ok(r) = self.parametrization.recover(&eta) {
+                source_error = worst(source_error, (r.position - source).norm());
+                hessian_error = worst(hessian_error, (r.hessian - self.field.hessian()).norm());
+            } else {
+                (source_error, hessian_error) = (f64::NAN, f64::NAN);
             }
         }
         let f = self.law.figures(&sums);
