@@ -31,6 +31,12 @@ create_exception!(
 );
 create_exception!(
     formation,
+    SingularHessianError,
+    PyValueError,
+    "An estimate of the field's parameters describes a singular Hessian, so the source position it implies is not determined."
+);
+create_exception!(
+    formation,
     RecordingError,
     PyValueError,
     "An MCAP recording could not be read back (missing file, corrupt data, unknown schema)."

@@ -7,8 +7,10 @@
 //! GIL released; bad input raises `ValueError` (or a subclass) naming the argument.
 
 pub mod attitude;
+pub mod consensus;
 pub mod convert;
 pub mod error;
+pub mod estimation;
 pub mod sim;
 pub mod so3;
 pub mod tracking;
@@ -27,10 +29,16 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GainError", py.get_type::<error::GainError>())?;
     m.add("ScenarioError", py.get_type::<error::ScenarioError>())?;
     m.add("RecordingError", py.get_type::<error::RecordingError>())?;
+    m.add(
+        "SingularHessianError",
+        py.get_type::<error::SingularHessianError>(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     so3::register(m)?;
     attitude::register(m)?;
     sim::register(m)?;
+    consensus::register(m)?;
+    estimation::register(m)?;
     m.add_class::<tracking::TrackingLawPy>()?;
     Ok(())
 }

@@ -11,7 +11,11 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 @pytest.mark.parametrize(
     ("script", "figures"),
-    [("fig3_06_07.py", ["fig3_6.png", "fig3_7.png"]), ("fig3_11_12.py", ["fig3_11.png", "fig3_12.png"])],
+    [
+        ("fig3_06_07.py", ["fig3_6.png", "fig3_7.png"]),
+        ("fig3_11_12.py", ["fig3_11.png", "fig3_12.png"]),
+        ("fig4_01_04.py", ["fig4_1.png", "fig4_2.png", "fig4_3.png", "fig4_4.png"]),
+    ],
 )
 def test_example_writes_its_figures(tmp_path, script, figures):
     pytest.importorskip("matplotlib")

@@ -3,6 +3,8 @@
 The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy arrays:
 
 - :mod:`formation.attitude` — the synchronization laws of Chapter 3, per agent and per network;
+- :mod:`formation.consensus` — graphs, Laplacian spectra, the source-localization
+  estimators of Section 4.2 and their analysis;
 - :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
@@ -24,17 +26,20 @@ from ._formation import (
     RecordingError,
     RotationError,
     ScenarioError,
+    SingularHessianError,
     __version__,
 )
-from . import attitude, sim, so3
+from . import attitude, consensus, sim, so3
 
 __all__ = [
     "GainError",
     "RecordingError",
     "RotationError",
     "ScenarioError",
+    "SingularHessianError",
     "__version__",
     "attitude",
+    "consensus",
     "sim",
     "so3",
 ]

@@ -1,31 +1,45 @@
 """Type stubs of the extension module ``formation._formation`` (use the public modules)."""
 
-from typing import Any, Dict, List, Optional, Tuple, final
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
 __all__ = [
+    "Estimator",
     "GainError",
+    "Graph",
     "RecordingError",
     "RotationError",
     "ScenarioError",
+    "SingularHessianError",
     "SyncLaw",
     "TrackingLaw",
     "__version__",
+    "algebraic_connectivity",
     "angle",
     "as_quat",
     "bundled_scenario",
     "bundled_scenarios",
+    "constant_regressor_rate",
+    "excitation",
     "exp",
+    "field_parameters",
+    "fiedler",
     "from_quat",
     "half_angle_disagreement",
     "half_angle_error",
+    "laplacian_eigenvalues",
+    "largest_eigenvalue",
     "hat",
     "log",
     "nearest_rotation",
+    "rate_bound",
+    "rate_bound_curve",
     "read_recording",
+    "recorded_rank",
+    "recover_source",
     "run_scenario",
     "sync_law_kinds",
     "toml_from_json",
@@ -40,6 +54,7 @@ class RotationError(ValueError): ...
 class GainError(ValueError): ...
 class ScenarioError(ValueError): ...
 class RecordingError(ValueError): ...
+class SingularHessianError(ValueError): ...
 
 _F = npt.NDArray[np.float64]
 
@@ -192,3 +207,126 @@ def validate_scenario(toml: str, /) -> None: ...
 def toml_from_json(json: str, /) -> str: ...
 def bundled_scenario(name: str, /) -> Optional[str]: ...
 def bundled_scenarios() -> List[str]: ...
+
+# --- formation.consensus -------------------------------------------------------------
+_I = npt.NDArray[np.int64]
+
+@final
+class Graph:
+    @staticmethod
+    def line(n: int) -> Graph: ...
+    @staticmethod
+    def ring(n: int) -> Graph: ...
+    @staticmethod
+    def star(n: int) -> Graph: ...
+    @staticmethod
+    def complete(n: int) -> Graph: ...
+    @staticmethod
+    def tree(n: int, branching: int) -> Graph: ...
+    @staticmethod
+    def diamond() -> Graph: ...
+    @staticmethod
+    def cube() -> Graph: ...
+    @staticmethod
+    def grid(rows: int, cols: int) -> Graph: ...
+    @staticmethod
+    def hypercube(d: int) -> Graph: ...
+    @staticmethod
+    def erdos_renyi(n: int, p: float, seed: int) -> Graph: ...
+    @staticmethod
+    def random_geometric(n: int, radius: float, seed: int, dim: int = 2) -> Graph: ...
+    @staticmethod
+    def from_edges(
+        n: int, edges: Sequence[Sequence[int]], weights: Optional[Sequence[float]] = None
+    ) -> Graph: ...
+    def __len__(self) -> int: ...
+    @property
+    def edge_count(self) -> int: ...
+    def edges(self) -> Tuple[_I, _F]: ...
+    def degrees(self) -> _F: ...
+    def laplacian(self) -> _F: ...
+    def grounded_laplacian(self, removed: Sequence[int]) -> _F: ...
+    def is_connected(self) -> bool: ...
+    def component_count(self) -> int: ...
+    def spanning_trees(self) -> Union[int, float]: ...
+
+def laplacian_eigenvalues(graph: Graph, /) -> _F: ...
+def fiedler(
+    graph: Graph,
+    /,
+    *,
+    tolerance: float = 1e-10,
+    basis: int = 24,
+    max_applications: int = 3000,
+) -> Tuple[float, _F]: ...
+def algebraic_connectivity(graph: Graph, /) -> float: ...
+def largest_eigenvalue(
+    graph: Graph,
+    /,
+    *,
+    tolerance: float = 1e-10,
+    basis: int = 24,
+    max_applications: int = 3000,
+) -> float: ...
+@final
+class Estimator:
+    def __new__(
+        cls,
+        kind: str,
+        gamma: float,
+        *,
+        kappa: Optional[float] = None,
+        beta: Optional[float] = None,
+        epsilon: Optional[float] = None,
+        rho: Optional[float] = None,
+    ) -> Estimator: ...
+    def rate(
+        self,
+        phi: npt.ArrayLike,
+        z: float,
+        estimate: npt.ArrayLike,
+        neighbours: Optional[npt.ArrayLike] = None,
+        weights: Optional[npt.ArrayLike] = None,
+        *,
+        memory_phi: Optional[npt.ArrayLike] = None,
+        memory_z: Optional[npt.ArrayLike] = None,
+    ) -> _F: ...
+    def step(
+        self,
+        phi: npt.ArrayLike,
+        z: float,
+        estimate: npt.ArrayLike,
+        neighbours: Optional[npt.ArrayLike] = None,
+        weights: Optional[npt.ArrayLike] = None,
+        *,
+        h: float,
+        memory_phi: Optional[npt.ArrayLike] = None,
+        memory_z: Optional[npt.ArrayLike] = None,
+    ) -> _F: ...
+
+def field_parameters(
+    hessian: npt.ArrayLike,
+    source: npt.ArrayLike,
+    offset: float = 0.0,
+    parametrization: str = "full",
+) -> _F: ...
+def recover_source(eta: npt.ArrayLike, /) -> Tuple[_F, _F]: ...
+def excitation(regressors: npt.ArrayLike, step: float, window: float) -> Tuple[float, float, float]: ...
+def constant_regressor_rate(graph: Graph, phi: npt.ArrayLike, gamma: float) -> float: ...
+def recorded_rank(samples: npt.ArrayLike, /) -> int: ...
+def rate_bound(
+    *,
+    agents: int,
+    window: float,
+    alpha0: float,
+    beta0: float,
+    regressor_bound: float,
+    normalization_bound: float,
+    gain_min: float,
+    gain_max: float,
+    lambda2: float,
+    lambda_max: float,
+) -> Dict[str, Any]: ...
+def rate_bound_curve(
+    form: str, a: float, b: float, c: float, points: int = 201
+) -> Tuple[_F, _F, Tuple[float, float]]: ...
