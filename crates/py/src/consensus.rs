@@ -8,6 +8,8 @@
 //! are in [`crate::estimation`].
 //!
 //! The doc comments of the `#[pyfunction]`s and `#[pymethods]` are the Python docstrings.
+// Units in brackets ([s], [1/s]) are text of the Python docstrings, not links.
+#![allow(rustdoc::broken_intra_doc_links)]
 #![allow(clippy::needless_pass_by_value, clippy::missing_errors_doc)]
 
 use formation_consensus::graph::Graph;

@@ -5,6 +5,8 @@
 //! One native class, `Estimator`, holds the gains of any of the estimators (validated
 //! once by the core's constructors, `GainError` naming the gain); its `rate` and `step`
 //! read numpy arrays of any parameter count `P ≤ 9` and call the core law for that `P`.
+// Units in brackets ([s], [1/s]) are text of the Python docstrings, not links.
+#![allow(rustdoc::broken_intra_doc_links)]
 #![allow(
     clippy::needless_pass_by_value,
     clippy::too_many_arguments,

@@ -1,7 +1,7 @@
 //! The kind `sensing`: holonomic sensing agents `θ̇ᵢ = uᵢ` in ℝ² or ℝ³ that measure the
 //! quadratic field of a source (4.1), (4.3) and locate it together, each running one of
 //! the estimators of Section 4.2 behind its regressor filters (4.10)
-//! ([`Filtered`](formation_consensus::estimation::Filtered)).
+//! ([`Filtered`]).
 //!
 //! ```toml
 //! [agents]
