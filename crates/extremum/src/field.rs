@@ -1,5 +1,5 @@
 //! Scalar fields the agents measure: quadratics with any Hessian, Gaussian plumes,
-//! sums of them, and fields a user supplies.
+//! sums of them, sampled maps ([`Grid`]), and fields a user supplies.
 //!
 //! [`Field`] is the one trait every field implements: the value at a point. It is
 //! object safe (`&dyn Field<f64, 2>` works), asks nothing but `&self`, and takes the
@@ -19,6 +19,10 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::ParameterError;
 use crate::error::{all_finite, finite, positive, to_f64};
+
+pub use grid::Grid;
+
+mod grid;
 
 /// A scalar field on `ℝᴺ`.
 ///
@@ -64,6 +68,25 @@ pub enum FieldError {
         /// The value.
         value: f64,
     },
+    /// A grid's box is empty along an axis (`lower ≥ upper` there).
+    GridBounds {
+        /// The axis.
+        axis: usize,
+    },
+    /// A grid axis has fewer than two points.
+    GridShape {
+        /// The axis.
+        axis: usize,
+        /// Its number of points.
+        points: usize,
+    },
+    /// A grid's values are not one per node.
+    GridLength {
+        /// The number of nodes.
+        expected: usize,
+        /// The number of values.
+        got: usize,
+    },
 }
 
 impl fmt::Display for FieldError {
@@ -79,6 +102,16 @@ impl fmt::Display for FieldError {
             }
             Self::NonFiniteValue { value } => {
                 write!(f, "field value = {value}, expected a finite value")
+            }
+            Self::GridBounds { axis } => {
+                write!(f, "upper[{axis}] ≤ lower[{axis}], expected a non-empty box")
+            }
+            Self::GridShape { axis, points } => write!(
+                f,
+                "shape[{axis}] = {points}, expected at least 2 points per axis"
+            ),
+            Self::GridLength { expected, got } => {
+                write!(f, "{got} values, expected one per node ({expected})")
             }
         }
     }
