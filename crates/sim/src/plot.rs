@@ -3,7 +3,8 @@
 //! [`render`] stacks the panels of the agent kind ([`Layout::panels`]) in one figure:
 //! a word of every agent against time (body rates, positions, headings), a network
 //! metric against time (disagreement, the law's Lyapunov function), or the agents'
-//! paths in a plane. The format follows the file's extension (`.png` or `.svg`).
+//! paths in a plane, bare or over the contour lines of a map the kind supplies (the
+//! field its agents sense). The format follows the file's extension (`.png` or `.svg`).
 //!
 //! The data come from a [`PlotBuffer`], the run's hooks that keep what the panels need
 //! within a fixed budget (at most [`PlotBuffer::MAX_POINTS`] instants, thinned by two
@@ -42,9 +43,12 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::kinds::{Layout, Panel, Word};
+use crate::kinds::{Backdrop, Layout, Panel, Word};
+
+mod contours;
 use crate::runner::RunHooks;
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
+use contours::draw_backdrop;
 
 /// DejaVu Sans, embedded so that text renders without system fonts.
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -117,7 +121,7 @@ impl PlotBuffer {
         for p in &layout.panels {
             match p {
                 Panel::Agents { word, .. } => words.push(*word),
-                Panel::Plane { x, y, .. } => {
+                Panel::Plane { x, y, .. } | Panel::Contours { x, y, .. } => {
                     words.push(*x);
                     words.push(*y);
                 }
@@ -467,7 +471,7 @@ fn draw<DB: DrawingBackend>(
                         points: index(word).map_or_else(Vec::new, |w| data.word_series(k, w)),
                     })
                     .collect();
-                draw_panel(cell, title, "t [s]", label, &series)?;
+                draw_panel(cell, title, "t [s]", label, &series, None)?;
             }
             Panel::Metric(m) => {
                 let (title, label) = data
@@ -484,32 +488,55 @@ fn draw<DB: DrawingBackend>(
                         .map(|(t, v)| (*t, v.get(*m).copied().unwrap_or(f64::NAN)))
                         .collect(),
                 }];
-                draw_panel(cell, title, "t [s]", label, &series)?;
+                draw_panel(cell, title, "t [s]", label, &series, None)?;
             }
             Panel::Plane { title, x, y, label } => {
-                let series: Vec<Series> = (0..data.agents.len())
-                    .map(|k| {
-                        let (xs, ys) = match (index(x), index(y)) {
-                            (Some(a), Some(b)) => (data.word_series(k, a), data.word_series(k, b)),
-                            _ => (Vec::new(), Vec::new()),
-                        };
-                        Series {
-                            colour: k,
-                            points: xs.iter().zip(&ys).map(|(a, b)| (a.1, b.1)).collect(),
-                        }
-                    })
-                    .collect();
+                let series = paths(data, index(x), index(y));
                 draw_panel(
                     cell,
                     title,
                     &format!("x {label}"),
                     &format!("y {label}"),
                     &series,
+                    None,
+                )?;
+            }
+            Panel::Contours {
+                title,
+                x,
+                y,
+                label,
+                backdrop,
+            } => {
+                let series = paths(data, index(x), index(y));
+                draw_panel(
+                    cell,
+                    title,
+                    &format!("x {label}"),
+                    &format!("y {label}"),
+                    &series,
+                    Some(backdrop),
                 )?;
             }
         }
     }
     Ok(())
+}
+
+/// Every plotted agent's path through the words at `x` and `y` of the buffer.
+fn paths(data: &PlotBuffer, x: Option<usize>, y: Option<usize>) -> Vec<Series> {
+    (0..data.agents.len())
+        .map(|k| {
+            let (xs, ys) = match (x, y) {
+                (Some(a), Some(b)) => (data.word_series(k, a), data.word_series(k, b)),
+                _ => (Vec::new(), Vec::new()),
+            };
+            Series {
+                colour: k,
+                points: xs.iter().zip(&ys).map(|(a, b)| (a.1, b.1)).collect(),
+            }
+        })
+        .collect()
 }
 
 /// Font size of the legend entries [px].
@@ -560,10 +587,14 @@ fn draw_panel<DB: DrawingBackend>(
     x_desc: &str,
     y_desc: &str,
     series: &[Series],
+    backdrop: Option<&Backdrop>,
 ) -> DrawResult<DB> {
     let all = || series.iter().flat_map(|s| s.points.iter());
-    let x = range(all().map(|p| p.0), 0.0);
-    let y = range(all().map(|p| p.1), 0.05);
+    let mark = backdrop.and_then(|b| b.mark).map(|[a, b]| (a, b));
+    // A map is shown with a margin around the paths (and its mark).
+    let pad = if backdrop.is_some() { 0.1 } else { 0.0 };
+    let x = range(all().map(|p| p.0).chain(mark.map(|m| m.0)), pad);
+    let y = range(all().map(|p| p.1).chain(mark.map(|m| m.1)), 0.05 + pad);
     let empty = all().all(|(t, v)| !(t.is_finite() && v.is_finite()));
     let caption = if empty {
         format!("{caption} (no data)")
@@ -593,6 +624,9 @@ fn draw_panel<DB: DrawingBackend>(
         [(x.start, y.start), (x.end, y.end)],
         ShapeStyle::from(&RGBColor(90, 90, 90)).stroke_width(1),
     ))?;
+    if let Some(b) = backdrop {
+        draw_backdrop(&mut chart, b, &x, &y)?;
+    }
     for s in series {
         let style = ShapeStyle::from(&colour(s.colour)).stroke_width(2);
         for run in finite_runs(&s.points) {

@@ -16,21 +16,32 @@
 //! | `time_varying_inertia` | body with inertia `I(ψ)` (3.90)–(3.99) | tracking (3.108) |
 //! | `single_integrator` | `ẋ = u` in ℝ³ | linear consensus `uᵢ = −k Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
 //! | `unicycle` | unicycle at constant speed | heading consensus at a common turning rate |
+//! | `holonomic_seeker` | `ẋ = u` in ℝ² or ℝ³ | gradient, Newton and adaptive-localization extremum seeking (4.83)–(4.117) |
+//! | `unicycle_seeker` | unicycle at constant speed | cooperative source seeking (4.118)–(4.120) |
+//! | `spatial_seeker` | constant-speed vehicle in space | the same with two heading dithers (Fig. 4.14–4.15) |
+//! | `camouflage` | chaser and evader, unicycles or in space | motion camouflage by seeking (Fig. 4.18, 4.22), (4.139), (4.142) |
 //!
 //! A new kind is a new module with a [`KindEntry`] listed in [`KINDS`]; its per-agent
 //! dynamics are [`vehicle::Vehicle`] over its [`vehicle::Model`], so the integrator, the
 //! zero-order-hold exchange and the sampling are written once.
 
 pub mod attitude;
+pub mod camouflage;
 pub mod disturbance;
+pub mod field;
+pub mod holonomic_seeker;
 pub mod points;
 pub mod rigid_body;
+pub mod seeking;
 pub mod single_integrator;
+pub mod spatial_seeker;
 pub mod tracking;
 pub mod unicycle;
+pub mod unicycle_seeker;
 pub mod vehicle;
 
 use std::fmt::Debug;
+use std::sync::Arc;
 
 use crate::agent::AgentCore;
 use crate::error::{ScenarioError, SimError};
@@ -109,6 +120,45 @@ pub enum Panel {
         /// The axis label of both coordinates, unit included.
         label: String,
     },
+    /// The agents' paths in a plane over the contour lines of a map (the field their
+    /// sensors read).
+    Contours {
+        /// The panel's title.
+        title: String,
+        /// The horizontal coordinate.
+        x: Word,
+        /// The vertical coordinate.
+        y: Word,
+        /// The axis label of both coordinates, unit included.
+        label: String,
+        /// The map drawn under the paths.
+        backdrop: Backdrop,
+    },
+}
+
+/// A scalar map of a plane panel's two coordinates, drawn as contour lines under the
+/// paths: the field the agents sense (for a field in space, a slice of it).
+#[derive(Clone)]
+pub struct Backdrop {
+    /// `(x, y) ↦ value` in the panel's coordinates (NaN where undefined).
+    pub map: Arc<dyn Fn(f64, f64) -> f64 + Send + Sync>,
+    /// A point marked with a cross and kept in view (the source), if any.
+    pub mark: Option<[f64; 2]>,
+}
+
+impl Debug for Backdrop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Backdrop")
+            .field("mark", &self.mark)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Two backdrops are equal when they share their map.
+impl PartialEq for Backdrop {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.map, &other.map) && self.mark == other.mark
+    }
 }
 
 /// The names of everything an agent kind records, and how it is plotted.
@@ -268,6 +318,10 @@ pub const KINDS: &[KindEntry] = &[
     tracking::ENTRY,
     single_integrator::ENTRY,
     unicycle::ENTRY,
+    holonomic_seeker::ENTRY,
+    unicycle_seeker::ENTRY,
+    spatial_seeker::ENTRY,
+    camouflage::ENTRY,
 ];
 
 /// The kind named `name`.

@@ -66,6 +66,34 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "unicycles_circle4",
         include_str!("../../../../scenarios/unicycles_circle4.toml"),
     ),
+    (
+        "fig4_08_unicycles2_rendezvous_seeking",
+        include_str!("../../../../scenarios/fig4_08_unicycles2_rendezvous_seeking.toml"),
+    ),
+    (
+        "fig4_09_unicycles2_blind_agent",
+        include_str!("../../../../scenarios/fig4_09_unicycles2_blind_agent.toml"),
+    ),
+    (
+        "fig4_11_unicycles2_sensor_centre_derivative",
+        include_str!("../../../../scenarios/fig4_11_unicycles2_sensor_centre_derivative.toml"),
+    ),
+    (
+        "fig4_12_unicycles2_formation",
+        include_str!("../../../../scenarios/fig4_12_unicycles2_formation.toml"),
+    ),
+    (
+        "fig4_13_unicycles3_line_formation",
+        include_str!("../../../../scenarios/fig4_13_unicycles3_line_formation.toml"),
+    ),
+    (
+        "eq4_128_unicycle_orbit",
+        include_str!("../../../../scenarios/eq4_128_unicycle_orbit.toml"),
+    ),
+    (
+        "fig4_14_spatial3_formation",
+        include_str!("../../../../scenarios/fig4_14_spatial3_formation.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
