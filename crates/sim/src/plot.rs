@@ -121,7 +121,7 @@ impl PlotBuffer {
         for p in &layout.panels {
             match p {
                 Panel::Agents { word, .. } => words.push(*word),
-                Panel::Plane { x, y, .. } | Panel::Contours { x, y, .. } => {
+                Panel::Plane { x, y, .. } | Panel::Map { x, y, .. } => {
                     words.push(*x);
                     words.push(*y);
                 }
@@ -282,6 +282,9 @@ fn colour(index: usize) -> RGBColor {
 fn dashed(index: usize) -> bool {
     (index / COLOURS.len()) % 2 == 1
 }
+
+/// Points of a line above which it is drawn 1 px wide.
+const DENSE: usize = 1500;
 
 /// Dash and gap of a dashed line [px].
 const DASH: (u32, u32) = (9, 5);
@@ -501,22 +504,15 @@ fn draw<DB: DrawingBackend>(
                     None,
                 )?;
             }
-            Panel::Contours {
+            Panel::Map {
                 title,
                 x,
                 y,
-                label,
+                labels: [x_label, y_label],
                 backdrop,
             } => {
                 let series = paths(data, index(x), index(y));
-                draw_panel(
-                    cell,
-                    title,
-                    &format!("x {label}"),
-                    &format!("y {label}"),
-                    &series,
-                    Some(backdrop),
-                )?;
+                draw_panel(cell, title, x_label, y_label, &series, backdrop.as_ref())?;
             }
         }
     }
@@ -628,7 +624,10 @@ fn draw_panel<DB: DrawingBackend>(
         draw_backdrop(&mut chart, b, &x, &y)?;
     }
     for s in series {
-        let style = ShapeStyle::from(&colour(s.colour)).stroke_width(2);
+        // A dense, noisy line drawn thick gets spikes at its sharp corners in a bitmap
+        // (the joins of a wide polyline); thin lines have none.
+        let width = if s.points.len() > DENSE { 1 } else { 2 };
+        let style = ShapeStyle::from(&colour(s.colour)).stroke_width(width);
         for run in finite_runs(&s.points) {
             if dashed(s.colour) {
                 let points = run.iter().copied();

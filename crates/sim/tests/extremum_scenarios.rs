@@ -1,4 +1,4 @@
-//! Every bundled extremum-seeking scenario (Sections 4.3–4.6) checks the claim of its
+//! Every bundled extremum-seeking scenario of Sections 4.3–4.5 checks the claim of its
 //! thesis figure, run as users run it: the scenario file through a session, in
 //! process; the recordings carry the paths in `/tf`.
 #![allow(
@@ -8,68 +8,13 @@
     clippy::cast_possible_truncation
 )] // test helpers
 
+mod seeking_support;
+
 use formation_extremum::unicycle::orbit::OrbitParameters;
-use formation_sim::kinds::Layout;
-use formation_sim::sample::{AgentSample, RunLog};
-use formation_sim::scenario::bundled;
+use formation_sim::Scenario;
+use formation_sim::sample::RunLog;
 use formation_sim::session::{Exchange, Session};
-use formation_sim::{Scenario, Summary};
-
-/// A scenario run to its end in process: the summary, every sample, the kind's layout.
-fn run_text(text: &str) -> (Summary, RunLog, Layout) {
-    let scenario = Scenario::from_toml(text).unwrap();
-    let layout = scenario.kind().layout().clone();
-    let result = Session::new(scenario)
-        .unwrap()
-        .collect(true)
-        .run(&Exchange::Inproc { threads: 1 })
-        .unwrap();
-    assert!(!result.outcome.interrupted);
-    assert_eq!(result.outcome.counts.missed, 0);
-    assert_eq!(result.outcome.counts.rejected, 0);
-    (result.summary, result.log.unwrap(), layout)
-}
-
-fn text(name: &str) -> &'static str {
-    bundled(name).unwrap_or_else(|| panic!("no bundled scenario {name}"))
-}
-
-fn run(name: &str) -> (Summary, RunLog, Layout) {
-    run_text(text(name))
-}
-
-/// The first `dim` state words of agent `k` at every sampled instant.
-fn track(log: &RunLog, k: usize, dim: usize) -> Vec<Vec<f64>> {
-    log.agents[k]
-        .iter()
-        .map(|s: &AgentSample| s.state[..dim].to_vec())
-        .collect()
-}
-
-fn times(log: &RunLog) -> Vec<f64> {
-    log.agents[0].iter().map(|s| s.time).collect()
-}
-
-fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
-}
-
-fn mean(x: impl Iterator<Item = f64>) -> f64 {
-    let (s, n) = x.fold((0.0, 0.0), |(s, n), v| (s + v, n + 1.0));
-    s / n
-}
-
-/// The values of the network metric `name` at every instant.
-fn metric(log: &RunLog, layout: &Layout, name: &str) -> Vec<f64> {
-    let i = layout
-        .metric(name)
-        .unwrap_or_else(|| panic!("no metric {name} in {:?}", layout.metric_names()));
-    log.network.iter().map(|n| n.values[i]).collect()
-}
+use seeking_support::{dist, mean, metric, run, run_text, text, times, track};
 
 const SOURCE: [f64; 2] = [1.0, 1.0];
 
@@ -263,4 +208,302 @@ fn a_seeking_run_records_every_agents_path_in_tf() {
     assert_eq!(last["child_frame_id"], "agent_2");
     assert_eq!(last["translation"]["x"].as_f64(), Some(s.state[0]));
     assert_eq!(last["translation"]["y"].as_f64(), Some(s.state[1]));
+}
+
+/// The estimates `θ̂` of every agent at the last sample, by the kind's word names.
+fn final_estimates(log: &RunLog, layout: &formation_sim::kinds::Layout) -> Vec<[f64; 2]> {
+    let x = layout
+        .estimates
+        .iter()
+        .position(|n| n == "theta_x")
+        .unwrap();
+    log.agents
+        .iter()
+        .map(|a| {
+            let e = &a.last().unwrap().estimates;
+            [e[x], e[x + 1]]
+        })
+        .collect()
+}
+
+#[test]
+fn eq4_112_split_adaptive_dithers_locate_the_source_though_no_agent_alone_is_exciting() {
+    // GIVEN two adaptive seekers measuring d², agent 0 dithering x, agent 1 y
+    let (summary, log, layout) = run("eq4_112_split_dithers_adaptive");
+    // THEN both estimates converge to the source (1, −0.5)
+    for e in final_estimates(&log, &layout) {
+        assert!(dist(&e, &[1.0, -0.5]) < 1e-6, "estimate {e:?}");
+    }
+    assert!(summary.metric("estimate_error").unwrap().last < 1e-6);
+    // AND the certificate V = ½Σ‖r̂ᵢ − r*‖² never increases (to rounding)
+    let v = metric(&log, &layout, "lyapunov");
+    for (k, w) in v.windows(2).enumerate() {
+        assert!(
+            w[1] <= w[0] + 1e-15 * v[0],
+            "V rose at {k}: {} → {}",
+            w[0],
+            w[1]
+        );
+    }
+}
+
+#[test]
+fn eq4_112_when_both_agents_dither_x_the_y_estimates_do_not_move() {
+    // GIVEN the same pair, both dithering x only (Σχᵢ singular in y), level in y
+    let t = text("eq4_112_split_dithers_adaptive")
+        .replace(
+            "{ y = { amplitude = 2.0, frequency = 20.0 } }",
+            "{ x = { amplitude = 2.0, frequency = 20.0 } }",
+        )
+        .replace("[[0.0, 0.0], [0.5, 0.5]]", "[[0.0, 0.5], [0.5, 0.5]]");
+    let (_, log, layout) = run_text(&t);
+    // THEN x is found and y stays at its wrong initial value
+    for e in final_estimates(&log, &layout) {
+        assert!((e[0] - 1.0).abs() < 1e-6, "{e:?}");
+        assert!((e[1] - 0.5).abs() < 1e-9, "{e:?}");
+    }
+    let ey = metric(&log, &layout, "error_y");
+    assert!((ey[ey.len() - 1] - 1.0).abs() < 1e-9);
+}
+
+/// Each agent's estimate averaged over the last common dither period (16 samples of
+/// 16 steps: the estimates ripple at the dithers).
+fn last_period_means(log: &RunLog, layout: &formation_sim::kinds::Layout) -> Vec<[f64; 2]> {
+    let x = layout
+        .estimates
+        .iter()
+        .position(|n| n == "theta_x")
+        .unwrap();
+    log.agents
+        .iter()
+        .map(|a| {
+            let tail = &a[a.len() - 17..a.len() - 1];
+            [0, 1].map(|i| mean(tail.iter().map(|s| s.estimates[x + i])))
+        })
+        .collect()
+}
+
+#[test]
+fn eq4_117_split_gradient_dithers_take_every_estimate_to_the_maximum() {
+    // GIVEN three gradient seekers on a line, only the end agents dithering, one
+    // coordinate each (Σ Πᵢ > 0)
+    let (_, log, layout) = run("eq4_117_split_dithers_gradient");
+    // THEN every estimate reaches (1, 1)
+    for e in last_period_means(&log, &layout) {
+        assert!(dist(&e, &SOURCE) < 1e-3, "estimate {e:?}");
+    }
+    // AND V sampled once per common dither period falls until the ripple floor
+    let v: Vec<f64> = metric(&log, &layout, "lyapunov")
+        .into_iter()
+        .step_by(16)
+        .collect();
+    let settled = v.iter().position(|v| *v < 1e-4).unwrap();
+    assert!(settled > 5);
+    for w in v[..settled].windows(2) {
+        assert!(w[1] <= w[0], "V rose: {} → {}", w[0], w[1]);
+    }
+}
+
+#[test]
+fn eq4_117_when_no_agent_probes_y_the_network_cannot_climb_it() {
+    let t = text("eq4_117_split_dithers_gradient").replace(
+        "{ y = { amplitude = 0.1, frequency = 25.0 } }",
+        "{ x = { amplitude = 0.1, frequency = 25.0 } }",
+    );
+    let (_, log, layout) = run_text(&t);
+    for e in last_period_means(&log, &layout) {
+        assert!((e[0] - 1.0).abs() < 1e-3, "x {e:?}");
+        assert!(
+            (e[1] - 0.5 / 3.0).abs() < 1e-3,
+            "y stays at the initial average: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn newton_seeking_climbs_a_sum_of_plumes_to_its_maximum() {
+    let (summary, log, layout) = run("newton_two_plumes");
+    // the maximum of the sum, found by the observer's search, lies between the plumes
+    let e = final_estimates(&log, &layout)[0];
+    assert!(e[0] < 1.0 && e[1] > 1.0, "estimate {e:?}");
+    let error = summary.metric("estimate_error").unwrap();
+    assert!(error.initial > 0.9 && error.last < 0.01, "{error:?}");
+    let p = &log.agents[0].last().unwrap().state;
+    assert!(dist(p, &e) < 0.2, "the agent at {p:?}, its estimate {e:?}");
+}
+
+/// The field of Section 4.5 sampled on a grid over `[−2, 3]²` (51 × 51 nodes), as the
+/// nested arrays of a `[field]` of kind "grid".
+fn thesis_grid() -> String {
+    let at = |i: usize| -2.0 + 0.1 * i as f64;
+    let rows: Vec<String> = (0..51)
+        .map(|i| {
+            let row: Vec<String> = (0..51)
+                .map(|j| {
+                    let (x, y) = (at(i), at(j));
+                    format!("{}", 1.0 - (x - 1.0).powi(2) - 1.2 * (y - 1.0).powi(2))
+                })
+                .collect();
+            format!("[{}]", row.join(", "))
+        })
+        .collect();
+    format!(
+        "[field]\nkind = \"grid\"\nlower = [-2.0, -2.0]\nupper = [3.0, 3.0]\nvalues = [{}]\n",
+        rows.join(", ")
+    )
+}
+
+#[test]
+fn a_grid_field_from_the_scenario_is_sought_like_the_quadratic_it_samples() {
+    let quadratic = "[field]\nkind = \"quadratic\"\nvalue = 1.0\ncentre = [1.0, 1.0]\nhessian = [[-2.0, 0.0], [0.0, -2.4]]\n";
+    let t = text("fig4_08_unicycles2_rendezvous_seeking").replace(quadratic, &thesis_grid());
+    assert_ne!(t, text("fig4_08_unicycles2_rendezvous_seeking"));
+    let (_, log, _) = run_text(&t);
+    let (a, b) = (track(&log, 0, 2), track(&log, 1, 2));
+    let late = a.len() * 2 / 3;
+    let near = mean(
+        a[late..]
+            .iter()
+            .zip(&b[late..])
+            .map(|(p, q)| dist(p, &SOURCE).max(dist(q, &SOURCE))),
+    );
+    assert!(near < 0.5, "mean distance {near}");
+}
+
+#[test]
+fn outside_a_grid_the_reading_is_a_dropout_and_the_command_stays_finite() {
+    // GIVEN a grid that ends 0.5 m from the start of agent 0
+    let grid = thesis_grid().replace("lower = [-2.0, -2.0]", "lower = [-1.0, -1.0]");
+    let quadratic = "[field]\nkind = \"quadratic\"\nvalue = 1.0\ncentre = [1.0, 1.0]\nhessian = [[-2.0, 0.0], [0.0, -2.4]]\n";
+    let mut scenario = Scenario::from_toml(
+        &text("fig4_08_unicycles2_rendezvous_seeking").replace(quadratic, &grid),
+    )
+    .unwrap();
+    scenario.duration = 20.0;
+    // WHEN it runs (the sensor starts outside the box, where the field is NaN)
+    let result = Session::new(scenario)
+        .unwrap()
+        .collect(true)
+        .run(&Exchange::Inproc { threads: 1 })
+        .unwrap();
+    // THEN every command and state is finite
+    let log = result.log.unwrap();
+    for s in log.agents.iter().flatten() {
+        assert!(
+            s.command.iter().chain(&s.state).all(|x| x.is_finite()),
+            "{s:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_fields_and_gains_are_refused_naming_their_key() {
+    let base = text("fig4_08_unicycles2_rendezvous_seeking");
+    for (from, to, key) in [
+        (
+            "hessian = [[-2.0, 0.0], [0.0, -2.4]]",
+            "hessian = [[-2.0, 1.0], [0.0, -2.4]]",
+            "field.hessian",
+        ),
+        (
+            "centre = [1.0, 1.0]",
+            "centre = [1.0, 1.0, 1.0]",
+            "field.centre",
+        ),
+        ("steering = 20.0", "steering = -20.0", "law.steering"),
+        ("cutoff = 1.0 }", "cutoff = 0.0 }", "law.filter.cutoff"),
+        ("weight = 5.0", "weight = -5.0", "law.formation.weight"),
+        (
+            "heading = { kind = \"given\", values = [0.0, 1.5] }",
+            "heading = { kind = \"given\", values = [0.0, 1.5] }\nblind = [2]",
+            "agents.blind[0]",
+        ),
+    ] {
+        let t = base.replace(from, to);
+        assert_ne!(t, base, "{from}");
+        let e = Scenario::from_toml(&t).unwrap_err().to_string();
+        assert!(e.starts_with(key), "{key}: {e}");
+    }
+    let split = text("eq4_112_split_dithers_adaptive");
+    let t = split.replace("adaptation = 200.0", "adaptation = 0.0");
+    let e = Scenario::from_toml(&t).unwrap_err().to_string();
+    assert!(e.starts_with("law.adaptation"), "{e}");
+    // one dither for all agents is fine, three for two are not
+    let t = split.replace(
+        "{ y = { amplitude = 2.0, frequency = 20.0 } },\n",
+        "{ y = { amplitude = 2.0, frequency = 20.0 } },\n    {},\n",
+    );
+    let e = Scenario::from_toml(&t).unwrap_err().to_string();
+    assert!(e.starts_with("law.dither"), "{e}");
+    let t = split.replace("dimension = 2", "dimension = 4");
+    let e = Scenario::from_toml(&t).unwrap_err().to_string();
+    assert!(e.starts_with("agents.dimension"), "{e}");
+}
+
+/// The bundled scenarios of Sections 4.3–4.6.
+const SEEKING: &[&str] = &[
+    "fig4_08_unicycles2_rendezvous_seeking",
+    "fig4_09_unicycles2_blind_agent",
+    "fig4_11_unicycles2_sensor_centre_derivative",
+    "fig4_12_unicycles2_formation",
+    "fig4_13_unicycles3_line_formation",
+    "fig4_14_spatial3_formation",
+    "eq4_128_unicycle_orbit",
+    "eq4_112_split_dithers_adaptive",
+    "eq4_117_split_dithers_gradient",
+    "fig4_19_camouflage_seeking",
+    "fig4_23_camouflage_spatial",
+    "newton_two_plumes",
+];
+
+#[test]
+fn every_seeking_scenario_plots_its_paths_over_the_field_and_its_metrics() {
+    use formation_sim::plot::{self, PlotOptions};
+    let dir = tempfile::tempdir().unwrap();
+    for name in SEEKING {
+        let mut scenario = Scenario::from_toml(text(name)).unwrap();
+        scenario.duration = 200.0 * scenario.step;
+        let camouflage = scenario.kind().name() == "camouflage";
+        let result = Session::new(scenario)
+            .unwrap()
+            .plot(true)
+            .run(&Exchange::Inproc { threads: 1 })
+            .unwrap();
+        let path = dir.path().join(format!("{name}.svg"));
+        plot::render(&result.plot.unwrap(), &path, &PlotOptions::default()).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("Paths"), "{name}");
+        assert!(svg.contains("x [m]") && svg.contains("y [m]"), "{name}");
+        // the field's contour lines are drawn as short segments under the paths
+        let segments = svg.matches("<polyline").count();
+        if camouflage {
+            assert!(svg.contains("Distance between the agents") && svg.contains("(4.131)"));
+        } else {
+            assert!(segments > 100, "{name}: {segments} lines");
+        }
+    }
+}
+
+#[test]
+fn the_command_line_runs_a_seeking_scenario_to_the_claim_of_its_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let summary = dir.path().join("summary.json");
+    let figure = dir.path().join("figure.png");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_formation"))
+        .args(["run", "eq4_112_split_dithers_adaptive", "--summary"])
+        .arg(&summary)
+        .arg("--plot")
+        .arg(&figure)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(s["kind"], "holonomic_seeker");
+    let error = s["metrics"]["estimate_error"]["final"].as_f64().unwrap();
+    assert!(error < 1e-6, "{error}");
+    assert!(std::fs::metadata(&figure).unwrap().len() > 10_000);
 }

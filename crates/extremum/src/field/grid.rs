@@ -83,7 +83,7 @@ impl<T: Real, const N: usize, S: AsRef<[T]>> Grid<T, N, S> {
                     points: *points,
                 });
             }
-            nodes = nodes.checked_mul(*points).unwrap_or(usize::MAX);
+            nodes = nodes.saturating_mul(*points);
         }
         let data = values.as_ref();
         if data.len() != nodes {
@@ -208,6 +208,7 @@ impl<T: Real, const N: usize, S: AsRef<[T]>> Field<T, N> for Grid<T, N, S> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, clippy::cast_precision_loss)] // exact sums of small integers
 mod tests {
     use super::*;
     use nalgebra::{Vector2, Vector3};

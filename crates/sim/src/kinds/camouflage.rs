@@ -409,11 +409,15 @@ fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError>
 }
 
 fn layout(dim: usize, law: &ChaserLaw) -> Layout {
-    let plane = |title: &str, y: usize| Panel::Plane {
+    let plane = |title: &str, y: usize| Panel::Map {
         title: title.to_owned(),
         x: Word::State(0),
         y: Word::State(y),
-        label: "[m]".to_owned(),
+        labels: [
+            "x [m]".to_owned(),
+            format!("{} [m]", if y == 1 { "y" } else { "z" }),
+        ],
+        backdrop: None,
     };
     let mut panels = vec![plane("Paths of the chaser (agent 0) and the evader", 1)];
     if dim == 3 {

@@ -592,12 +592,12 @@ fn layout<const N: usize>(law: &Law, field: &SimField<N>, goal: Goal) -> Layout 
         Metric::new("disagreement", "Disagreement ΣΣ aᵢⱼ‖θ̂ᵢ − θ̂ⱼ‖²", "[m²]"),
         Metric::new("distance", "Distance to the extremum maxᵢ‖rᵢ − θ*‖", "[m]"),
     ]);
-    let mut panels = vec![Panel::Contours {
+    let mut panels = vec![Panel::Map {
         title: "Paths over the field".to_owned(),
         x: Word::State(0),
         y: Word::State(1),
-        label: "[m]".to_owned(),
-        backdrop: backdrop(field, goal, [0, 1]),
+        labels: ["x [m]".to_owned(), "y [m]".to_owned()],
+        backdrop: Some(backdrop(field, goal, [0, 1])),
     }];
     for (k, a) in axes.iter().enumerate() {
         panels.push(Panel::Agents {
@@ -632,7 +632,6 @@ impl<const N: usize> HolonomicKind<N> {
     }
 
     fn vehicle<L, E>(
-        &self,
         agent: &Sensed<L, SimField<N>, N>,
         position: SVector<f64, N>,
         estimate: E,
@@ -700,22 +699,21 @@ impl<const N: usize> Kind for HolonomicKind<N> {
             .map_or(r, |e| Self::point(e, scenario.seed, k));
         let neighbours = scenario
             .graph()
-            .map(|g| g.neighbors(k as usize).len())
-            .unwrap_or(0);
+            .map_or(0, |g| g.neighbors(k as usize).len());
         let reading = |a: &dyn Fn(&SVector<f64, N>) -> f64| a(&r);
         Ok(match law {
             Built::Gradient(a) => {
                 let y = reading(&|p| a.reading(p));
-                self.vehicle(a, r, a.law.initial_estimate(&r, y, &theta), neighbours)
+                Self::vehicle(a, r, a.law.initial_estimate(&r, y, &theta), neighbours)
             }
             Built::Newton(a, scale) => {
                 let y = reading(&|p| a.reading(p));
                 let e = a.law.initial_estimate(&r, y, &theta, *scale);
-                self.vehicle(a, r, e, neighbours)
+                Self::vehicle(a, r, e, neighbours)
             }
             Built::Adaptive(a) => {
                 let y = reading(&|p| a.reading(p));
-                self.vehicle(a, r, a.law.initial_estimate(&r, y, &theta), neighbours)
+                Self::vehicle(a, r, a.law.initial_estimate(&r, y, &theta), neighbours)
             }
         })
     }

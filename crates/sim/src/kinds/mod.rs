@@ -120,19 +120,19 @@ pub enum Panel {
         /// The axis label of both coordinates, unit included.
         label: String,
     },
-    /// The agents' paths in a plane over the contour lines of a map (the field their
-    /// sensors read).
-    Contours {
+    /// The agents' paths in a plane of any two coordinates, each axis labelled, over
+    /// the contour lines of a map if one is given (the field their sensors read).
+    Map {
         /// The panel's title.
         title: String,
         /// The horizontal coordinate.
         x: Word,
         /// The vertical coordinate.
         y: Word,
-        /// The axis label of both coordinates, unit included.
-        label: String,
-        /// The map drawn under the paths.
-        backdrop: Backdrop,
+        /// The axis labels, horizontal and vertical, units included.
+        labels: [String; 2],
+        /// The map drawn under the paths, if any.
+        backdrop: Option<Backdrop>,
     },
 }
 

@@ -252,12 +252,15 @@ fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError>
         label: format!("{name} [m]"),
         word: Word::State(i),
     };
-    let plane = |title: &str, y: usize| Panel::Contours {
+    let plane = |title: &str, y: usize| Panel::Map {
         title: title.to_owned(),
         x: Word::State(0),
         y: Word::State(y),
-        label: "[m]".to_owned(),
-        backdrop: backdrop(&field, goal, [0, y]),
+        labels: [
+            "x [m]".to_owned(),
+            format!("{} [m]", if y == 1 { "y" } else { "z" }),
+        ],
+        backdrop: Some(backdrop(&field, goal, [0, y])),
     };
     let mut panels = vec![
         plane("Paths over the field, (x, y) at the source's z", 1),
@@ -365,8 +368,7 @@ impl Kind for SpatialKind {
         let field = self
             .laws
             .first()
-            .map(|a| a.field.clone())
-            .unwrap_or_else(|| SimField::Sum(Arc::from(Vec::new())));
+            .map_or_else(|| SimField::Sum(Arc::from(Vec::new())), |a| a.field.clone());
         Box::new(CooperativeObserver::new(
             self.laws.iter().map(|a| a.law).collect(),
             field,

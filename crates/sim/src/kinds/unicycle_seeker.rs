@@ -267,12 +267,12 @@ fn layout(field: &SimField<2>, goal: Goal, count: u32) -> Layout {
         word: Word::State(i),
     };
     let mut panels = vec![
-        Panel::Contours {
+        Panel::Map {
             title: "Paths over the field".to_owned(),
             x: Word::State(0),
             y: Word::State(1),
-            label: "[m]".to_owned(),
-            backdrop: backdrop(field, goal, [0, 1]),
+            labels: ["x [m]".to_owned(), "y [m]".to_owned()],
+            backdrop: Some(backdrop(field, goal, [0, 1])),
         },
         coordinate(0, "x"),
         coordinate(1, "y"),
@@ -363,8 +363,7 @@ impl Kind for SeekerKind {
         let field = self
             .laws
             .first()
-            .map(|a| a.field.clone())
-            .unwrap_or_else(|| SimField::Sum(Arc::from(Vec::new())));
+            .map_or_else(|| SimField::Sum(Arc::from(Vec::new())), |a| a.field.clone());
         Box::new(CooperativeObserver::new(
             self.laws.iter().map(|a| a.law).collect(),
             field,

@@ -94,6 +94,26 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "fig4_14_spatial3_formation",
         include_str!("../../../../scenarios/fig4_14_spatial3_formation.toml"),
     ),
+    (
+        "eq4_112_split_dithers_adaptive",
+        include_str!("../../../../scenarios/eq4_112_split_dithers_adaptive.toml"),
+    ),
+    (
+        "eq4_117_split_dithers_gradient",
+        include_str!("../../../../scenarios/eq4_117_split_dithers_gradient.toml"),
+    ),
+    (
+        "fig4_19_camouflage_seeking",
+        include_str!("../../../../scenarios/fig4_19_camouflage_seeking.toml"),
+    ),
+    (
+        "fig4_23_camouflage_spatial",
+        include_str!("../../../../scenarios/fig4_23_camouflage_spatial.toml"),
+    ),
+    (
+        "newton_two_plumes",
+        include_str!("../../../../scenarios/newton_two_plumes.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
