@@ -8,7 +8,7 @@ use formation_extremum::camouflage::{
     camouflage_index,
 };
 use formation_extremum::dither::{Dither, Tone};
-use formation_extremum::field::{Field, Gaussian, Quadratic, Sum};
+use formation_extremum::field::{Field, Gaussian, Grid, Quadratic, Sum};
 use formation_extremum::gradient::GradientSeeker;
 use formation_extremum::newton::NewtonSeeker;
 use formation_extremum::sensing::{Sensed, SensingLaw};
@@ -41,6 +41,11 @@ pub fn check<T: Real>(x: T) -> T {
     let mut acc = bessel_j01(x).0;
     if let Ok(g) = Gaussian::isotropic(T::one(), Vector2::zeros(), lit(0.5)) {
         acc += Sum(field, g).value(&own);
+    }
+    // a map the vehicle keeps in a fixed array
+    let map = [T::zero(), T::one(), T::one(), lit(2.0)];
+    if let Ok(g) = Grid::try_new(Vector2::zeros(), Vector2::repeat(T::one()), [2, 2], &map[..]) {
+        acc += g.value(&Vector2::new(lit(0.5), lit(0.5)));
     }
     if let Ok(law) = GradientSeeker::builder(T::one(), Goal::Maximize, dither)
         .high_pass(T::one())

@@ -9,6 +9,7 @@
 pub mod attitude;
 pub mod convert;
 pub mod error;
+pub mod extremum;
 pub mod sim;
 pub mod so3;
 pub mod tracking;
@@ -31,6 +32,7 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     so3::register(m)?;
     attitude::register(m)?;
     sim::register(m)?;
+    extremum::register(m)?;
     m.add_class::<tracking::TrackingLawPy>()?;
     Ok(())
 }

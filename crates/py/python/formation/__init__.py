@@ -3,6 +3,8 @@
 The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy arrays:
 
 - :mod:`formation.attitude` — the synchronization laws of Chapter 3, per agent and per network;
+- :mod:`formation.extremum` — extremum seeking, source seeking and motion camouflage
+  (Sections 4.3–4.6): fields, dithers, filters and the seeking laws;
 - :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
@@ -26,7 +28,7 @@ from ._formation import (
     ScenarioError,
     __version__,
 )
-from . import attitude, sim, so3
+from . import attitude, extremum, sim, so3
 
 __all__ = [
     "GainError",
@@ -35,6 +37,7 @@ __all__ = [
     "ScenarioError",
     "__version__",
     "attitude",
+    "extremum",
     "sim",
     "so3",
 ]

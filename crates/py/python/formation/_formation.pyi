@@ -7,17 +7,26 @@ import numpy.typing as npt
 
 __version__: str
 __all__ = [
+    "Dither",
+    "Field",
+    "Filter",
     "GainError",
     "RecordingError",
     "RotationError",
     "ScenarioError",
+    "SeekingLaw",
     "SyncLaw",
     "TrackingLaw",
     "__version__",
     "angle",
     "as_quat",
+    "averaged_orbit",
+    "bessel_j0",
+    "bessel_j1",
     "bundled_scenario",
     "bundled_scenarios",
+    "camouflage_gain",
+    "camouflage_index",
     "exp",
     "from_quat",
     "half_angle_disagreement",
@@ -25,6 +34,7 @@ __all__ = [
     "hat",
     "log",
     "nearest_rotation",
+    "network_excitation",
     "read_recording",
     "run_scenario",
     "sync_law_kinds",
@@ -192,3 +202,102 @@ def validate_scenario(toml: str, /) -> None: ...
 def toml_from_json(json: str, /) -> str: ...
 def bundled_scenario(name: str, /) -> Optional[str]: ...
 def bundled_scenarios() -> List[str]: ...
+
+# --- formation.extremum ---------------------------------------------------------------
+@final
+class Field:
+    def __new__(cls, spec: str, /, dimension: int) -> Field: ...
+    @staticmethod
+    def from_callable(f: Any, /, dimension: int) -> Field: ...
+    @property
+    def dimension(self) -> int: ...
+    def value(self, points: npt.ArrayLike) -> Any: ...
+    def extremum(self, goal: str = "maximize") -> Tuple[_F, float]: ...
+
+@final
+class Filter:
+    def __new__(cls, kind: str, cutoff: float) -> Filter: ...
+    def rate(self, state: float, input: npt.ArrayLike) -> Any: ...
+    def output(self, state: float, input: float) -> float: ...
+    def step(self, h: float, state: float, input: float) -> Tuple[float, float]: ...
+    def at_rest(self, input: float) -> float: ...
+
+@final
+class Dither:
+    def __new__(cls, spec: str, /, dimension: int) -> Dither: ...
+    @property
+    def dimension(self) -> int: ...
+    def probe(self, t: npt.ArrayLike) -> _F: ...
+    def probe_rate(self, t: npt.ArrayLike) -> _F: ...
+    def demodulation(self, t: npt.ArrayLike) -> _F: ...
+    def hessian_demodulation(self, t: npt.ArrayLike) -> _F: ...
+    def excitation(self) -> _F: ...
+    def check_hessian_estimation(self) -> None: ...
+
+@final
+class SeekingLaw:
+    def __new__(
+        cls,
+        spec: str,
+        /,
+        dimension: int = 2,
+        *,
+        agent: int = 0,
+        blind: bool = False,
+        speed: Optional[float] = None,
+        evader_speed: Optional[float] = None,
+    ) -> SeekingLaw: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def names(self) -> Dict[str, List[str]]: ...
+    def output(
+        self,
+        t: float,
+        state: npt.ArrayLike,
+        input: Optional[npt.ArrayLike] = None,
+        estimate: Optional[npt.ArrayLike] = None,
+        neighbours: Optional[npt.ArrayLike] = None,
+        weights: Optional[npt.ArrayLike] = None,
+    ) -> Tuple[_F, _F]: ...
+    def broadcast(
+        self,
+        state: npt.ArrayLike,
+        estimate: Optional[npt.ArrayLike] = None,
+        input: Optional[npt.ArrayLike] = None,
+    ) -> _F: ...
+    def initial_estimate(
+        self,
+        state: npt.ArrayLike,
+        input: Optional[npt.ArrayLike] = None,
+        guess: Optional[npt.ArrayLike] = None,
+        neighbours: Optional[npt.ArrayLike] = None,
+        weights: Optional[npt.ArrayLike] = None,
+    ) -> _F: ...
+    def run(
+        self,
+        field: Field,
+        state: npt.ArrayLike,
+        *,
+        duration: float,
+        step: float,
+        estimate: Optional[npt.ArrayLike] = None,
+        every: int = 1,
+        speed: Optional[float] = None,
+    ) -> Dict[str, _F]: ...
+
+def bessel_j0(x: npt.ArrayLike) -> Any: ...
+def bessel_j1(x: npt.ArrayLike) -> Any: ...
+def camouflage_index(relative_position: npt.ArrayLike, relative_velocity: npt.ArrayLike) -> Tuple[Any, Any]: ...
+def camouflage_gain(ratio: float, radius: float, margin: float) -> float: ...
+def averaged_orbit(
+    *,
+    speed: float,
+    amplitude: float,
+    steering: float,
+    damping: float,
+    high_pass: float,
+    curvature: float,
+    offset: float,
+) -> Dict[str, Any]: ...
+def network_excitation(dithers: List[Dither]) -> None: ...

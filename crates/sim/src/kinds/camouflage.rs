@@ -246,11 +246,42 @@ impl From<CostSpec> for CamouflageCost {
 }
 
 /// The chaser's law, built.
-#[derive(Clone, Copy, Debug)]
-enum ChaserLaw {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ChaserLaw {
+    /// Extremum seeking in the plane.
     Seeker(CamouflageSeeker<f64>),
+    /// The analytic laws (plane).
     Analytic(CamouflageChaser<f64>),
+    /// Extremum seeking in space.
     Spatial(SpatialCamouflageSeeker<f64>),
+}
+
+impl Law {
+    /// The chaser's law in `ℝ^dimension` for the chaser's and the evader's speeds.
+    ///
+    /// # Errors
+    /// The core's message naming the first bad parameter (or the dimension).
+    pub fn chaser(
+        &self,
+        dimension: usize,
+        chaser_speed: f64,
+        evader_speed: f64,
+    ) -> Result<ChaserLaw, String> {
+        let vehicle = |speed| VehicleSpec {
+            speed,
+            position: Vec::new(),
+            heading: None,
+            attitude: None,
+            turn: Vec::new(),
+        };
+        let pair = Pair {
+            dimension,
+            capture_radius: capture(),
+            chaser: vehicle(chaser_speed),
+            evader: vehicle(evader_speed),
+        };
+        build_law(&pair, self)
+    }
 }
 
 #[derive(Debug)]

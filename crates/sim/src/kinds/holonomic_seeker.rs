@@ -144,7 +144,12 @@ pub struct DitherSpec {
 }
 
 impl DitherSpec {
-    fn build<const N: usize>(&self) -> Result<Dither<f64, N>, (String, String)> {
+    /// The dither in `ℝᴺ`.
+    ///
+    /// # Errors
+    /// `(coordinate, message)` for a bad tone or a coordinate beyond `N` (an empty
+    /// coordinate for a problem of the whole dither).
+    pub fn build<const N: usize>(&self) -> Result<Dither<f64, N>, (String, String)> {
         let mut tones = [None; N];
         for (k, (name, tone)) in [("x", self.x), ("y", self.y), ("z", self.z)]
             .into_iter()
@@ -282,12 +287,33 @@ impl Law {
     }
 }
 
-/// One agent's law, built.
+/// One agent's law of a `[law]` section, built by the core's builders.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HolonomicLaw<const N: usize> {
+    /// Perturbation extremum seeking.
+    Gradient(GradientSeeker<f64, N>),
+    /// Newton extremum seeking, and the scale `γ₀` of its initial inverse.
+    Newton(NewtonSeeker<f64, N>, f64),
+    /// Adaptive localization.
+    Adaptive(AdaptiveSeeker<f64, N>),
+}
+
+/// One agent's law, built, with the field it reads.
 #[derive(Clone, Debug)]
 enum Built<const N: usize> {
     Gradient(Sensed<GradientSeeker<f64, N>, SimField<N>, N>),
     Newton(Sensed<NewtonSeeker<f64, N>, SimField<N>, N>, f64),
     Adaptive(Sensed<AdaptiveSeeker<f64, N>, SimField<N>, N>),
+}
+
+impl<const N: usize> Built<N> {
+    fn new(law: HolonomicLaw<N>, field: &SimField<N>) -> Self {
+        match law {
+            HolonomicLaw::Gradient(l) => Self::Gradient(Sensed::new(l, field.clone())),
+            HolonomicLaw::Newton(l, s) => Self::Newton(Sensed::new(l, field.clone()), s),
+            HolonomicLaw::Adaptive(l) => Self::Adaptive(Sensed::new(l, field.clone())),
+        }
+    }
 }
 
 fn law_key(message: &str) -> String {
@@ -328,13 +354,19 @@ impl NetworkObserver for Silent {
     }
 }
 
+impl Law {
+    /// Agent `k`'s law in `ℝᴺ` (its dither the `k`-th, or the only one).
+    ///
+    /// # Errors
+    /// `(key path, message)` of the first bad parameter.
+    pub fn for_agent<const N: usize>(&self, k: u32) -> Result<HolonomicLaw<N>, (String, String)> {
+        build::<N>(self, k)
+    }
+}
+
 /// Agent `k`'s law; `Err((key path, message))`.
 #[allow(clippy::too_many_lines)] // one arm per law, each a builder call
-fn build<const N: usize>(
-    law: &Law,
-    k: u32,
-    field: &SimField<N>,
-) -> Result<Built<N>, (String, String)> {
+fn build<const N: usize>(law: &Law, k: u32) -> Result<HolonomicLaw<N>, (String, String)> {
     let dithers = law.dithers();
     let index = if dithers.len() == 1 { 0 } else { k as usize };
     let dither = dithers
@@ -379,7 +411,7 @@ fn build<const N: usize>(
                 b = b.speed_limit(*v);
             }
             let l = b.build().map_err(|e| err(e.to_string()))?;
-            Ok(Built::Gradient(Sensed::new(l, field.clone())))
+            Ok(HolonomicLaw::Gradient(l))
         }
         Law::Newton {
             gain,
@@ -416,7 +448,7 @@ fn build<const N: usize>(
                 ));
             }
             let l = b.build().map_err(|e| err(e.to_string()))?;
-            Ok(Built::Newton(Sensed::new(l, field.clone()), scale))
+            Ok(HolonomicLaw::Newton(l, scale))
         }
         Law::Adaptive {
             adaptation,
@@ -451,7 +483,7 @@ fn build<const N: usize>(
                 b = b.speed_limit(*v);
             }
             let l = b.build().map_err(|e| err(e.to_string()))?;
-            Ok(Built::Adaptive(Sensed::new(l, field.clone())))
+            Ok(HolonomicLaw::Adaptive(l))
         }
     }
 }
@@ -517,8 +549,8 @@ fn parse_in<const N: usize>(
         && (dithers == 1 || dithers == agents.count as usize)
     {
         for k in 0..agents.count {
-            match build::<N>(&law, k, field) {
-                Ok(l) => laws.push(l),
+            match build::<N>(&law, k) {
+                Ok(l) => laws.push(Built::new(l, field)),
                 Err((key, e)) => {
                     v.push(&key, "…", e);
                     break;

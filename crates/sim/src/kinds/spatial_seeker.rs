@@ -157,7 +157,11 @@ pub struct SpatialSeekingSpec {
 }
 
 impl SpatialSeekingSpec {
-    fn law(&self, k: u32, blind: bool) -> Result<SpatialSourceSeeking<f64>, String> {
+    /// Agent `k`'s law (`blind`: without a sensor).
+    ///
+    /// # Errors
+    /// The core's message naming the first bad parameter.
+    pub fn law(&self, k: u32, blind: bool) -> Result<SpatialSourceSeeking<f64>, String> {
         let high_pass = match self.filter {
             FilterSpec::HighPass { cutoff } => cutoff,
             FilterSpec::Derivative { .. } => 1.0,

@@ -159,7 +159,10 @@ pub struct SeekingSpec {
 
 impl SeekingSpec {
     /// Agent `k`'s law (`blind`: without a sensor).
-    fn law(&self, k: u32, blind: bool) -> Result<SourceSeeking<f64>, String> {
+    ///
+    /// # Errors
+    /// The core's message naming the first bad parameter.
+    pub fn law(&self, k: u32, blind: bool) -> Result<SourceSeeking<f64>, String> {
         let high_pass = match self.filter {
             FilterSpec::HighPass { cutoff } => cutoff,
             FilterSpec::Derivative { .. } => 1.0,
