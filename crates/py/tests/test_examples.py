@@ -11,7 +11,12 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 @pytest.mark.parametrize(
     ("script", "figures"),
-    [("fig3_06_07.py", ["fig3_6.png", "fig3_7.png"]), ("fig3_11_12.py", ["fig3_11.png", "fig3_12.png"])],
+    [
+        ("fig3_06_07.py", ["fig3_6.png", "fig3_7.png"]),
+        ("fig3_11_12.py", ["fig3_11.png", "fig3_12.png"]),
+        ("fig4_08_10.py", ["fig4_8.png", "fig4_10.png"]),
+        ("fig4_19_21.py", ["fig4_19.png", "fig4_20.png", "fig4_21.png"]),
+    ],
 )
 def test_example_writes_its_figures(tmp_path, script, figures):
     pytest.importorskip("matplotlib")
