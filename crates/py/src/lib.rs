@@ -11,6 +11,7 @@ pub mod consensus;
 pub mod convert;
 pub mod error;
 pub mod estimation;
+pub mod extremum;
 pub mod sim;
 pub mod so3;
 pub mod tracking;
@@ -39,6 +40,7 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     consensus::register(m)?;
     estimation::register(m)?;
+    extremum::register(m)?;
     m.add_class::<tracking::TrackingLawPy>()?;
     Ok(())
 }

@@ -5,6 +5,8 @@ The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy a
 - :mod:`formation.attitude` — the synchronization laws of Chapter 3, per agent and per network;
 - :mod:`formation.consensus` — graphs, Laplacian spectra, the source-localization
   estimators of Section 4.2 and their analysis;
+- :mod:`formation.extremum` — extremum seeking, source seeking and motion camouflage
+  (Sections 4.3–4.6): fields, dithers, filters and the seeking laws;
 - :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
@@ -29,7 +31,7 @@ from ._formation import (
     SingularHessianError,
     __version__,
 )
-from . import attitude, consensus, sim, so3
+from . import attitude, consensus, extremum, sim, so3
 
 __all__ = [
     "GainError",
@@ -40,6 +42,7 @@ __all__ = [
     "__version__",
     "attitude",
     "consensus",
+    "extremum",
     "sim",
     "so3",
 ]

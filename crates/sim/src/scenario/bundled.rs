@@ -94,6 +94,54 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "loc4_space_circles_consensus",
         include_str!("../../../../scenarios/loc4_space_circles_consensus.toml"),
     ),
+    (
+        "fig4_08_unicycles2_rendezvous_seeking",
+        include_str!("../../../../scenarios/fig4_08_unicycles2_rendezvous_seeking.toml"),
+    ),
+    (
+        "fig4_09_unicycles2_blind_agent",
+        include_str!("../../../../scenarios/fig4_09_unicycles2_blind_agent.toml"),
+    ),
+    (
+        "fig4_11_unicycles2_sensor_centre_derivative",
+        include_str!("../../../../scenarios/fig4_11_unicycles2_sensor_centre_derivative.toml"),
+    ),
+    (
+        "fig4_12_unicycles2_formation",
+        include_str!("../../../../scenarios/fig4_12_unicycles2_formation.toml"),
+    ),
+    (
+        "fig4_13_unicycles3_line_formation",
+        include_str!("../../../../scenarios/fig4_13_unicycles3_line_formation.toml"),
+    ),
+    (
+        "eq4_128_unicycle_orbit",
+        include_str!("../../../../scenarios/eq4_128_unicycle_orbit.toml"),
+    ),
+    (
+        "fig4_14_spatial3_formation",
+        include_str!("../../../../scenarios/fig4_14_spatial3_formation.toml"),
+    ),
+    (
+        "eq4_112_split_dithers_adaptive",
+        include_str!("../../../../scenarios/eq4_112_split_dithers_adaptive.toml"),
+    ),
+    (
+        "eq4_117_split_dithers_gradient",
+        include_str!("../../../../scenarios/eq4_117_split_dithers_gradient.toml"),
+    ),
+    (
+        "fig4_19_camouflage_seeking",
+        include_str!("../../../../scenarios/fig4_19_camouflage_seeking.toml"),
+    ),
+    (
+        "fig4_23_camouflage_spatial",
+        include_str!("../../../../scenarios/fig4_23_camouflage_spatial.toml"),
+    ),
+    (
+        "newton_two_plumes",
+        include_str!("../../../../scenarios/newton_two_plumes.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
