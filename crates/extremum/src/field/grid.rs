@@ -39,7 +39,7 @@ fn cell<T: Real>(s: T, last: usize) -> usize {
 /// ```
 /// use formation_extremum::field::{Field, Grid};
 /// use nalgebra::Vector2;
-/// let values = [0.0, 2.0, 1.0, 3.0, 2.0, 4.0]; // (x, y) = (0,0) (0,1) (1,0) (1,1) (2,0) (2,1)
+/// let values = [0.0_f64, 2.0, 1.0, 3.0, 2.0, 4.0]; // (x, y) = (0,0) (0,1) (1,0) (1,1) (2,0) (2,1)
 /// let g = Grid::try_new(Vector2::new(0.0, 0.0), Vector2::new(2.0, 1.0), [3, 2], &values[..])?;
 /// assert!((g.value(&Vector2::new(1.5, 0.25)) - 2.0).abs() < 1e-15);
 /// assert!(g.value(&Vector2::new(2.5, 0.0)).is_nan());

@@ -505,8 +505,8 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
     Ok(())
 }
 
-/// One line on stdout: the kind's disagreement and rate error (where it has them),
-/// first and last, and when the rate error settled.
+/// One line on stdout: the kind's disagreement and rate error (where it has them; its
+/// first metric otherwise), first and last, and when the rate error settled.
 fn print_summary(s: &Scenario, sum: &Summary) {
     let layout = s.kind().layout();
     let named = |name: &str| {
@@ -515,7 +515,13 @@ fn print_summary(s: &Scenario, sum: &Summary) {
         Some((layout.metrics.get(i)?.title.clone(), m))
     };
     let mut parts = Vec::new();
-    for name in ["disagreement", "rate_error"] {
+    let mut names = vec!["disagreement", "rate_error"];
+    if names.iter().all(|n| layout.metric(n).is_none())
+        && let Some(first) = layout.metrics.first()
+    {
+        names = vec![first.name.as_str()];
+    }
+    for name in names {
         if let Some((title, m)) = named(name) {
             parts.push(format!("{title} {:.6e} → {:.6e}", m.initial, m.last));
         }
