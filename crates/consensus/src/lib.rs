@@ -9,6 +9,10 @@
 //! |---|---|
 //! | [`graph`] (std) | undirected weighted graphs, generators, Laplacian |
 //! | [`linear`] | single integrators `ẋᵢ = uᵢ` in ℝᴺ under `uᵢ = −Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
+//! | [`lti`] | linear agents `ẋ = Ax + Bu + B₁f(x) + Dω` (5.1), (5.4) |
+//! | [`lti_consensus`] | the consensus law (5.7) `uᵢ = k₂K Σⱼ aᵢⱼ(xᵢ − xⱼ)` and its Lyapunov function (5.11) |
+//! | [`lmi`] (synthesis) | robust and H∞ consensus gains by LMI, their verification, graph weights by SDP |
+//! | [`formation`] | Lagrangian agents (5.37) and the two-time-scale formation laws (5.42)–(5.90) |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -18,6 +22,11 @@ compile_error!(
     "formation-consensus needs the `std` or the `libm` feature for floating-point functions"
 );
 
+pub mod formation;
 #[cfg(feature = "std")]
 pub mod graph;
 pub mod linear;
+#[cfg(feature = "synthesis")]
+pub mod lmi;
+pub mod lti;
+pub mod lti_consensus;

@@ -1,0 +1,1 @@
+//! Two-time-scale formation control (Chapter 5.2).
