@@ -10,13 +10,19 @@ use super::sdp::{AffineMatrix, Sdp};
 use super::spectrum::LaplacianSpectrum;
 
 /// The search region and tolerances of the H∞ synthesis.
+///
+/// `γ` is minimized over the region, and a smaller `γ` is bought with a larger gain: the
+/// bounds `P ≽ εI` (so `‖K‖ ≤ ‖B‖/2ε`) and `k₃ ≤ κ` (so `k₂ ≤ κ/λ₂`) are the design's
+/// gain budget. The defaults (`ε = 0.1`, `κ = 10`) keep gains of the order of the
+/// model's own rates for a model scaled to rates of order one; widen them for a lower
+/// `γ` with a stiffer law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HinfOptions {
-    /// Lower bound `ε` of `P ≽ εI`. Default `10⁻⁶`.
+    /// Lower bound `ε` of `P ≽ εI`. Default `0.1`.
     pub p_min: f64,
     /// Upper bound of `tr P`. Default `10⁴`.
     pub trace_max: f64,
-    /// Upper bound of `k₃`. Default `10⁴`.
+    /// Upper bound of `k₃`. Default `10`.
     pub k3_max: f64,
     /// Upper bound of `γ²` in the feasibility phase. Default `10⁸`.
     pub gamma2_max: f64,
@@ -32,9 +38,9 @@ pub struct HinfOptions {
 impl Default for HinfOptions {
     fn default() -> Self {
         Self {
-            p_min: 1e-6,
+            p_min: 0.1,
             trace_max: 1e4,
-            k3_max: 1e4,
+            k3_max: 10.0,
             gamma2_max: 1e8,
             scaling_max: 1e6,
             strictness: 1e-7,

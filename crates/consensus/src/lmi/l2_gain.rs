@@ -1,8 +1,7 @@
 //! Closed-loop simulation of a network of linear agents under the consensus law (5.7),
 //! and the L2 gain from the disturbances to the disagreement outputs measured in it.
 
-use formation_law::integrator::closed_loop_step;
-use formation_law::{AgentLaw, Neighbor};
+use formation_law::{AgentLaw, Neighbor, Plant};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 use super::linalg::{symmetric_eigenvectors, worst_input_direction};
@@ -12,9 +11,10 @@ use crate::lti::LtiAgent;
 use crate::lti_consensus::LtiConsensus;
 
 /// Runs `steps` steps of `h` \[s\] of the network on `graph` from `x0`, every agent
-/// `plant` under `law` with its neighbours' broadcast states held over each step, agent
-/// `i` disturbed by `disturbance(t, i)`. Calls `observe(t, x)` before every step and
-/// once at the end; returns the final states.
+/// `plant` under `law`, agent `i` disturbed by `disturbance(t, i)`, by the classical
+/// RK4 method on the whole network with one exchange of messages per stage (so the
+/// network, not each agent against held neighbours, is integrated to `O(h⁴)`). Calls
+/// `observe(t, x)` before every step and once at the end; returns the final states.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<const N: usize, const M: usize, const Q: usize, const W: usize, F, D, O>(
     plant: &LtiAgent<f64, F, N, M, Q, W>,
@@ -31,34 +31,38 @@ where
     D: Fn(f64, usize) -> SVector<f64, W>,
     O: FnMut(f64, &[SVector<f64, N>]),
 {
-    let mut x = x0.to_vec();
     let mut heard = Vec::new();
-    #[allow(clippy::cast_precision_loss)]
-    for k in 0..steps {
-        let t = k as f64 * h;
-        observe(t, &x);
+    let mut rate = |t: f64, x: &[SVector<f64, N>]| -> Vec<SVector<f64, N>> {
         let messages: Vec<_> = x.iter().map(|xi| law.broadcast(xi, &())).collect();
+        x.iter()
+            .enumerate()
+            .map(|(i, xi)| {
+                heard.clear();
+                heard.extend(graph.neighbors(i).iter().filter_map(|l| {
+                    messages.get(l.agent as usize).map(|m| Neighbor {
+                        weight: l.weight,
+                        message: *m,
+                    })
+                }));
+                let u = law.output(t, xi, &(), &(), &heard).command;
+                plant.derivative(t, xi, &(u, disturbance(t, i)))
+            })
+            .collect()
+    };
+    let axpy = |x: &[SVector<f64, N>], k: &[SVector<f64, N>], a: f64| -> Vec<SVector<f64, N>> {
+        x.iter().zip(k).map(|(x, k)| x + k * a).collect()
+    };
+    let mut x = x0.to_vec();
+    #[allow(clippy::cast_precision_loss)]
+    for step in 0..steps {
+        let t = step as f64 * h;
+        observe(t, &x);
+        let k1 = rate(t, &x);
+        let k2 = rate(t + 0.5 * h, &axpy(&x, &k1, 0.5 * h));
+        let k3 = rate(t + 0.5 * h, &axpy(&x, &k2, 0.5 * h));
+        let k4 = rate(t + h, &axpy(&x, &k3, h));
         for (i, xi) in x.iter_mut().enumerate() {
-            heard.clear();
-            heard.extend(graph.neighbors(i).iter().filter_map(|l| {
-                messages.get(l.agent as usize).map(|m| Neighbor {
-                    weight: l.weight,
-                    message: *m,
-                })
-            }));
-            *xi = closed_loop_step(
-                plant,
-                law,
-                t,
-                h,
-                xi,
-                &(),
-                &heard,
-                |x| *x,
-                |_| (),
-                |t, u| (*u, disturbance(t, i)),
-            )
-            .state;
+            *xi += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0);
         }
     }
     #[allow(clippy::cast_precision_loss)]

@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use super::error::{DesignError, SolverFailure};
 use super::linalg::symmetric_eigenvalues;
 use super::polytope::Polytope;
-use super::sdp::{AffineMatrix, Sdp, SdpSolution};
+use super::sdp::{AffineMatrix, Sdp, SdpSolution, SymmetricVariable};
 use super::spectrum::LaplacianSpectrum;
 
 /// The search region and tolerances of the margin program (MATLAB `feasp`'s device:
@@ -85,9 +85,13 @@ pub struct RobustDesign {
     pub k: DMatrix<f64>,
     /// The verified margin: `min_k −λ_max(F_k(P, k₃))` (> 0).
     pub margin: f64,
+    /// The certified decay rate `α` of `V̇ ≤ −αV` for `V` (5.11) at every model of the
+    /// polytope (with `k₂ = k₃/λ₂`) \[1/s\]: the disagreement decays at least as
+    /// `e^{−αt/2}`.
+    pub decay_rate: f64,
     /// The `λ₂` the design used.
     pub lambda2: f64,
-    /// Interior-point iterations.
+    /// Interior-point iterations of the second phase.
     pub iterations: u32,
 }
 
@@ -137,8 +141,10 @@ pub fn robust_vertex_matrix(
 /// (the Schur complement of `A P + P Aᵀ + k₁² B₁B₁ᵀ + P² − k₃ BBᵀ ≺ 0`; the matrix is
 /// affine in `A`, so the vertices cover the polytope). The program solved is the margin
 /// form: maximize `t` subject to `Fₖ(P, k₃) ≼ −tI`, `P ≽ εI`, `tr P ≤ τ`,
-/// `0 ≤ k₃ ≤ κ` ([`RobustOptions`]); a gain is returned only if `t* > 0` and the
-/// eigenvalues of every `Fₖ` at the solution confirm it.
+/// `0 ≤ k₃ ≤ κ` ([`RobustOptions`]); if `t* > 0`, a second program picks, among the
+/// solutions with margin `t*/2`, moderate gains: it minimizes `k₃ + tr Y` with
+/// `Y ≽ P⁻¹` (the gain `k₂K = −(k₃/2λ₂)BᵀP⁻¹` grows with both). A gain is returned
+/// only if the eigenvalues of every `Fₖ` at the solution confirm the LMIs.
 ///
 /// # Misprints
 /// (5.19) prints its block matrix with a stray row (`P` twice, `−I` on a third row); the
@@ -174,45 +180,23 @@ pub fn design_robust_consensus(
     let n = model.states();
     options.validate(n)?;
     let lambda2 = network.lambda2();
-    let (b, b1, k1) = (model.b(), model.b1(), model.lipschitz());
-    let eye = DMatrix::<f64>::identity(n, n);
-
-    let mut sdp = Sdp::new();
-    let p = sdp.add_symmetric(n);
-    let k3 = sdp.add_variables(1);
-    let t = sdp.add_variables(1);
-    let bbt = b * b.transpose();
-    let nonlinear = b1 * b1.transpose() * (k1 * k1);
-    for a in model.vertices() {
-        // −Fₖ − tI ≽ 0.
-        let mut g = AffineMatrix::zeros(2 * n);
-        g.add_symmetric(&p, 0, 0, &(-a), &eye);
-        g.add_symmetric(&p, 0, 0, &(-&eye), &a.transpose());
-        g.add_constant(0, 0, &(-&nonlinear));
-        g.add_term(k3, 0, 0, &bbt);
-        g.add_symmetric(&p, 0, n, &(-&eye), &eye);
-        g.add_constant(n, n, &eye);
-        g.add_term(t, 0, 0, &(-DMatrix::<f64>::identity(2 * n, 2 * n)));
-        sdp.psd(g);
+    let b = model.b();
+    let (sdp, vars) = robust_program(model, options, None);
+    let solution = solve(&sdp, options.max_iter)?;
+    let margin_opt = solution.x.get(vars.t).copied().unwrap_or(f64::NAN);
+    let gap = (solution.objective - solution.dual_objective).abs();
+    if !(margin_opt > options.margin_min) {
+        return Err(DesignError::Infeasible {
+            margin: margin_opt,
+            gap,
+        });
     }
-    let mut lower = AffineMatrix::zeros(n);
-    lower.add_symmetric(&p, 0, 0, &eye, &eye);
-    lower.add_constant(0, 0, &(-&eye * options.p_min));
-    sdp.psd(lower);
-    sdp.at_most(
-        (0..n).map(|i| (p.var(i, i), 1.0)).collect(),
-        options.trace_max,
-    );
-    sdp.at_most(vec![(k3, -1.0)], 0.0);
-    sdp.at_most(vec![(k3, 1.0)], options.k3_max);
-    sdp.minimize(t, -1.0);
-
+    // Phase 2: the smallest gains with half the margin: minimize k₃ + tr Y, Y ≽ P⁻¹.
+    let (sdp, vars) = robust_program(model, options, Some(0.5 * margin_opt));
     let solution = solve(&sdp, options.max_iter)?;
     let x = &solution.x;
-    let margin_opt = x.get(t).copied().unwrap_or(f64::NAN);
-    let gap = (solution.objective - solution.dual_objective).abs();
-    let pm = p.value(x);
-    let k3v = x.get(k3).copied().unwrap_or(f64::NAN).max(0.0);
+    let pm = vars.p.value(x);
+    let k3v = x.get(vars.k3).copied().unwrap_or(f64::NAN).max(0.0);
     let verified = model
         .vertices()
         .iter()
@@ -234,6 +218,11 @@ pub fn design_robust_consensus(
             gap,
         })?;
     let k = b.transpose() * &p_inv * -0.5;
+    let decay_rate = model
+        .vertices()
+        .iter()
+        .map(|a| decay_rate(model, a, &pm, &p_inv, k3v))
+        .fold(f64::INFINITY, f64::min);
     Ok(RobustDesign {
         p: pm,
         p_inv,
@@ -241,9 +230,100 @@ pub fn design_robust_consensus(
         k2: k3v / lambda2,
         k,
         margin: verified,
+        decay_rate,
         lambda2,
         iterations: solution.iterations,
     })
+}
+
+struct Vars {
+    p: SymmetricVariable,
+    k3: usize,
+    t: usize,
+}
+
+/// The margin program (`floor = None`: maximize `t` with `Fₖ ≼ −tI`) or the gain
+/// program (`floor = Some(δ)`: minimize `k₃ + tr Y` with `Fₖ ≼ −δI` and `Y ≽ P⁻¹`, which
+/// keeps `K = −½BᵀP⁻¹` and `k₂` moderate).
+fn robust_program(model: &Polytope, options: &RobustOptions, floor: Option<f64>) -> (Sdp, Vars) {
+    let n = model.states();
+    let (b, b1, k1) = (model.b(), model.b1(), model.lipschitz());
+    let eye = DMatrix::<f64>::identity(n, n);
+    let mut sdp = Sdp::new();
+    let p = sdp.add_symmetric(n);
+    let k3 = sdp.add_variables(1);
+    let t = if floor.is_none() {
+        sdp.add_variables(1)
+    } else {
+        usize::MAX
+    };
+    let bbt = b * b.transpose();
+    let nonlinear = b1 * b1.transpose() * (k1 * k1);
+    for a in model.vertices() {
+        // −Fₖ − tI ≽ 0 (or −Fₖ − δI ≽ 0).
+        let mut g = AffineMatrix::zeros(2 * n);
+        g.add_symmetric(&p, 0, 0, &(-a), &eye);
+        g.add_symmetric(&p, 0, 0, &(-&eye), &a.transpose());
+        g.add_constant(0, 0, &(-&nonlinear));
+        g.add_term(k3, 0, 0, &bbt);
+        g.add_symmetric(&p, 0, n, &(-&eye), &eye);
+        g.add_constant(n, n, &eye);
+        let whole = DMatrix::<f64>::identity(2 * n, 2 * n);
+        match floor {
+            None => g.add_term(t, 0, 0, &(-whole)),
+            Some(delta) => g.add_constant(0, 0, &(-whole * delta)),
+        }
+        sdp.psd(g);
+    }
+    let mut lower = AffineMatrix::zeros(n);
+    lower.add_symmetric(&p, 0, 0, &eye, &eye);
+    lower.add_constant(0, 0, &(-&eye * options.p_min));
+    sdp.psd(lower);
+    sdp.at_most(
+        (0..n).map(|i| (p.var(i, i), 1.0)).collect(),
+        options.trace_max,
+    );
+    sdp.at_most(vec![(k3, -1.0)], 0.0);
+    sdp.at_most(vec![(k3, 1.0)], options.k3_max);
+    match floor {
+        None => sdp.minimize(t, -1.0),
+        Some(_) => {
+            // [[Y, I], [I, P]] ≽ 0 ⇔ Y ≽ P⁻¹.
+            let y = sdp.add_symmetric(n);
+            let mut inverse = AffineMatrix::zeros(2 * n);
+            inverse.add_symmetric(&y, 0, 0, &eye, &eye);
+            inverse.add_constant(0, n, &eye);
+            inverse.add_symmetric(&p, n, n, &eye, &eye);
+            sdp.psd(inverse);
+            sdp.minimize(k3, 1.0);
+            for i in 0..n {
+                sdp.minimize(y.var(i, i), 1.0);
+            }
+        }
+    }
+    (sdp, Vars { p, k3, t })
+}
+
+/// The decay rate `α = λ_min(P^{-½} (−Φ) P^{-½})` of `V̇ ≤ −αV` at vertex `A`, with
+/// `Φ = AP + PAᵀ + k₁²B₁B₁ᵀ + P² − k₃BBᵀ` the bound (5.18) of `V̇` in `Y = P⁻¹E`.
+fn decay_rate(
+    model: &Polytope,
+    a: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+    p_inv: &DMatrix<f64>,
+    k3: f64,
+) -> f64 {
+    let (b, b1, k1) = (model.b(), model.b1(), model.lipschitz());
+    let phi = a * p + p * a.transpose() + b1 * b1.transpose() * (k1 * k1) + p * p
+        - b * b.transpose() * k3;
+    // λ(P^{-½}(−Φ)P^{-½}) = λ(P⁻¹(−Φ)) for P ≻ 0: use the symmetric form via Cholesky.
+    match p_inv.clone().cholesky() {
+        Some(c) => {
+            let l = c.l();
+            smallest(&(l.transpose() * (-phi) * &l))
+        }
+        None => f64::NAN,
+    }
 }
 
 /// The largest eigenvalue of a symmetric matrix (NaN on failure).
