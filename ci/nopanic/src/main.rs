@@ -1,7 +1,8 @@
 //! Link-time proof that the per-agent torque functions of `formation_so3::sync` (the
 //! half-angle laws with attitudes as matrices and as unit quaternions) and the tracking
 //! laws of `formation_so3::tracking` (`torque` under every `Adaptation`, and
-//! `torque_input_dependent`) contain no panic path, for `f32` and `f64`.
+//! `torque_input_dependent`) contain no panic path, for `f32` and `f64`; so do the
+//! Chapter 5 laws of `formation_consensus` (module `formation`).
 //!
 //! Every wrapper below carries `#[no_panic]`: if the optimizer cannot remove every
 //! path to a panic from the wrapped function, linking this binary fails. Build with
@@ -18,6 +19,8 @@ use formation_so3::tracking::{
 };
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use no_panic::no_panic;
+
+mod formation;
 
 macro_rules! tracking {
     ($name:ident, $input:ident, $t:ty, $n:literal) => {
@@ -353,6 +356,10 @@ fn main() {
         + drive_tracking!(f64, 2, tracking_f64_2, tracking_input_f64_2);
     let d = drive_tracking!(f32, 1, tracking_f32_1, tracking_input_f32_1)
         + drive_tracking!(f32, 2, tracking_f32_2, tracking_input_f32_2);
-    // Synchronized agents: every torque is zero; on the reference, so is every moment.
-    std::process::exit(i32::from(a != 0.0 || b != 0.0 || c != 0.0 || d != 0.0));
+    let e = formation::drive();
+    // Synchronized agents: every torque is zero; on the reference, so is every moment;
+    // the Chapter 5 laws at rest on a reference at rest command nothing.
+    std::process::exit(i32::from(
+        a != 0.0 || b != 0.0 || c != 0.0 || d != 0.0 || e != 0.0,
+    ));
 }

@@ -23,6 +23,9 @@ pub struct RobustOptions {
     pub k3_max: f64,
     /// The margin `t*` a solution must exceed to be accepted. Default `10⁻⁸`.
     pub margin_min: f64,
+    /// The weight `μ` of the gain size in the objective `t − μ(k₃ + tr Y)`,
+    /// `Y ≽ P⁻¹`. Default `10⁻³`.
+    pub gain_weight: f64,
     /// Clarabel's iteration limit. Default 200.
     pub max_iter: u32,
 }
@@ -34,6 +37,7 @@ impl Default for RobustOptions {
             trace_max: 1e4,
             k3_max: 1e4,
             margin_min: 1e-8,
+            gain_weight: 1e-3,
             max_iter: 200,
         }
     }
@@ -52,6 +56,7 @@ impl RobustOptions {
         positive("trace_max", self.trace_max)?;
         positive("k3_max", self.k3_max)?;
         positive("margin_min", self.margin_min)?;
+        positive("gain_weight", self.gain_weight)?;
         #[allow(clippy::cast_precision_loss)]
         if self.p_min * n as f64 >= self.trace_max {
             return Err(DesignError::Option {
@@ -91,7 +96,7 @@ pub struct RobustDesign {
     pub decay_rate: f64,
     /// The `λ₂` the design used.
     pub lambda2: f64,
-    /// Interior-point iterations of the second phase.
+    /// Interior-point iterations of the program that gave the gain.
     pub iterations: u32,
 }
 
@@ -141,10 +146,12 @@ pub fn robust_vertex_matrix(
 /// (the Schur complement of `A P + P Aᵀ + k₁² B₁B₁ᵀ + P² − k₃ BBᵀ ≺ 0`; the matrix is
 /// affine in `A`, so the vertices cover the polytope). The program solved is the margin
 /// form: maximize `t` subject to `Fₖ(P, k₃) ≼ −tI`, `P ≽ εI`, `tr P ≤ τ`,
-/// `0 ≤ k₃ ≤ κ` ([`RobustOptions`]); if `t* > 0`, a second program picks, among the
-/// solutions with margin `t*/2`, moderate gains: it minimizes `k₃ + tr Y` with
-/// `Y ≽ P⁻¹` (the gain `k₂K = −(k₃/2λ₂)BᵀP⁻¹` grows with both). A gain is returned
-/// only if the eigenvalues of every `Fₖ` at the solution confirm the LMIs.
+/// `0 ≤ k₃ ≤ κ` ([`RobustOptions`]), less `μ(k₃ + tr Y)` with `Y ≽ P⁻¹` so that the
+/// gain `k₂K = −(k₃/2λ₂)BᵀP⁻¹`, which grows with both, stays moderate (the margin alone
+/// leaves the solver indifferent to gains of any size). If that optimum has `t ≤ 0`,
+/// the pure margin program decides: `t* ≤ 0` certifies infeasibility; otherwise the
+/// smallest `k₃ + tr Y` with margin `t*/2` is taken. A gain is returned only if the
+/// eigenvalues of every `Fₖ` at the solution confirm the LMIs.
 ///
 /// # Misprints
 /// (5.19) prints its block matrix with a stray row (`P` twice, `−I` on a third row); the
@@ -181,19 +188,29 @@ pub fn design_robust_consensus(
     options.validate(n)?;
     let lambda2 = network.lambda2();
     let b = model.b();
-    let (sdp, vars) = robust_program(model, options, None);
-    let solution = solve(&sdp, options.max_iter)?;
-    let margin_opt = solution.x.get(vars.t).copied().unwrap_or(f64::NAN);
-    let gap = (solution.objective - solution.dual_objective).abs();
+    // One program in the common case: the margin less the gain size.
+    let (sdp, vars) = robust_program(model, options, Mode::Weighted(options.gain_weight));
+    let mut solution = solve(&sdp, options.max_iter)?;
+    let mut margin_opt = solution.x.get(vars.t).copied().unwrap_or(f64::NAN);
+    let mut gap = (solution.objective - solution.dual_objective).abs();
     if !(margin_opt > options.margin_min) {
-        return Err(DesignError::Infeasible {
-            margin: margin_opt,
-            gap,
-        });
+        // The weight may have traded a small margin away: the pure margin program
+        // decides, and certifies an infeasibility.
+        let (sdp, pure) = robust_program(model, options, Mode::Margin);
+        let first = solve(&sdp, options.max_iter)?;
+        margin_opt = first.x.get(pure.t).copied().unwrap_or(f64::NAN);
+        gap = (first.objective - first.dual_objective).abs();
+        if !(margin_opt > options.margin_min) {
+            return Err(DesignError::Infeasible {
+                margin: margin_opt,
+                gap,
+            });
+        }
+        // Feasible with a small margin: the smallest gains that keep half of it.
+        // (P and k₃ keep their places in every mode.)
+        let (sdp, _) = robust_program(model, options, Mode::Floor(0.5 * margin_opt));
+        solution = solve(&sdp, options.max_iter)?;
     }
-    // Phase 2: the smallest gains with half the margin: minimize k₃ + tr Y, Y ≽ P⁻¹.
-    let (sdp, vars) = robust_program(model, options, Some(0.5 * margin_opt));
-    let solution = solve(&sdp, options.max_iter)?;
     let x = &solution.x;
     let pm = vars.p.value(x);
     let k3v = x.get(vars.k3).copied().unwrap_or(f64::NAN).max(0.0);
@@ -242,10 +259,24 @@ struct Vars {
     t: usize,
 }
 
-/// The margin program (`floor = None`: maximize `t` with `Fₖ ≼ −tI`) or the gain
-/// program (`floor = Some(δ)`: minimize `k₃ + tr Y` with `Fₖ ≼ −δI` and `Y ≽ P⁻¹`, which
-/// keeps `K = −½BᵀP⁻¹` and `k₂` moderate).
-fn robust_program(model: &Polytope, options: &RobustOptions, floor: Option<f64>) -> (Sdp, Vars) {
+/// Which program [`robust_program`] builds.
+#[derive(Clone, Copy)]
+enum Mode {
+    /// Maximize `t` with `Fₖ ≼ −tI`.
+    Margin,
+    /// Maximize `t − μ(k₃ + tr Y)` with `Fₖ ≼ −tI`, `Y ≽ P⁻¹`.
+    Weighted(f64),
+    /// Minimize `k₃ + tr Y` with `Fₖ ≼ −δI`, `Y ≽ P⁻¹`.
+    Floor(f64),
+}
+
+/// The programs of the design; the gain size `k₃ + tr Y`, `Y ≽ P⁻¹`, keeps
+/// `K = −½BᵀP⁻¹` and `k₂` moderate.
+fn robust_program(model: &Polytope, options: &RobustOptions, mode: Mode) -> (Sdp, Vars) {
+    let floor = match mode {
+        Mode::Floor(delta) => Some(delta),
+        Mode::Margin | Mode::Weighted(_) => None,
+    };
     let n = model.states();
     let (b, b1, k1) = (model.b(), model.b1(), model.lipschitz());
     let eye = DMatrix::<f64>::identity(n, n);
@@ -285,21 +316,27 @@ fn robust_program(model: &Polytope, options: &RobustOptions, floor: Option<f64>)
     );
     sdp.at_most(vec![(k3, -1.0)], 0.0);
     sdp.at_most(vec![(k3, 1.0)], options.k3_max);
-    match floor {
-        None => sdp.minimize(t, -1.0),
-        Some(_) => {
-            // [[Y, I], [I, P]] ≽ 0 ⇔ Y ≽ P⁻¹.
-            let y = sdp.add_symmetric(n);
-            let mut inverse = AffineMatrix::zeros(2 * n);
-            inverse.add_symmetric(&y, 0, 0, &eye, &eye);
-            inverse.add_constant(0, n, &eye);
-            inverse.add_symmetric(&p, n, n, &eye, &eye);
-            sdp.psd(inverse);
-            sdp.minimize(k3, 1.0);
-            for i in 0..n {
-                sdp.minimize(y.var(i, i), 1.0);
-            }
+    let weight = match mode {
+        Mode::Margin => {
+            sdp.minimize(t, -1.0);
+            return (sdp, Vars { p, k3, t });
         }
+        Mode::Weighted(mu) => {
+            sdp.minimize(t, -1.0);
+            mu
+        }
+        Mode::Floor(_) => 1.0,
+    };
+    // [[Y, I], [I, P]] ≽ 0 ⇔ Y ≽ P⁻¹.
+    let y = sdp.add_symmetric(n);
+    let mut inverse = AffineMatrix::zeros(2 * n);
+    inverse.add_symmetric(&y, 0, 0, &eye, &eye);
+    inverse.add_constant(0, n, &eye);
+    inverse.add_symmetric(&p, n, n, &eye, &eye);
+    sdp.psd(inverse);
+    sdp.minimize(k3, weight);
+    for i in 0..n {
+        sdp.minimize(y.var(i, i), weight);
     }
     (sdp, Vars { p, k3, t })
 }
