@@ -34,7 +34,7 @@ macro_rules! lti {
         #[no_panic]
         #[inline(never)]
         fn $plant(
-            plant: &LtiAgent<$t, fn(&SVector<$t, 3>) -> Vector1<$t>, 3, 1, 1, 1>,
+            plant: &LtiAgent<$t, impl Fn(&SVector<$t, 3>) -> Vector1<$t>, 3, 1, 1, 1>,
             x: &SVector<$t, 3>,
             input: &(Vector1<$t>, Vector1<$t>),
         ) -> SVector<$t, 3> {
@@ -94,7 +94,9 @@ fn zero_f32(_: &SVector<f32, 3>) -> Vector1<f32> {
     Vector1::zeros()
 }
 
-/// Runs every wrapper of type `$t` on opaque inputs; a checksum.
+/// Runs every wrapper of type `$t` on opaque inputs; a checksum. The LTI plant's
+/// nonlinearity is a function item (a function pointer would hide its body from the
+/// proof).
 macro_rules! drive_width {
     ($t:ty, $zero:ident, $lti:ident, $lti_plant:ident,
      $cc:ident, $cp:ident, $bc:ident, $bp:ident, $lc:ident, $lp:ident) => {{
@@ -106,7 +108,7 @@ macro_rules! drive_width {
                 SVector::<$t, 3>::z(),
                 SVector::<$t, 3>::z(),
                 SVector::<$t, 3>::y(),
-                $zero as fn(&SVector<$t, 3>) -> Vector1<$t>,
+                $zero,
             ),
         ) else {
             return 1.0;
