@@ -1,5 +1,8 @@
 //! Chapter 5.2–5.3: two-time-scale formation control of Lagrangian agents.
 
+// Helpers outside `#[test]` functions set the scenarios up; a failure is a test failure.
+#![allow(clippy::unwrap_used)]
+
 use formation_consensus::formation::balanced::{BalancedFormation, BalancedGains};
 use formation_consensus::formation::centre::{CentreFormation, CentreGains};
 use formation_consensus::formation::energy::{BalancedEnergy, CentreEnergy};
@@ -309,7 +312,7 @@ macro_rules! balanced_energy {
             let model = ConstantInertia::<$t>::try_new(1.5, 0.2).unwrap();
             let gains = BalancedGains::<$t>::try_new(1.0, 1.0, 0.3, 0.3, 0.1).unwrap();
             let laws: [_; 6] = core::array::from_fn(|i| {
-                BalancedFormation::try_new(gains, model, DIAMOND[i].map(|v| v as $t).into())
+                BalancedFormation::try_new(gains, model, DIAMOND[i].map(<$t as Real>::lit).into())
                     .unwrap()
             });
             let target = Vector3::new(3.0, 2.0, 1.0);
@@ -360,7 +363,7 @@ macro_rules! centre_energy {
             let gains = CentreGains::<$t>::try_new(0.5, 1.0, 1.0, 2.0, 0.1).unwrap();
             // Offsets about the centre: the diamond's less its mean (3, 3, 3).
             let laws: [_; 6] = core::array::from_fn(|i| {
-                let d = DIAMOND[i].map(|v| (v - 3.0) as $t);
+                let d = DIAMOND[i].map(|v| <$t as Real>::lit(v - 3.0));
                 CentreFormation::try_new(gains, model, d.into()).unwrap()
             });
             let samples = run(

@@ -1,6 +1,9 @@
 //! Chapter 5.1: robust and H∞ consensus of linear agents over a polytope of models,
 //! with gains synthesized by LMI (5.20) and by the derived H∞ vertex LMI.
 
+// Helpers outside `#[test]` functions set the scenarios up; a failure is a test failure.
+#![allow(clippy::unwrap_used)]
+
 use formation_consensus::graph::Graph;
 use formation_consensus::lmi::l2_gain::{measured_l2_gain, simulate};
 use formation_consensus::lmi::verify::{disagreement_abscissae, disagreement_hinf_norms};

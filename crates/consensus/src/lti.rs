@@ -67,7 +67,7 @@ fn finite<T: Real, const R: usize, const C: usize>(
     matrix: &'static str,
     m: &SMatrix<T, R, C>,
 ) -> Result<(), ModelError> {
-    if m.iter().all(|v| v.is_finite()) {
+    if m.iter().all(nalgebra::ComplexField::is_finite) {
         Ok(())
     } else {
         Err(ModelError::NotFinite { matrix })

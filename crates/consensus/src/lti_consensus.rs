@@ -77,13 +77,13 @@ impl<T: Real, const N: usize, const M: usize> LtiConsensus<T, N, M> {
         gain: SMatrix<T, M, N>,
         lyapunov: SMatrix<T, N, N>,
     ) -> Result<Self, LtiGainError> {
-        if !gain.iter().all(|v| v.is_finite()) {
+        if !gain.iter().all(nalgebra::ComplexField::is_finite) {
             return Err(LtiGainError::GainNotFinite);
         }
         let scale = lyapunov.amax();
         let tol = T::eps() * T::lit(1e3) * scale;
         let symmetric = (lyapunov - lyapunov.transpose()).amax() <= tol;
-        if !(lyapunov.iter().all(|v| v.is_finite())
+        if !(lyapunov.iter().all(nalgebra::ComplexField::is_finite)
             && symmetric
             && nalgebra::linalg::Cholesky::new(lyapunov).is_some())
         {

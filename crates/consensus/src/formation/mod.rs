@@ -129,7 +129,7 @@ pub(crate) fn finite_vector<T: Real>(
     name: &'static str,
     v: Vector3<T>,
 ) -> Result<Vector3<T>, FormationError> {
-    if v.iter().all(|x| x.is_finite()) {
+    if v.iter().all(nalgebra::ComplexField::is_finite) {
         Ok(v)
     } else {
         Err(FormationError::NotFinite { name })

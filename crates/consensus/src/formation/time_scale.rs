@@ -61,7 +61,7 @@ impl<T: Real> SingularPerturbation<T> {
         let reach = l1 + v_r;
         let two = T::lit(2.0);
         let alpha1 = lambda_w2 - two * gamma1 * lambda_p * reach;
-        if !(alpha1 > T::zero()) {
+        if !(alpha1.is_finite() && alpha1 > T::zero()) {
             return Err(FormationError::NoTimeScale {
                 value: to_f64(alpha1),
             });
@@ -144,7 +144,7 @@ mod tests {
 
     #[test]
     fn the_bound_is_exactly_where_w3_stops_being_positive() {
-        let s = SingularPerturbation::two_agent(0.8, 2.0, 0.1, 3.0, 1.0, 0.5).unwrap();
+        let s = SingularPerturbation::<f64>::two_agent(0.8, 2.0, 0.1, 3.0, 1.0, 0.5).unwrap();
         for d in [0.1, 0.3, 0.5, 0.9] {
             let eps = s.epsilon_bound(d).unwrap();
             assert!(w3_positive(&s, eps * 0.999, d), "d = {d}");
@@ -159,7 +159,7 @@ mod tests {
 
     #[test]
     fn the_best_weight_gives_khalils_bound() {
-        let s = SingularPerturbation::two_agent(0.8, 2.0, 0.1, 3.0, 1.0, 0.5).unwrap();
+        let s = SingularPerturbation::<f64>::two_agent(0.8, 2.0, 0.1, 3.0, 1.0, 0.5).unwrap();
         let (d, eps) = s.best_epsilon_bound().unwrap();
         let khalil = s.alpha1 * s.alpha2 / (s.alpha1 * s.gamma + s.beta1 * s.beta2);
         assert!((eps - khalil).abs() < 1e-12 * khalil);
@@ -174,7 +174,7 @@ mod tests {
     #[test]
     fn a_coriolis_coupling_that_beats_the_slow_decay_has_no_time_scale() {
         assert!(matches!(
-            SingularPerturbation::two_agent(0.8, 1.0, 1.0, 3.0, 1.0, 0.5),
+            SingularPerturbation::<f64>::two_agent(0.8, 1.0, 1.0, 3.0, 1.0, 0.5),
             Err(FormationError::NoTimeScale { .. })
         ));
         let s = SingularPerturbation::two_agent(0.8, 2.0, 0.1, 3.0, 1.0, 0.5_f32).unwrap();

@@ -101,15 +101,15 @@ impl BalancedTransform {
 mod tests {
     use super::*;
 
-    fn masses(n: usize) -> Vec<f64> {
-        (0..n).map(|k| 1.0 + 0.37 * (k as f64)).collect()
+    fn masses(n: u32) -> Vec<f64> {
+        (0..n).map(|k| 1.0 + 0.37 * f64::from(k)).collect()
     }
 
     #[test]
     fn the_inverse_5_75_inverts_u_on_the_diamond_and_the_cube() {
         for g in [Graph::diamond(), Graph::cube(), Graph::line(5)] {
             let n = g.len();
-            let t = BalancedTransform::new(&g, &masses(n)).unwrap();
+            let t = BalancedTransform::new(&g, &masses(u32::try_from(n).unwrap())).unwrap();
             let eye = DMatrix::<f64>::identity(n, n);
             assert!((&t.u * &t.u_inv - &eye).norm() < 1e-10);
             assert!((&t.u_inv * &t.u - &eye).norm() < 1e-10);
@@ -137,7 +137,7 @@ mod tests {
     #[test]
     fn the_boundary_layer_5_89_is_hurwitz() {
         for g in [Graph::diamond(), Graph::cube()] {
-            let t = BalancedTransform::new(&g, &masses(g.len())).unwrap();
+            let t = BalancedTransform::new(&g, &masses(u32::try_from(g.len()).unwrap())).unwrap();
             let a = t.boundary_layer(1.0, 1.0).unwrap();
             let worst = a
                 .complex_eigenvalues()

@@ -250,7 +250,7 @@ pub fn design_hinf_consensus(
     let (sdp, vars) = program(model, options, true, 0.0);
     let first = solve(&sdp, options.max_iter)?;
     let t = first.x.get(vars.t).copied().unwrap_or(f64::NAN);
-    if !(t > 0.0) {
+    if !(t.is_finite() && t > 0.0) {
         return Err(DesignError::Infeasible {
             margin: t,
             gap: (first.objective - first.dual_objective).abs(),

@@ -231,7 +231,8 @@ impl PolytopeBuilder {
         for (k, a) in self.vertices.iter().enumerate() {
             let scale = 1.0 + a.norm() + self.b.norm();
             for lambda in eigenvalues(a) {
-                if lambda.re >= 0.0 && !(pbh_margin(a, &self.b, lambda) > 1e-9 * scale) {
+                let margin = pbh_margin(a, &self.b, lambda);
+                if lambda.re >= 0.0 && !(margin.is_finite() && margin > 1e-9 * scale) {
                     return Err(PolytopeError::NotStabilizable {
                         vertex: k,
                         re: lambda.re,

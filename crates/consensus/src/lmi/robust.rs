@@ -193,14 +193,14 @@ pub fn design_robust_consensus(
     let mut solution = solve(&sdp, options.max_iter)?;
     let mut margin_opt = solution.x.get(vars.t).copied().unwrap_or(f64::NAN);
     let mut gap = (solution.objective - solution.dual_objective).abs();
-    if !(margin_opt > options.margin_min) {
+    if !(margin_opt.is_finite() && margin_opt > options.margin_min) {
         // The weight may have traded a small margin away: the pure margin program
         // decides, and certifies an infeasibility.
         let (sdp, pure) = robust_program(model, options, Mode::Margin);
         let first = solve(&sdp, options.max_iter)?;
         margin_opt = first.x.get(pure.t).copied().unwrap_or(f64::NAN);
         gap = (first.objective - first.dual_objective).abs();
-        if !(margin_opt > options.margin_min) {
+        if !(margin_opt.is_finite() && margin_opt > options.margin_min) {
             return Err(DesignError::Infeasible {
                 margin: margin_opt,
                 gap,
@@ -220,7 +220,7 @@ pub fn design_robust_consensus(
         .map(|a| -largest(&robust_vertex_matrix(model, a, &pm, k3v)))
         .fold(f64::INFINITY, f64::min)
         .min(smallest(&pm));
-    if !(margin_opt > options.margin_min && verified > 0.0) {
+    if !(margin_opt.is_finite() && margin_opt > options.margin_min && verified > 0.0) {
         return Err(DesignError::Infeasible {
             margin: margin_opt,
             gap,

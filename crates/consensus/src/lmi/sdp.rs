@@ -91,12 +91,11 @@ impl AffineMatrix {
     /// off the diagonal).
     pub fn add_term(&mut self, var: usize, row: usize, col: usize, m: &DMatrix<f64>) {
         let n = self.size();
-        let pos = match self.terms.iter().position(|(v, _)| *v == var) {
-            Some(p) => p,
-            None => {
-                self.terms.push((var, DMatrix::zeros(n, n)));
-                self.terms.len() - 1
-            }
+        let pos = if let Some(p) = self.terms.iter().position(|(v, _)| *v == var) {
+            p
+        } else {
+            self.terms.push((var, DMatrix::zeros(n, n)));
+            self.terms.len() - 1
         };
         add_block(&mut self.terms[pos].1, row, col, m);
     }

@@ -40,7 +40,7 @@ impl LaplacianSpectrum {
         }
         let lambda_max = ev.last().copied().unwrap_or(0.0);
         let lambda2 = ev.get(1).copied().unwrap_or(0.0);
-        if !(lambda2 > 1e-9 * lambda_max.max(1e-300)) {
+        if !(lambda2.is_finite() && lambda2 > 1e-9 * lambda_max.max(1e-300)) {
             return Err(SpectrumError::NotConnected { lambda2 });
         }
         Ok(Self {

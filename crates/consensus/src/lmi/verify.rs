@@ -155,7 +155,7 @@ pub fn hinf_norm(
         return Err(NormError::Eigenvalues);
     }
     let abscissa = ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-    if !(abscissa < 0.0) {
+    if !(abscissa.is_finite() && abscissa < 0.0) {
         return Err(NormError::NotHurwitz { abscissa });
     }
     let tol = tol.clamp(1e-12, 1e-2);
@@ -169,7 +169,7 @@ pub fn hinf_norm(
             peak = w;
         }
     }
-    if !(lo > 0.0) {
+    if !(lo.is_finite() && lo > 0.0) {
         return Ok(HinfNorm {
             value: 0.0,
             upper: 0.0,

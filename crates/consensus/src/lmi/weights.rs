@@ -47,7 +47,10 @@ fn edge_laplacian(agents: usize, i: u32, j: u32) -> DMatrix<f64> {
     weighted_laplacian(agents, &[(i, j, 1.0)])
 }
 
-fn check(graph: &Graph) -> Result<(usize, Vec<(u32, u32, f64)>), DesignError> {
+/// An edge `(i, j, wᵢⱼ)`.
+type Edge = (u32, u32, f64);
+
+fn check(graph: &Graph) -> Result<(usize, Vec<Edge>), DesignError> {
     let n = graph.len();
     if n < 2 {
         return Err(SpectrumError::TooFewAgents { agents: n }.into());
