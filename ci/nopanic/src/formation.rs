@@ -63,10 +63,30 @@ formation!(centre_constant_f64, CentreFormation, ConstantInertia, f64);
 formation!(centre_constant_f32, CentreFormation, ConstantInertia, f32);
 formation!(centre_periodic_f64, CentreFormation, PeriodicInertia, f64);
 formation!(centre_periodic_f32, CentreFormation, PeriodicInertia, f32);
-formation!(balanced_constant_f64, BalancedFormation, ConstantInertia, f64);
-formation!(balanced_constant_f32, BalancedFormation, ConstantInertia, f32);
-formation!(balanced_periodic_f64, BalancedFormation, PeriodicInertia, f64);
-formation!(balanced_periodic_f32, BalancedFormation, PeriodicInertia, f32);
+formation!(
+    balanced_constant_f64,
+    BalancedFormation,
+    ConstantInertia,
+    f64
+);
+formation!(
+    balanced_constant_f32,
+    BalancedFormation,
+    ConstantInertia,
+    f32
+);
+formation!(
+    balanced_periodic_f64,
+    BalancedFormation,
+    PeriodicInertia,
+    f64
+);
+formation!(
+    balanced_periodic_f32,
+    BalancedFormation,
+    PeriodicInertia,
+    f32
+);
 
 macro_rules! lagrangian {
     ($name:ident, $model:ident, $t:ty) => {
@@ -102,7 +122,10 @@ macro_rules! drive_width {
      $cc:ident, $cp:ident, $bc:ident, $bp:ident, $lc:ident, $lp:ident) => {{
         let mut acc: $t = 0.0;
         let (Ok(law), Ok(plant)) = (
-            LtiConsensus::<$t, 3, 1>::try_new(Matrix1x3::new(-1.0, -2.0, -1.5), Matrix3::identity()),
+            LtiConsensus::<$t, 3, 1>::try_new(
+                Matrix1x3::new(-1.0, -2.0, -1.5),
+                Matrix3::identity(),
+            ),
             LtiAgent::try_new(
                 Matrix3::identity(),
                 SVector::<$t, 3>::z(),
@@ -114,9 +137,17 @@ macro_rules! drive_width {
             return 1.0;
         };
         let x: SVector<$t, 3> = opaque(SVector::zeros());
-        let msgs = [Neighbor { weight: 1.0, message: x }; 3];
+        let msgs = [Neighbor {
+            weight: 1.0,
+            message: x,
+        }; 3];
         acc += $lti(&opaque(law), &x, opaque(&msgs[..])).command.x;
-        acc += $lti_plant(&opaque(plant), &x, &opaque((Vector1::zeros(), Vector1::zeros()))).x;
+        acc += $lti_plant(
+            &opaque(plant),
+            &x,
+            &opaque((Vector1::zeros(), Vector1::zeros())),
+        )
+        .x;
 
         let (Ok(cg), Ok(bg), Ok(constant), Ok(periodic)) = (
             CentreGains::<$t>::try_new(1.0, 2.0, 1.0, 2.0, 0.1),
@@ -136,14 +167,29 @@ macro_rules! drive_width {
         };
         let own: LagrangianState<$t> = opaque((Vector3::zeros(), Vector3::zeros()));
         let reference: Reference<$t> = opaque(Reference::default());
-        let heard = [Neighbor { weight: 1.0, message: own }; 3];
+        let heard = [Neighbor {
+            weight: 1.0,
+            message: own,
+        }; 3];
         let n = opaque(&heard[..]);
         acc += $cc(&opaque(c1), &own, &reference, n).command.x;
         acc += $cp(&opaque(c2), &own, &reference, n).command.x;
         acc += $bc(&opaque(b1), &own, &reference, n).command.x;
         acc += $bp(&opaque(b2), &own, &reference, n).command.x;
-        acc += $lc(&opaque(LagrangianAgent { model: constant }), &own, &Vector3::zeros()).1.x;
-        acc += $lp(&opaque(LagrangianAgent { model: periodic }), &own, &Vector3::zeros()).1.x;
+        acc += $lc(
+            &opaque(LagrangianAgent { model: constant }),
+            &own,
+            &Vector3::zeros(),
+        )
+        .1
+        .x;
+        acc += $lp(
+            &opaque(LagrangianAgent { model: periodic }),
+            &own,
+            &Vector3::zeros(),
+        )
+        .1
+        .x;
         acc
     }};
 }

@@ -7,11 +7,13 @@
 //!
 //! | module | contents |
 //! |---|---|
-//! | [`graph`] (std) | undirected weighted graphs, generators, Laplacian |
+//! | [`graph`] (std) | undirected and directed weighted graphs, generators, Laplacians, spanning trees |
+//! | [`spectrum`] (std) | Laplacian eigenvalues: all (dense), `λ₂` and the Fiedler vector, `λₙ` (sparse) |
 //! | [`linear`] | single integrators `ẋᵢ = uᵢ` in ℝᴺ under `uᵢ = −Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
+//! | [`estimation`] | distributed source localization (Section 4.2): field, filters, estimators; analysis with std |
 //! | [`lti`] | linear agents `ẋ = Ax + Bu + B₁f(x) + Dω` (5.1), (5.4) |
 //! | [`lti_consensus`] | the consensus law (5.7) `uᵢ = k₂K Σⱼ aᵢⱼ(xᵢ − xⱼ)` and its Lyapunov function (5.11) |
-//! | [`lmi`] (synthesis) | robust and H∞ consensus gains by LMI, their verification, graph weights by SDP |
+//! | `lmi` (feature `synthesis`) | robust and H∞ consensus gains by LMI, their verification, graph weights by SDP |
 //! | [`formation`] | Lagrangian agents (5.37) and the two-time-scale formation laws (5.42)–(5.90) |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
@@ -22,6 +24,7 @@ compile_error!(
     "formation-consensus needs the `std` or the `libm` feature for floating-point functions"
 );
 
+pub mod estimation;
 pub mod formation;
 #[cfg(feature = "std")]
 pub mod graph;
@@ -30,3 +33,5 @@ pub mod linear;
 pub mod lmi;
 pub mod lti;
 pub mod lti_consensus;
+#[cfg(feature = "std")]
+pub mod spectrum;

@@ -2,8 +2,10 @@
 //! `ẋ = U cos θ`, `ẏ = U sin θ`, `θ̇ = ω`, steered by the turning rate `ω` \[rad/s\].
 //!
 //! With a constant turning rate the vehicle runs round a circle of radius `U/|ω|`.
-
-use core::fmt;
+//!
+//! The laws: [`HeadingConsensus`] (a common turning rate, synchronized headings) and
+//! [`SourceSeeking`], the cooperative source seeking of Section 4.4 (4.118)–(4.120),
+//! whose averaged orbit (4.128) and its stability are in [`orbit`].
 
 use formation_law::{AgentLaw, Certificate, Circle, Figures, Neighbor, Output, Plant, Real};
 use nalgebra::Vector2;
@@ -18,66 +20,17 @@ pub struct Unicycle<T> {
     speed: T,
 }
 
-/// A parameter a constructor refused.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub enum ParameterError {
-    /// The value must be finite and positive.
-    NotPositive {
-        /// The parameter's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// The value must be finite.
-    NotFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-    },
-}
+pub use crate::ParameterError;
+pub use crate::cooperative::{
+    CostPoint, FormationCost, SeekingFilters, SeekingMessage, SeekingSums, SeekingView,
+    SignalFilter, SourceSeekingError,
+};
+pub use seeking::{SourceSeeking, SourceSeekingBuilder};
 
-impl fmt::Display for ParameterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NotPositive { name, value } => {
-                write!(f, "{name} = {value}, expected a finite value > 0")
-            }
-            Self::NotFinite { name, value } => {
-                write!(f, "{name} = {value}, expected a finite value")
-            }
-        }
-    }
-}
+use crate::error::{finite, positive, to_f64};
 
-impl core::error::Error for ParameterError {}
-
-fn to_f64<T: Real>(x: T) -> f64 {
-    nalgebra::try_convert(x).unwrap_or(f64::NAN)
-}
-
-fn positive<T: Real>(name: &'static str, x: T) -> Result<T, ParameterError> {
-    if x.is_finite() && x > T::zero() {
-        Ok(x)
-    } else {
-        Err(ParameterError::NotPositive {
-            name,
-            value: to_f64(x),
-        })
-    }
-}
-
-fn finite<T: Real>(name: &'static str, x: T) -> Result<T, ParameterError> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(ParameterError::NotFinite {
-            name,
-            value: to_f64(x),
-        })
-    }
-}
+pub mod orbit;
+mod seeking;
 
 impl<T: Real> Unicycle<T> {
     /// A unicycle at forward speed `U > 0` \[m/s\].
@@ -259,6 +212,63 @@ mod tests {
         f32,
         1e-3
     );
+
+    macro_rules! heading_potential {
+        ($name:ident, $t:ty) => {
+            /// Heading consensus on a line of three unicycles: the potential
+            /// V = ½ Σᵢ Σⱼ aᵢⱼ (1 − cos(θᵢ − θⱼ)) never increases, and the headings meet.
+            #[test]
+            fn $name() {
+                let plant = Unicycle::<$t>::try_new(0.5).unwrap();
+                let law = HeadingConsensus::<$t>::try_new(0.25, 1.0).unwrap();
+                let mut x: [UnicycleState<$t>; 3] = [
+                    (Vector2::zeros(), Circle(0.0)),
+                    (Vector2::new(1.0, 0.0), Circle(2.0)),
+                    (Vector2::new(2.0, 0.0), Circle(-1.0)),
+                ];
+                let h: $t = 0.01;
+                let mut last = <$t>::INFINITY;
+                for k in 0..2000_u16 {
+                    let msgs = x;
+                    let mut v = 0.0;
+                    for i in 0..3_usize {
+                        let heard: Vec<_> = [i.wrapping_sub(1), i + 1]
+                            .into_iter()
+                            .filter(|j| *j < 3)
+                            .map(|j| Neighbor {
+                                weight: 1.0,
+                                message: msgs[j],
+                            })
+                            .collect();
+                        law.accumulate(
+                            &mut v,
+                            &msgs[i],
+                            heard.iter().map(|n| (n.weight, &n.message)),
+                        );
+                        x[i] = closed_loop_step(
+                            &plant,
+                            &law,
+                            <$t>::from(k) * h,
+                            h,
+                            &msgs[i],
+                            &(),
+                            &heard,
+                            |x| *x,
+                            |_| (),
+                            |_, u| *u,
+                        )
+                        .state;
+                    }
+                    let v = law.figures(&v).lyapunov;
+                    assert!(v <= last + 1e-6, "V rose: {last} → {v}");
+                    last = v;
+                }
+                assert!(last < 1e-6, "V = {last}");
+            }
+        };
+    }
+    heading_potential!(heading_consensus_potential_never_increases_f64, f64);
+    heading_potential!(heading_consensus_potential_never_increases_f32, f32);
 
     #[test]
     fn bad_parameters_are_refused() {
