@@ -46,6 +46,8 @@ use crate::kinds::{Layout, Panel, Word};
 use crate::runner::RunHooks;
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
 
+mod space;
+
 /// DejaVu Sans, embedded so that text renders without system fonts.
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
@@ -122,6 +124,7 @@ impl PlotBuffer {
                     words.push(*y);
                 }
                 Panel::Metric(_) => {}
+                Panel::Space { x, y, z, .. } => words.extend([*x, *y, *z]),
             }
         }
         words.dedup();
@@ -172,6 +175,15 @@ impl PlotBuffer {
             every_other(a);
         }
         self.stride *= 2;
+    }
+
+    /// Agent `k`'s points of the words at `w` (indices into the kept words).
+    fn points(&self, k: usize, w: [usize; 3]) -> Vec<[f64; 3]> {
+        self.agents.get(k).map_or_else(Vec::new, |rows| {
+            rows.iter()
+                .map(|row| w.map(|i| row.get(i).copied().unwrap_or(f64::NAN)))
+                .collect()
+        })
     }
 
     fn word_series(&self, k: usize, w: usize) -> Vec<(f64, f64)> {
@@ -419,7 +431,7 @@ impl Frame {
         } else {
             lines * LEGEND_LINE + 12
         };
-        let rows = u32::try_from(panels.len()).unwrap_or(u32::MAX);
+        let rows: u32 = panels.iter().map(rows_of).sum();
         Self {
             title,
             labels,
@@ -456,7 +468,13 @@ fn draw<DB: DrawingBackend>(
     }
     let (legend, area) = rest.split_vertically(frame.legend);
     draw_legend(&legend, frame)?;
-    let cells = area.split_evenly((panels.len(), 1));
+    let mut cells = Vec::with_capacity(panels.len());
+    let mut rest = area;
+    for p in panels {
+        let (cell, below) = rest.split_vertically(rows_of(p) * options.row_height);
+        cells.push(cell);
+        rest = below;
+    }
     let index = |w: &Word| data.words.iter().position(|x| x == w);
     for (panel, cell) in panels.iter().zip(cells.iter()) {
         match panel {
@@ -507,9 +525,34 @@ fn draw<DB: DrawingBackend>(
                     &series,
                 )?;
             }
+            Panel::Space {
+                title,
+                x,
+                y,
+                z,
+                label,
+                shape,
+            } => {
+                let paths: Vec<Vec<[f64; 3]>> = match (index(x), index(y), index(z)) {
+                    (Some(a), Some(b), Some(c)) => (0..data.agents.len())
+                        .map(|k| data.points(k, [a, b, c]))
+                        .collect(),
+                    _ => Vec::new(),
+                };
+                space::draw(cell, title, label, &paths, shape)?;
+            }
         }
     }
     Ok(())
+}
+
+/// The rows a panel takes: two for a view in space, one for the others.
+fn rows_of(panel: &Panel) -> u32 {
+    if matches!(panel, Panel::Space { .. }) {
+        2
+    } else {
+        1
+    }
 }
 
 /// Font size of the legend entries [px].

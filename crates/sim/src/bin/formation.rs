@@ -1,7 +1,8 @@
 //! `formation`: run, validate, list and sweep attitude-formation scenarios.
 //!
 //! Exit codes: 0 success, 2 a bad scenario or bad arguments (one line on stderr),
-//! 1 any other failure.
+//! 3 a design whose LMIs are infeasible (`formation design`: no gain), 1 any other
+//! failure.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -40,6 +41,16 @@ enum TransportKind {
     /// iceoryx2 shared memory: one node per agent, agents as threads (or processes with
     /// `--processes`). Only in builds with the `iceoryx2` feature (the default).
     Iceoryx2,
+}
+
+/// The synthesis of `formation design`.
+#[cfg(feature = "synthesis")]
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum DesignMethod {
+    /// Robust consensus: the vertex LMIs (5.20).
+    Robust,
+    /// H∞ consensus: the vertex LMI of the bounded-real lemma, γ minimized.
+    Hinf,
 }
 
 #[derive(Subcommand)]
@@ -96,6 +107,23 @@ enum Command {
     Validate {
         /// Scenario file or bundled name.
         scenario: String,
+    },
+    /// Design a consensus gain for linear agents by LMI from a polytope of models (a
+    /// design file with `[polytope]` and `[network]`, or a scenario of the kind `lti`)
+    /// and print it with its certificate; exit 3 if the LMIs are infeasible.
+    #[cfg(feature = "synthesis")]
+    Design {
+        /// Design file or scenario.
+        file: PathBuf,
+        /// Robust consensus (5.20) or H∞ consensus.
+        #[arg(long, value_enum, default_value = "robust")]
+        method: DesignMethod,
+        /// `k₂ = coupling · k₃/λ₂` (≥ 1).
+        #[arg(long, default_value_t = 1.0)]
+        coupling: f64,
+        /// Also write the gain (a `[law]` table) and the certificate as TOML.
+        #[arg(long, value_name = "FILE.toml")]
+        out: Option<PathBuf>,
     },
     /// Run a scenario over many seeds and tabulate convergence.
     Sweep {
@@ -192,6 +220,13 @@ fn main() -> ExitCode {
             seeds,
             threads,
         } => sweep(&scenario, seeds, threads),
+        #[cfg(feature = "synthesis")]
+        Command::Design {
+            file,
+            method,
+            coupling,
+            out,
+        } => design(&file, method, coupling, out.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -200,6 +235,40 @@ fn main() -> ExitCode {
             ExitCode::from(f.code)
         }
     }
+}
+
+/// `formation design`: reads the file, designs, prints, writes.
+#[cfg(feature = "synthesis")]
+fn design(
+    file: &Path,
+    method: DesignMethod,
+    coupling: f64,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
+    use formation_sim::kinds::lti::design::{self, DesignFailure, Method};
+    let source = file.display();
+    let text = std::fs::read_to_string(file).map_err(|e| fail(2, format!("{source}: {e}")))?;
+    let (model, network) =
+        design::read_design_file(&text).map_err(|e| fail(2, format!("{source}: {e}")))?;
+    let method = match method {
+        DesignMethod::Robust => Method::Robust,
+        DesignMethod::Hinf => Method::Hinf,
+    };
+    let d = design::design(&model, &network, method, coupling).map_err(|e| {
+        let code = match e {
+            DesignFailure::Infeasible(_) => 3,
+            DesignFailure::Input(_) => 2,
+            _ => 1,
+        };
+        fail(code, format!("{source}: {e}"))
+    })?;
+    print!("{}", d.report());
+    if let Some(path) = out {
+        std::fs::write(path, d.to_toml())
+            .map_err(|e| fail(1, format!("{}: {e}", path.display())))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 /// Reads a scenario file, or a bundled scenario by name; prefixes errors with the source.

@@ -16,6 +16,8 @@
 //! | `time_varying_inertia` | body with inertia `I(ψ)` (3.90)–(3.99) | tracking (3.108) |
 //! | `single_integrator` | `ẋ = u` in ℝ³ | linear consensus `uᵢ = −k Σⱼ aᵢⱼ(xᵢ − xⱼ)` |
 //! | `unicycle` | unicycle at constant speed | heading consensus at a common turning rate |
+//! | `lti` | linear agent `ẋ = A(ρ)x + Bu + B₁f(x) + Dω` (5.1), (5.4) | consensus (5.7), its gain given or designed by LMI |
+//! | `lagrangian` | `M(r)r̈ + C(r, ṙ)ṙ = f + ω` (5.37) | two-time-scale formation (5.76), (5.65) |
 //!
 //! A new kind is a new module with a [`KindEntry`] listed in [`KINDS`]; its per-agent
 //! dynamics are [`vehicle::Vehicle`] over its [`vehicle::Model`], so the integrator, the
@@ -23,6 +25,8 @@
 
 pub mod attitude;
 pub mod disturbance;
+pub mod lagrangian;
+pub mod lti;
 pub mod points;
 pub mod rigid_body;
 pub mod single_integrator;
@@ -108,6 +112,22 @@ pub enum Panel {
         y: Word,
         /// The axis label of both coordinates, unit included.
         label: String,
+    },
+    /// The agents' paths in space (an oblique view), with segments drawn in dashed
+    /// (a desired shape).
+    Space {
+        /// The panel's title.
+        title: String,
+        /// The first coordinate.
+        x: Word,
+        /// The second coordinate.
+        y: Word,
+        /// The third (vertical) coordinate.
+        z: Word,
+        /// The axis label of the coordinates, unit included.
+        label: String,
+        /// Segments `[from, to]` drawn in, in the coordinates of the paths.
+        shape: Vec<[[f64; 3]; 2]>,
     },
 }
 
@@ -268,6 +288,8 @@ pub const KINDS: &[KindEntry] = &[
     tracking::ENTRY,
     single_integrator::ENTRY,
     unicycle::ENTRY,
+    lti::ENTRY,
+    lagrangian::ENTRY,
 ];
 
 /// The kind named `name`.

@@ -66,6 +66,20 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "unicycles_circle4",
         include_str!("../../../../scenarios/unicycles_circle4.toml"),
     ),
+    (
+        "fig5_02_diamond6_formation",
+        include_str!("../../../../scenarios/fig5_02_diamond6_formation.toml"),
+    ),
+    (
+        "fig5_03_cube8_formation",
+        include_str!("../../../../scenarios/fig5_03_cube8_formation.toml"),
+    ),
+    // Designs its gain by LMI when it is read.
+    #[cfg(feature = "synthesis")]
+    (
+        "lti_robust_consensus6",
+        include_str!("../../../../scenarios/lti_robust_consensus6.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.

@@ -502,26 +502,7 @@ impl Scenario {
     }
 
     fn graph_of(&self, spec: &GraphSpec, path: &str) -> Result<Graph, ScenarioError> {
-        let n = self.agent_count() as usize;
-        Ok(match spec {
-            GraphSpec::Line => Graph::line(n),
-            GraphSpec::Ring => Graph::ring(n),
-            GraphSpec::Star => Graph::star(n),
-            GraphSpec::Complete => Graph::complete(n),
-            GraphSpec::Tree { branching } => Graph::tree(n, *branching as usize),
-            GraphSpec::Diamond => Graph::diamond(),
-            GraphSpec::Cube => Graph::cube(),
-            GraphSpec::Edges { edges, weights } => {
-                let list = edge_list(edges, weights.as_deref());
-                Graph::check_edges(n, &list).map_err(|e| ScenarioError::invalid(path, "…", e))?;
-                Graph::from_edges(n, &list)
-            }
-            GraphSpec::Random { p, seed } => Graph::random(
-                n,
-                *p,
-                &mut stream(seed.unwrap_or(self.seed), Purpose::Graph, 0),
-            ),
-        })
+        graph_from_spec(spec, self.agent_count() as usize, self.seed, path)
     }
 
     /// The topology switches: `(first step, graph)`, ascending.
@@ -560,6 +541,38 @@ impl Scenario {
         let list: Vec<_> = edges.into_iter().map(|((i, j), w)| (i, j, w)).collect();
         Ok(Graph::from_edges(self.agent_count() as usize, &list))
     }
+}
+
+/// The graph `spec` describes for `n` agents (`scenario_seed` for a random graph
+/// without a seed of its own), as a run builds it; `path` names the edge list in errors.
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] for a bad explicit edge list.
+pub fn graph_from_spec(
+    spec: &GraphSpec,
+    n: usize,
+    scenario_seed: u64,
+    path: &str,
+) -> Result<Graph, ScenarioError> {
+    Ok(match spec {
+        GraphSpec::Line => Graph::line(n),
+        GraphSpec::Ring => Graph::ring(n),
+        GraphSpec::Star => Graph::star(n),
+        GraphSpec::Complete => Graph::complete(n),
+        GraphSpec::Tree { branching } => Graph::tree(n, *branching as usize),
+        GraphSpec::Diamond => Graph::diamond(),
+        GraphSpec::Cube => Graph::cube(),
+        GraphSpec::Edges { edges, weights } => {
+            let list = edge_list(edges, weights.as_deref());
+            Graph::check_edges(n, &list).map_err(|e| ScenarioError::invalid(path, "…", e))?;
+            Graph::from_edges(n, &list)
+        }
+        GraphSpec::Random { p, seed } => Graph::random(
+            n,
+            *p,
+            &mut stream(seed.unwrap_or(scenario_seed), Purpose::Graph, 0),
+        ),
+    })
 }
 
 /// `round(duration / step)`, 0 for an unusable pair.
