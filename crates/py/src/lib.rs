@@ -9,6 +9,7 @@
 pub mod attitude;
 pub mod convert;
 pub mod error;
+pub mod lmi;
 pub mod sim;
 pub mod so3;
 pub mod tracking;
@@ -32,5 +33,6 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     attitude::register(m)?;
     sim::register(m)?;
     m.add_class::<tracking::TrackingLawPy>()?;
+    lmi::register(m)?;
     Ok(())
 }

@@ -3,6 +3,8 @@
 The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy arrays:
 
 - :mod:`formation.attitude` — the synchronization laws of Chapter 3, per agent and per network;
+- :mod:`formation.lmi` — robust and H∞ consensus gains of linear agents by LMI (Chapter 5.1)
+  and their verification;
 - :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
@@ -21,20 +23,25 @@ naming the argument and, for stacks, the index of the offending element.
 
 from ._formation import (
     GainError,
+    InfeasibleError,
+    PolytopeError,
     RecordingError,
     RotationError,
     ScenarioError,
     __version__,
 )
-from . import attitude, sim, so3
+from . import attitude, lmi, sim, so3
 
 __all__ = [
     "GainError",
+    "InfeasibleError",
+    "PolytopeError",
     "RecordingError",
     "RotationError",
     "ScenarioError",
     "__version__",
     "attitude",
+    "lmi",
     "sim",
     "so3",
 ]

@@ -8,6 +8,8 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "GainError",
+    "InfeasibleError",
+    "PolytopeError",
     "RecordingError",
     "RotationError",
     "ScenarioError",
@@ -18,14 +20,18 @@ __all__ = [
     "as_quat",
     "bundled_scenario",
     "bundled_scenarios",
+    "common_lyapunov",
     "exp",
     "from_quat",
     "half_angle_disagreement",
     "half_angle_error",
     "hat",
+    "hinf_design",
+    "hinf_norm",
     "log",
     "nearest_rotation",
     "read_recording",
+    "robust_design",
     "run_scenario",
     "sync_law_kinds",
     "toml_from_json",
@@ -33,6 +39,7 @@ __all__ = [
     "trace_error",
     "validate_scenario",
     "vee",
+    "vertex_eigenvalues",
     "weighted_error",
 ]
 
@@ -40,6 +47,8 @@ class RotationError(ValueError): ...
 class GainError(ValueError): ...
 class ScenarioError(ValueError): ...
 class RecordingError(ValueError): ...
+class PolytopeError(ValueError): ...
+class InfeasibleError(ValueError): ...
 
 _F = npt.NDArray[np.float64]
 
@@ -192,3 +201,31 @@ def validate_scenario(toml: str, /) -> None: ...
 def toml_from_json(json: str, /) -> str: ...
 def bundled_scenario(name: str, /) -> Optional[str]: ...
 def bundled_scenarios() -> List[str]: ...
+
+# --- formation.lmi -------------------------------------------------------------------
+def robust_design(
+    vertices: npt.ArrayLike,
+    b: npt.ArrayLike,
+    *,
+    lambda2: float,
+    b1: Optional[npt.ArrayLike] = None,
+    lipschitz: float = 0.0,
+) -> Dict[str, Any]: ...
+def hinf_design(
+    vertices: npt.ArrayLike,
+    b: npt.ArrayLike,
+    d: npt.ArrayLike,
+    c: npt.ArrayLike,
+    *,
+    lambda2: float,
+    lambda_max: Optional[float] = None,
+    b1: Optional[npt.ArrayLike] = None,
+    lipschitz: float = 0.0,
+) -> Dict[str, Any]: ...
+def hinf_norm(
+    a: npt.ArrayLike, d: npt.ArrayLike, c: npt.ArrayLike, tol: float = 1e-09
+) -> Tuple[float, float, float]: ...
+def vertex_eigenvalues(
+    vertices: npt.ArrayLike, b: npt.ArrayLike, law_gain: npt.ArrayLike, lambdas: List[float]
+) -> npt.NDArray[np.complex128]: ...
+def common_lyapunov(matrices: npt.ArrayLike) -> Tuple[_F, float]: ...
