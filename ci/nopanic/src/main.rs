@@ -6,8 +6,9 @@
 //! panic path, for `f32` and `f64`.
 //!
 //! So are the distributed estimators of `formation_consensus::estimation`
-//! (`estimation.rs`), the linear consensus law (`consensus.rs`) and the per-agent laws
-//! of `formation_extremum` (`extremum.rs`).
+//! (`estimation.rs`), the linear consensus law (`consensus.rs`), the per-agent laws
+//! of `formation_extremum` (`extremum.rs`) and the Chapter 5 laws of
+//! `formation_consensus` with the plants they drive (`formation.rs`).
 //!
 //! Every wrapper below carries `#[no_panic]`: if the optimizer cannot remove every
 //! path to a panic from the wrapped function, linking this binary fails. Build with
@@ -17,6 +18,7 @@
 mod consensus;
 mod estimation;
 mod extremum;
+mod formation;
 
 use formation_so3::rigid_body::AgentLaw;
 use formation_so3::rigid_body::{AttitudeNeighbor, Output, RigidBodyState, neighbor};
@@ -502,6 +504,8 @@ fn main() {
     let h = estimation::drive();
     // The extremum laws' commands are finite.
     let i = extremum::drive();
+    // The Chapter 5 laws at rest on a reference at rest command nothing.
+    let j = formation::drive();
     std::process::exit(i32::from(
         a != 0.0
             || b != 0.0
@@ -511,6 +515,7 @@ fn main() {
             || f != 0.0
             || g != 0.0
             || !h.is_finite()
-            || !i.is_finite(),
+            || !i.is_finite()
+            || j != 0.0,
     ));
 }

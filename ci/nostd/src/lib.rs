@@ -2,13 +2,16 @@
 //!
 //! Every law (the eight synchronization laws, also through the `SyncLaw` dispatch of
 //! `SyncLawKind::ALL`, the tracking law, plain, input-dependent and through `AgentLaw`,
-//! linear consensus, the distributed estimators of Section 4.2 with their filters
-//! and parametrizations, and the extremum-seeking and camouflage laws) is called in `f32` and `f64`, so the build monomorphizes them
-//! all without std.
+//! linear consensus, the distributed estimators of Section 4.2 with their filters and
+//! parametrizations, the extremum-seeking and camouflage laws, and the Chapter 5
+//! consensus law of linear agents and the two formation laws with both inertia models,
+//! with the plants they drive) is called in `f32` and `f64`, so the build monomorphizes
+//! them all without std.
 #![no_std]
 
 mod consensus;
 mod extremum;
+mod formation;
 
 use formation_so3::attitude_error::{AntipodalPolicy, half_angle_error, trace_error};
 use formation_so3::nalgebra::{Matrix3, Vector3};
@@ -301,14 +304,14 @@ fn estimators<T: formation_law::Real>(theta: Vector3<T>, y: T) -> T {
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f32(x: f32, y: f32, z: f32) -> f32 {
     let w = Vector3::new(x, y, z);
-    check(w) + consensus::check(w) + estimators(w, x * y) + extremum::check(x)
+    check(w) + consensus::check(w) + estimators(w, x * y) + extremum::check(x) + formation::check(w)
 }
 
 /// The same in `f64`.
 #[unsafe(no_mangle)]
 pub extern "C" fn formation_nostd_check_f64(x: f64, y: f64, z: f64) -> f64 {
     let w = Vector3::new(x, y, z);
-    check(w) + consensus::check(w) + estimators(w, x * y) + extremum::check(x)
+    check(w) + consensus::check(w) + estimators(w, x * y) + extremum::check(x) + formation::check(w)
 }
 
 #[panic_handler]

@@ -12,6 +12,7 @@ pub mod convert;
 pub mod error;
 pub mod estimation;
 pub mod extremum;
+pub mod lmi;
 pub mod sim;
 pub mod so3;
 pub mod tracking;
@@ -42,5 +43,6 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     estimation::register(m)?;
     extremum::register(m)?;
     m.add_class::<tracking::TrackingLawPy>()?;
+    lmi::register(m)?;
     Ok(())
 }

@@ -7,6 +7,8 @@ The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy a
   estimators of Section 4.2 and their analysis;
 - :mod:`formation.extremum` — extremum seeking, source seeking and motion camouflage
   (Sections 4.3–4.6): fields, dithers, filters and the seeking laws;
+- :mod:`formation.lmi` — robust and H∞ consensus gains of linear agents by LMI (Chapter 5.1)
+  and their verification;
 - :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
   functions of Chapter 3, each on one item or a stack of N items.
@@ -25,6 +27,8 @@ naming the argument and, for stacks, the index of the offending element.
 
 from ._formation import (
     GainError,
+    InfeasibleError,
+    PolytopeError,
     RecordingError,
     RotationError,
     ScenarioError,
@@ -32,9 +36,12 @@ from ._formation import (
     __version__,
 )
 from . import attitude, consensus, extremum, sim, so3
+from . import attitude, lmi, sim, so3
 
 __all__ = [
     "GainError",
+    "InfeasibleError",
+    "PolytopeError",
     "RecordingError",
     "RotationError",
     "ScenarioError",
@@ -43,6 +50,7 @@ __all__ = [
     "attitude",
     "consensus",
     "extremum",
+    "lmi",
     "sim",
     "so3",
 ]

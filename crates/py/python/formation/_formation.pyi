@@ -13,6 +13,8 @@ __all__ = [
     "Filter",
     "GainError",
     "Graph",
+    "InfeasibleError",
+    "PolytopeError",
     "RecordingError",
     "RotationError",
     "ScenarioError",
@@ -33,6 +35,7 @@ __all__ = [
     "excitation",
     "camouflage_gain",
     "camouflage_index",
+    "common_lyapunov",
     "exp",
     "field_parameters",
     "fiedler",
@@ -42,6 +45,8 @@ __all__ = [
     "laplacian_eigenvalues",
     "largest_eigenvalue",
     "hat",
+    "hinf_design",
+    "hinf_norm",
     "log",
     "nearest_rotation",
     "rate_bound",
@@ -50,6 +55,7 @@ __all__ = [
     "read_recording",
     "recorded_rank",
     "recover_source",
+    "robust_design",
     "run_scenario",
     "sync_law_kinds",
     "toml_from_json",
@@ -57,6 +63,7 @@ __all__ = [
     "trace_error",
     "validate_scenario",
     "vee",
+    "vertex_eigenvalues",
     "weighted_error",
 ]
 
@@ -65,6 +72,8 @@ class GainError(ValueError): ...
 class ScenarioError(ValueError): ...
 class RecordingError(ValueError): ...
 class SingularHessianError(ValueError): ...
+class PolytopeError(ValueError): ...
+class InfeasibleError(ValueError): ...
 
 _F = npt.NDArray[np.float64]
 
@@ -438,3 +447,30 @@ def averaged_orbit(
     offset: float,
 ) -> Dict[str, Any]: ...
 def network_excitation(dithers: List[Dither]) -> None: ...
+# --- formation.lmi -------------------------------------------------------------------
+def robust_design(
+    vertices: npt.ArrayLike,
+    b: npt.ArrayLike,
+    *,
+    lambda2: float,
+    b1: Optional[npt.ArrayLike] = None,
+    lipschitz: float = 0.0,
+) -> Dict[str, Any]: ...
+def hinf_design(
+    vertices: npt.ArrayLike,
+    b: npt.ArrayLike,
+    d: npt.ArrayLike,
+    c: npt.ArrayLike,
+    *,
+    lambda2: float,
+    lambda_max: Optional[float] = None,
+    b1: Optional[npt.ArrayLike] = None,
+    lipschitz: float = 0.0,
+) -> Dict[str, Any]: ...
+def hinf_norm(
+    a: npt.ArrayLike, d: npt.ArrayLike, c: npt.ArrayLike, tol: float = 1e-09
+) -> Tuple[float, float, float]: ...
+def vertex_eigenvalues(
+    vertices: npt.ArrayLike, b: npt.ArrayLike, law_gain: npt.ArrayLike, lambdas: List[float]
+) -> npt.NDArray[np.complex128]: ...
+def common_lyapunov(matrices: npt.ArrayLike) -> Tuple[_F, float]: ...

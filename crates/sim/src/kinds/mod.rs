@@ -21,6 +21,8 @@
 //! | `unicycle_seeker` | unicycle at constant speed | cooperative source seeking (4.118)–(4.120) |
 //! | `spatial_seeker` | constant-speed vehicle in space | the same with two heading dithers (Fig. 4.14–4.15) |
 //! | `camouflage` | chaser and evader, unicycles or in space | motion camouflage by seeking (Fig. 4.18, 4.22), (4.139), (4.142) |
+//! | `lti` | linear agent `ẋ = A(ρ)x + Bu + B₁f(x) + Dω` (5.1), (5.4) | consensus (5.7), its gain given or designed by LMI |
+//! | `lagrangian` | `M(r)r̈ + C(r, ṙ)ṙ = f + ω` (5.37) | two-time-scale formation (5.76), (5.65) |
 //!
 //! A new kind is a new module with a [`KindEntry`] listed in [`KINDS`]; its per-agent
 //! dynamics are [`vehicle::Vehicle`] over its [`vehicle::Model`], so the integrator, the
@@ -31,6 +33,8 @@ pub mod camouflage;
 pub mod disturbance;
 pub mod field;
 pub mod holonomic_seeker;
+pub mod lagrangian;
+pub mod lti;
 pub mod points;
 pub mod rigid_body;
 pub mod seeking;
@@ -135,6 +139,22 @@ pub enum Panel {
         labels: [String; 2],
         /// The map drawn under the paths, if any.
         backdrop: Option<Backdrop>,
+    },
+    /// The agents' paths in space (an oblique view), with segments drawn in dashed
+    /// (a desired shape).
+    Space {
+        /// The panel's title.
+        title: String,
+        /// The first coordinate.
+        x: Word,
+        /// The second coordinate.
+        y: Word,
+        /// The third (vertical) coordinate.
+        z: Word,
+        /// The axis label of the coordinates, unit included.
+        label: String,
+        /// Segments `[from, to]` drawn in, in the coordinates of the paths.
+        shape: Vec<[[f64; 3]; 2]>,
     },
 }
 
@@ -325,6 +345,8 @@ pub const KINDS: &[KindEntry] = &[
     unicycle_seeker::ENTRY,
     spatial_seeker::ENTRY,
     camouflage::ENTRY,
+    lti::ENTRY,
+    lagrangian::ENTRY,
 ];
 
 /// The kind named `name`.

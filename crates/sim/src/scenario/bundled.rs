@@ -142,6 +142,20 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "newton_two_plumes",
         include_str!("../../../../scenarios/newton_two_plumes.toml"),
     ),
+    (
+        "fig5_02_diamond6_formation",
+        include_str!("../../../../scenarios/fig5_02_diamond6_formation.toml"),
+    ),
+    (
+        "fig5_03_cube8_formation",
+        include_str!("../../../../scenarios/fig5_03_cube8_formation.toml"),
+    ),
+    // Designs its gain by LMI when it is read.
+    #[cfg(feature = "synthesis")]
+    (
+        "lti_robust_consensus6",
+        include_str!("../../../../scenarios/lti_robust_consensus6.toml"),
+    ),
 ];
 
 /// Short names of bundled scenarios: `(alias, name)`.
