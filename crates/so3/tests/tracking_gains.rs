@@ -43,6 +43,31 @@ proptest! {
     }
 }
 
+/// GIVEN gains where the fourth bound of (3.126), the root of `W = 0`, is the smallest
+/// WHEN b₂ is chosen THEN the W condition accepts it (zero to rounding, not negative).
+#[test]
+fn given_b2_at_the_w_root_when_checking_then_rounding_is_not_a_failure() {
+    let k = weight([
+        0.857_800_437_096_605_9,
+        0.857_800_437_096_605_9 + 0.790_437_723_182_400_8,
+        0.857_800_437_096_605_9 + 0.790_437_723_182_400_8 + 1.349_827_935_215_689,
+    ]);
+    let smin = 11.769_947_018_148_011;
+    let b = InertiaBounds {
+        sigma_min: smin,
+        sigma_max: smin * 4.972_456_491_677_129,
+    };
+    let (b1, d1) = (125.229_850_478_100_06, 493.351_618_980_267_35);
+    let b2 = thesis_b2(&k, b1, d1, &b).unwrap();
+    assert!(check_b2(&k, b1, d1, b2, &b).is_ok());
+    // Just past the root, W is negative and refused.
+    assert!(matches!(
+        check_b2(&k, b1, d1, b2 * 1.001, &b),
+        Err(TrackingGainError::WNotPositiveDefinite { .. })
+            | Err(TrackingGainError::QNotPositiveDefinite { .. })
+    ));
+}
+
 /// GIVEN K_p with S = tr K_p² + (9/4)(tr K_p)² > 18 WHEN b₂ follows (3.126) as printed
 /// THEN (3.124) fails (Q is not positive definite) — the printed γ is (3.126) at S = 18;
 /// with S < 18 the printed rule works.

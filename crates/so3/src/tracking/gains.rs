@@ -166,9 +166,12 @@ pub fn check_b2<T: Real>(
             margin: to_f64(margin),
         });
     }
-    let w = weight.c1() * (b1 + b2 * d1) * bounds.sigma_min * T::lit(0.5)
-        - b2 * b2 * sm * sm * T::lit(0.25);
-    if !(w >= T::zero()) {
+    let gain = weight.c1() * (b1 + b2 * d1) * bounds.sigma_min * T::lit(0.5);
+    let w = gain - b2 * b2 * sm * sm * T::lit(0.25);
+    // The fourth bound of (3.126) is the root of `w(b₂) = 0`: there `w` is zero to
+    // rounding and may come out a few ulps of `gain` below it, which is not a failure.
+    let w_guard = T::eps() * T::lit(16.0) * gain.abs();
+    if !(w >= -w_guard) {
         return Err(TrackingGainError::WNotPositiveDefinite {
             b2: to_f64(b2),
             margin: to_f64(w),
