@@ -13,6 +13,7 @@
 #![allow(clippy::needless_pass_by_value, clippy::missing_errors_doc)]
 
 use formation_consensus::graph::Graph;
+use formation_consensus::lmi::weights::{fastest_mixing_weights, max_connectivity_weights};
 use formation_consensus::spectrum::{
     EigenOptions, algebraic_connectivity, fiedler, laplacian_eigenvalues, largest_eigenvalue,
 };
@@ -259,6 +260,55 @@ impl GraphPy {
         let w: Vec<f64> = list.iter().map(|(_, _, w)| *w).collect();
         let pairs = Array2::from_shape_vec((list.len(), 2), pairs).map_err(value_error)?;
         Ok((pairs.into_pyarray(py), Array1::from(w).into_pyarray(py)))
+    }
+
+    /// The nonnegative edge weights on this graph's edges with ``Σ w = budget`` that
+    /// maximize ``λ₂(L(w))``, found by a semidefinite program (Clarabel).
+    ///
+    /// Returns ``(graph, lambda2)``: the graph with those weights (edges whose weight is
+    /// below 1e-9 left out) and its ``λ₂``. On the complete graph of ``n`` agents the
+    /// optimum is uniform with ``λ₂ = 2·budget/(n − 1)``; on the star,
+    /// ``budget/(n − 1)``.
+    ///
+    /// Raises ``ValueError`` for a disconnected graph, fewer than two agents or a
+    /// budget that is not positive and finite.
+    ///
+    /// >>> from formation.consensus import Graph
+    /// >>> g, lam = Graph.complete(5).max_connectivity_weights(1.0)
+    /// >>> round(lam, 6)
+    /// 0.5
+    #[pyo3(signature = (budget = 1.0))]
+    fn max_connectivity_weights(&self, py: Python<'_>, budget: f64) -> PyResult<(Self, f64)> {
+        let n = self.graph.len();
+        let g = &self.graph;
+        let w = py
+            .detach(|| max_connectivity_weights(g, budget))
+            .map_err(value_error)?;
+        Ok((Self { graph: w.graph(n) }, w.value))
+    }
+
+    /// The fastest-mixing weights on this graph's edges: every weighted degree at most
+    /// 1, so ``W = I − L(w)`` is symmetric and stochastic, with the smallest second
+    /// largest eigenvalue modulus ``SLEM = ‖W − 𝟙𝟙ᵀ/n‖₂`` (a semidefinite program,
+    /// Clarabel). The averaging iteration ``x ← W x`` converges as ``SLEMᵏ``.
+    ///
+    /// Returns ``(graph, slem)``. On the path of ``n`` agents every weight is ½ and
+    /// ``SLEM = cos(π/n)``.
+    ///
+    /// Raises ``ValueError`` for a disconnected graph or fewer than two agents.
+    ///
+    /// >>> import math
+    /// >>> from formation.consensus import Graph
+    /// >>> g, slem = Graph.line(4).fastest_mixing_weights()
+    /// >>> abs(slem - math.cos(math.pi / 4)) < 1e-6
+    /// True
+    fn fastest_mixing_weights(&self, py: Python<'_>) -> PyResult<(Self, f64)> {
+        let n = self.graph.len();
+        let g = &self.graph;
+        let w = py
+            .detach(|| fastest_mixing_weights(g))
+            .map_err(value_error)?;
+        Ok((Self { graph: w.graph(n) }, w.value))
     }
 
     /// The weighted degrees ``dᵢ = Σⱼ aᵢⱼ``, ``(n,)``.

@@ -226,3 +226,30 @@ def test_localization_runs_return_the_arrays_of_their_kind():
     assert np.all(np.diff(r.lyapunov) <= 1e-12 * r.lyapunov[0])
     selfish = sim.run("loc4_lines_selfish")
     assert selfish.error[-1] > 1.0
+
+
+def test_weight_sdps_meet_their_closed_forms():
+    # λ₂-maximising unit budgets: 2/(n−1) on the complete graph, 1/(n−1) on the star.
+    for n in (4, 7):
+        g, lam = consensus.Graph.complete(n).max_connectivity_weights(1.0)
+        assert abs(lam - 2 / (n - 1)) < 1e-6
+        _, w = g.edges()
+        assert abs(w.sum() - 1.0) < 1e-6
+        _, lam = consensus.Graph.star(n).max_connectivity_weights(1.0)
+        assert abs(lam - 1 / (n - 1)) < 1e-6
+        # The weighted graph's own spectrum gives the same λ₂.
+        assert abs(np.sort(np.linalg.eigvalsh(g.laplacian()))[1] - 2 / (n - 1)) < 1e-6
+    # Fastest mixing on a path: every weight ½, SLEM cos(π/n).
+    g, slem = consensus.Graph.line(6).fastest_mixing_weights()
+    assert abs(slem - np.cos(np.pi / 6)) < 1e-6
+    np.testing.assert_allclose(g.edges()[1], 0.5, atol=1e-4)
+
+
+def test_weight_sdps_refuse_bad_input():
+    disconnected = consensus.Graph.from_edges(4, [[0, 1], [2, 3]])
+    with pytest.raises(ValueError, match="connected"):
+        disconnected.max_connectivity_weights(1.0)
+    with pytest.raises(ValueError, match="connected"):
+        disconnected.fastest_mixing_weights()
+    with pytest.raises(ValueError, match="budget"):
+        consensus.Graph.ring(5).max_connectivity_weights(float("nan"))

@@ -2,7 +2,9 @@
 
 - :class:`Graph` — undirected weighted communication graphs: generators (line, ring,
   star, complete, tree, diamond, cube, grid, hypercube, Erdős–Rényi, random geometric),
-  the Laplacian ``L = D − A`` and its grounded form, connectivity, spanning-tree counts;
+  the Laplacian ``L = D − A`` and its grounded form, connectivity, spanning-tree counts,
+  and edge weights by semidefinite programming (``max_connectivity_weights``,
+  ``fastest_mixing_weights``);
 - spectra — :func:`laplacian_eigenvalues` (dense), :func:`fiedler`,
   :func:`algebraic_connectivity` and :func:`largest_eigenvalue` (sparse: a sparse
   Cholesky factorization and Lanczos, for graphs of 10⁴–10⁵ agents);
