@@ -108,6 +108,7 @@ impl core::error::Error for CamouflageIndexError {}
 ///     Err(CamouflageIndexError::NoRelativeMotion));
 /// # Ok::<(), CamouflageIndexError>(())
 /// ```
+#[inline]
 pub fn camouflage_index<T: Real, const N: usize>(
     relative_position: &SVector<T, N>,
     relative_velocity: &SVector<T, N>,
@@ -142,12 +143,18 @@ pub fn camouflage_index<T: Real, const N: usize>(
         let (rr, vv) = (r.norm_squared(), v.norm_squared());
         (r, v, rr, vv)
     };
-    // Lagrange's identity: ‖r‖²‖v‖² − (r·v)² = Σ_{i<j} (rᵢvⱼ − rⱼvᵢ)².
+    // Lagrange's identity: ‖r‖²‖v‖² − (r·v)² = Σ_{i<j} (rᵢvⱼ − rⱼvᵢ)², over the
+    // components as arrays (whose loops unroll for the small N of a vehicle).
+    let (ra, va): ([T; N], [T; N]) = (r.into(), v.into());
     let mut cross = T::zero();
-    for (i, (ri, vi)) in r.iter().zip(v.iter()).enumerate() {
-        for (rj, vj) in r.iter().zip(v.iter()).skip(i + 1) {
-            let c = *ri * *vj - *rj * *vi;
-            cross += c * c;
+    for i in 0..N {
+        for j in i + 1..N {
+            if let (Some(ri), Some(vi), Some(rj), Some(vj)) =
+                (ra.get(i), va.get(i), ra.get(j), va.get(j))
+            {
+                let c = *ri * *vj - *rj * *vi;
+                cross += c * c;
+            }
         }
     }
     let denominator = rr * vv;
@@ -156,4 +163,49 @@ pub fn camouflage_index<T: Real, const N: usize>(
         alignment: p.max(-T::one()).min(T::one()),
         index: (cross / denominator).min(T::one()),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Vector2, Vector3};
+
+    /// The index by its definition: Lagrange's cross terms summed over `i < j` in
+    /// order, as the matrix iterators of nalgebra give the components.
+    fn reference<const N: usize>(r: &SVector<f64, N>, v: &SVector<f64, N>) -> (f64, f64) {
+        let mut cross = 0.0;
+        for (i, (ri, vi)) in r.iter().zip(v.iter()).enumerate() {
+            for (rj, vj) in r.iter().zip(v.iter()).skip(i + 1) {
+                let c = ri * vj - rj * vi;
+                cross += c * c;
+            }
+        }
+        let d = r.norm_squared() * v.norm_squared();
+        (
+            (r.dot(v) / d.sqrt()).clamp(-1.0, 1.0),
+            (cross / d).min(1.0),
+        )
+    }
+
+    #[test]
+    fn the_index_over_arrays_is_its_definition_bit_for_bit() {
+        for k in 0..2000_u16 {
+            let x = f64::from(k) * 0.731;
+            let (r2, v2) = (
+                Vector2::new(x.sin() * 40.0, (1.3 * x).cos() * 30.0),
+                Vector2::new((0.7 * x).cos() * 0.3, (2.1 * x).sin() * 0.2),
+            );
+            let (r3, v3) = (
+                Vector3::new(x.sin() * 40.0, (1.3 * x).cos() * 30.0, (0.3 * x).sin()),
+                Vector3::new((0.7 * x).cos() * 0.3, (2.1 * x).sin() * 0.2, 0.05 * x.cos()),
+            );
+            let m2 = camouflage_index(&r2, &v2).unwrap();
+            let m3 = camouflage_index(&r3, &v3).unwrap();
+            let (e2, e3) = (reference(&r2, &v2), reference(&r3, &v3));
+            assert_eq!(m2.alignment.to_bits(), e2.0.to_bits());
+            assert_eq!(m2.index.to_bits(), e2.1.to_bits());
+            assert_eq!(m3.alignment.to_bits(), e3.0.to_bits());
+            assert_eq!(m3.index.to_bits(), e3.1.to_bits());
+        }
+    }
 }

@@ -60,6 +60,10 @@ pub struct Tone<T> {
     frequency: T,
     phase: T,
     waveform: Waveform,
+    /// `aω`, the rate's amplitude (the product the rate evaluates first).
+    rate_amplitude: T,
+    /// `2/a²`, the offset of the Hessian demodulation's diagonal.
+    hessian_offset: T,
 }
 
 impl<T: Real> Tone<T> {
@@ -75,11 +79,17 @@ impl<T: Real> Tone<T> {
         phase: T,
         waveform: Waveform,
     ) -> Result<Self, ParameterError> {
+        let (amplitude, frequency) = (
+            positive("amplitude", amplitude)?,
+            positive("frequency", frequency)?,
+        );
         Ok(Self {
-            amplitude: positive("amplitude", amplitude)?,
-            frequency: positive("frequency", frequency)?,
+            amplitude,
+            frequency,
             phase: finite("phase", phase)?,
             waveform,
+            rate_amplitude: amplitude * frequency,
+            hessian_offset: T::lit(2.0) / (amplitude * amplitude),
         })
     }
 
@@ -154,7 +164,7 @@ impl<T: Real> Tone<T> {
     #[inline]
     pub fn rate(&self, t: T) -> T {
         match self.waveform {
-            Waveform::Sine => self.amplitude * self.frequency * self.angle(t).1,
+            Waveform::Sine => self.rate_amplitude * self.angle(t).1,
             Waveform::Square => T::zero(),
         }
     }
@@ -173,18 +183,33 @@ impl<T: Real> Tone<T> {
     /// `(S(t), Ṡ(t), M(t))` from one evaluation of the phase's sine and cosine.
     #[inline]
     pub fn signals(&self, t: T) -> (T, T, T) {
-        let (s, c) = self.angle(t);
         match self.waveform {
-            Waveform::Sine => (
-                self.amplitude * s,
-                self.amplitude * self.frequency * c,
-                s * T::lit(2.0) / self.amplitude,
-            ),
+            Waveform::Sine => {
+                // The cosine first: the square wave's arm starts with the sine, and an
+                // optimizer that hoisted a sine common to both arms would leave the
+                // cosine alone in this one, where it would not be evaluated together
+                // with the sine (one `sincos` where the platform has it).
+                let x = self.frequency * t + self.phase;
+                let c = x.cos();
+                let s = x.sin();
+                (
+                    self.amplitude * s,
+                    self.rate_amplitude * c,
+                    s * T::lit(2.0) / self.amplitude,
+                )
+            }
             Waveform::Square => {
-                let q = Self::square_of(s);
+                let q = Self::square_of((self.frequency * t + self.phase).sin());
                 (self.amplitude * q, T::zero(), q / self.amplitude)
             }
         }
+    }
+
+    /// `2/a²`: the diagonal offset of the Hessian demodulation
+    /// ([`Dither::hessian_demodulation_of`]).
+    #[inline]
+    fn hessian_offset(&self) -> T {
+        self.hessian_offset
     }
 
     /// The period average of `S²` (`a²/2` for a sine, `a²` for a square wave): the
@@ -323,8 +348,7 @@ impl<T: Real, const N: usize> Dither<T, N> {
         let mut out = m * m.transpose();
         for (k, tone) in self.tones.iter().enumerate() {
             if let (Some(tone), Some(d)) = (tone, out.get_mut((k, k))) {
-                let a2 = tone.amplitude * tone.amplitude;
-                *d = (*d - T::lit(2.0) / a2) * T::lit(4.0);
+                *d = (*d - tone.hessian_offset()) * T::lit(4.0);
             }
         }
         out
@@ -430,6 +454,55 @@ mod tests {
             }
         };
     }
+    macro_rules! formulas {
+        ($name:ident, $t:ty) => {
+            /// The signals of one evaluation are the formulas of the module's table,
+            /// each from its own sine or cosine call, bit for bit (one `sincos` where
+            /// the platform fuses them gives the same bits), and so is the Hessian
+            /// demodulation's diagonal with its offset `2/a²` kept at construction.
+            #[test]
+            fn $name() {
+                let tones = [
+                    Tone::<$t>::sine(0.3, 50.0).unwrap(),
+                    Tone::try_new(0.07, 73.0, 0.4, Waveform::Sine).unwrap(),
+                    Tone::square(0.2, 20.0).unwrap(),
+                    Tone::try_new(1.5, 7.0, -2.0, Waveform::Square).unwrap(),
+                ];
+                for tone in tones {
+                    let (a, w, p) = (tone.amplitude(), tone.frequency(), tone.phase());
+                    for k in 0..5000_u16 {
+                        let t = <$t>::from(k) * 0.0137 - 3.0;
+                        let x = w * t + p;
+                        let expected = match tone.waveform() {
+                            Waveform::Sine => (a * x.sin(), a * w * x.cos(), x.sin() * 2.0 / a),
+                            Waveform::Square => {
+                                let q = if x.sin() >= 0.0 { 1.0 } else { -1.0 };
+                                (a * q, 0.0, q / a)
+                            }
+                        };
+                        let got = tone.signals(t);
+                        assert_eq!(
+                            [got.0, got.1, got.2].map(<$t>::to_bits),
+                            [expected.0, expected.1, expected.2].map(<$t>::to_bits),
+                            "{tone:?} at t = {t}"
+                        );
+                        assert_eq!(tone.rate(t).to_bits(), expected.1.to_bits());
+                    }
+                }
+                let d = Dither::try_new([Some(tones[0]), Some(tones[1])]).unwrap();
+                let m = d.demodulation(0.3);
+                let n = d.hessian_demodulation_of(&m);
+                for (k, tone) in tones.iter().take(2).enumerate() {
+                    let a2 = tone.amplitude() * tone.amplitude();
+                    let expected = (m[k] * m[k] - 2.0 / a2) * 4.0;
+                    assert_eq!(n[(k, k)].to_bits(), expected.to_bits());
+                }
+            }
+        };
+    }
+    formulas!(signals_are_the_formulas_bit_for_bit_f64, f64);
+    formulas!(signals_are_the_formulas_bit_for_bit_f32, f32);
+
     averages!(
         demodulation_averages_to_the_identity_f64,
         hessian_demodulation_averages_to_the_hessian_f64,

@@ -93,11 +93,12 @@ impl<T: Real> Loop<T> {
         }
     }
 
-    /// `aω cos(ωt) − k ξ sin(ωt)`: the heading dither and the descent on the cost.
+    /// `aω cos(ωt) − k ξ sin(ωt)`: the heading dither (its rate's amplitude `aω`
+    /// given) and the descent on the cost.
     #[inline]
-    fn turn(&self, amplitude: T, frequency: T, t: T, xi: T) -> T {
+    fn turn(&self, rate_amplitude: T, frequency: T, t: T, xi: T) -> T {
         let (s, c) = (frequency * t).sin_cos();
-        amplitude * frequency * c - self.gain * xi * s
+        rate_amplitude * c - self.gain * xi * s
     }
 
     fn at_rest<const N: usize>(
@@ -145,7 +146,8 @@ impl<T: Real> Loop<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CamouflageSeeker<T> {
     inner: Loop<T>,
-    amplitude: T,
+    /// `aω`.
+    rate_amplitude: T,
     frequency: T,
 }
 
@@ -174,9 +176,13 @@ impl<T: Real> CamouflageSeekerBuilder<T> {
     /// [`CamouflageError::Parameter`] naming the first of `amplitude`, `frequency`,
     /// `gain`, `high_pass`, `chaser_speed` that is not finite and positive.
     pub fn build(self) -> Result<CamouflageSeeker<T>, CamouflageError> {
+        let (a, w) = (
+            positive("amplitude", self.amplitude)?,
+            positive("frequency", self.frequency)?,
+        );
         Ok(CamouflageSeeker {
-            amplitude: positive("amplitude", self.amplitude)?,
-            frequency: positive("frequency", self.frequency)?,
+            rate_amplitude: a * w,
+            frequency: w,
             inner: Loop::try_new(self.gain, self.high_pass, self.chaser_speed, self.cost)?,
         })
     }
@@ -240,7 +246,7 @@ impl<T: Real> AgentLaw<T> for CamouflageSeeker<T> {
             .inner
             .signal(&own.0, &self.velocity(own), target, filter);
         Output {
-            command: self.inner.turn(self.amplitude, self.frequency, t, xi),
+            command: self.inner.turn(self.rate_amplitude, self.frequency, t, xi),
             estimate_rate: rate,
         }
     }
@@ -304,7 +310,8 @@ impl<T: Real> Certificate<T> for CamouflageSeeker<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialCamouflageSeeker<T> {
     inner: Loop<T>,
-    amplitude: [T; 2],
+    /// `[a₁ω₁, a₂ω₂]`.
+    rate_amplitude: [T; 2],
     frequency: [T; 2],
 }
 
@@ -340,7 +347,7 @@ impl<T: Real> SpatialCamouflageSeekerBuilder<T> {
         for w in self.frequency {
             positive("frequency", w)?;
         }
-        let [w1, w2] = self.frequency;
+        let ([a1, a2], [w1, w2]) = (self.amplitude, self.frequency);
         if (w1 - w2).abs() <= w1.max(w2) * T::lit(1e-6) {
             return Err(CamouflageError::SameFrequency {
                 frequency: to_f64(w1),
@@ -348,7 +355,7 @@ impl<T: Real> SpatialCamouflageSeekerBuilder<T> {
         }
         Ok(SpatialCamouflageSeeker {
             inner: Loop::try_new(self.gain, self.high_pass, self.chaser_speed, self.cost)?,
-            amplitude: self.amplitude,
+            rate_amplitude: [a1 * w1, a2 * w2],
             frequency: self.frequency,
         })
     }
@@ -410,7 +417,7 @@ impl<T: Real> AgentLaw<T> for SpatialCamouflageSeeker<T> {
         let (xi, rate) = self
             .inner
             .signal(&own.0, &self.velocity(own), target, filter);
-        let [a1, a2] = self.amplitude;
+        let [a1, a2] = self.rate_amplitude;
         let [w1, w2] = self.frequency;
         Output {
             command: Vector2::new(
