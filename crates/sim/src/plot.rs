@@ -4,7 +4,9 @@
 //! a word of every agent against time (body rates, positions, headings), a network
 //! metric against time (disagreement, the law's Lyapunov function), or the agents'
 //! paths in a plane, bare or over the contour lines of a map the kind supplies (the
-//! field its agents sense). The format follows the file's extension (`.png` or `.svg`).
+//! field its agents sense), at one scale on both axes (a metre spans as many pixels
+//! across as up, so an orbit is drawn round). The format follows the file's extension
+//! (`.png` or `.svg`).
 //!
 //! The data come from a [`PlotBuffer`], the run's hooks that keep what the panels need
 //! within a fixed budget (at most [`PlotBuffer::MAX_POINTS`] instants, thinned by two
@@ -35,7 +37,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -45,9 +46,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::kinds::{Backdrop, Layout, Panel, Word};
 
+mod axes;
 mod contours;
 use crate::runner::RunHooks;
 use crate::sample::{AgentSample, Event, NetworkSample, RunLog};
+use axes::{equal_scale, finite_runs, range};
 use contours::draw_backdrop;
 
 mod space;
@@ -492,7 +495,7 @@ fn draw<DB: DrawingBackend>(
                         points: index(word).map_or_else(Vec::new, |w| data.word_series(k, w)),
                     })
                     .collect();
-                draw_panel(cell, title, "t [s]", label, &series, None)?;
+                draw_panel(cell, title, ("t [s]", label), &series, None, Scale::Free)?;
             }
             Panel::Metric(m) => {
                 let (title, label) = data
@@ -509,17 +512,17 @@ fn draw<DB: DrawingBackend>(
                         .map(|(t, v)| (*t, v.get(*m).copied().unwrap_or(f64::NAN)))
                         .collect(),
                 }];
-                draw_panel(cell, title, "t [s]", label, &series, None)?;
+                draw_panel(cell, title, ("t [s]", label), &series, None, Scale::Free)?;
             }
             Panel::Plane { title, x, y, label } => {
                 let series = paths(data, index(x), index(y));
                 draw_panel(
                     cell,
                     title,
-                    &format!("x {label}"),
-                    &format!("y {label}"),
+                    (&format!("x {label}"), &format!("y {label}")),
                     &series,
                     None,
+                    Scale::Equal,
                 )?;
             }
             Panel::Map {
@@ -530,7 +533,14 @@ fn draw<DB: DrawingBackend>(
                 backdrop,
             } => {
                 let series = paths(data, index(x), index(y));
-                draw_panel(cell, title, x_label, y_label, &series, backdrop.as_ref())?;
+                draw_panel(
+                    cell,
+                    title,
+                    (x_label, y_label),
+                    &series,
+                    backdrop.as_ref(),
+                    Scale::Equal,
+                )?;
             }
             Panel::Space {
                 title,
@@ -595,38 +605,22 @@ fn register_font() -> Result<(), ()> {
     if ok { Ok(()) } else { Err(()) }
 }
 
-/// The finite range of values, widened when flat or empty.
-fn range(values: impl Iterator<Item = f64>, pad_fraction: f64) -> Range<f64> {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-    if lo > hi {
-        return 0.0..1.0;
-    }
-    let span = hi - lo;
-    if span <= f64::EPSILON * lo.abs().max(hi.abs()).max(1.0) {
-        let pad = (lo.abs() * 0.1).max(0.5);
-        return (lo - pad)..(hi + pad);
-    }
-    (lo - pad_fraction * span)..(hi + pad_fraction * span)
-}
-
-/// Splits a polyline at non-finite points.
-fn finite_runs(points: &[(f64, f64)]) -> impl Iterator<Item = &[(f64, f64)]> {
-    points
-        .split(|(t, v)| !(t.is_finite() && v.is_finite()))
-        .filter(|run| !run.is_empty())
+/// How a panel scales its axes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Scale {
+    /// Each axis spans its own data (a value against time).
+    Free,
+    /// One unit spans as many pixels on either axis (a view of a plane).
+    Equal,
 }
 
 fn draw_panel<DB: DrawingBackend>(
     cell: &DrawingArea<DB, Shift>,
     caption: &str,
-    x_desc: &str,
-    y_desc: &str,
+    (x_desc, y_desc): (&str, &str),
     series: &[Series],
     backdrop: Option<&Backdrop>,
+    scale: Scale,
 ) -> DrawResult<DB> {
     let all = || series.iter().flat_map(|s| s.points.iter());
     let mark = backdrop.and_then(|b| b.mark).map(|[a, b]| (a, b));
@@ -640,13 +634,22 @@ fn draw_panel<DB: DrawingBackend>(
     } else {
         caption.to_owned()
     };
-    let mut chart = ChartBuilder::on(cell)
-        .caption(caption, ("sans-serif", 20))
-        .margin(10)
-        .margin_right(35)
-        .x_label_area_size(42)
-        .y_label_area_size(75)
-        .build_cartesian_2d(x.clone(), y.clone())?;
+    // The frame and the caption first, so that the chart can be built twice (the
+    // second time at the ranges that fit its plotting area's pixels) without drawing
+    // anything twice.
+    let area = cell
+        .margin(10, 10, 10, 35)
+        .titled(&caption, ("sans-serif", 20))?;
+    let mut builder = ChartBuilder::on(&area);
+    builder.x_label_area_size(42).y_label_area_size(75);
+    let (x, y) = match scale {
+        Scale::Free => (x, y),
+        Scale::Equal => {
+            let probe = builder.build_cartesian_2d(x.clone(), y.clone())?;
+            equal_scale(x, y, probe.plotting_area().dim_in_pixel())
+        }
+    };
+    let mut chart = builder.build_cartesian_2d(x.clone(), y.clone())?;
     chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -725,24 +728,6 @@ fn draw_legend<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn range_pads_flat_and_empty_data() {
-        assert_eq!(range([].into_iter(), 0.0), 0.0..1.0);
-        assert_eq!(range([f64::NAN].into_iter(), 0.0), 0.0..1.0);
-        let r = range([2.0, 2.0].into_iter(), 0.0);
-        assert!(r.start < 2.0 && r.end > 2.0);
-        let r = range([0.0, f64::INFINITY, 1.0].into_iter(), 0.0);
-        assert_eq!(r, 0.0..1.0);
-    }
-
-    #[test]
-    fn lines_break_at_non_finite_points() {
-        let p = [(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0), (3.0, 4.0)];
-        let runs: Vec<_> = finite_runs(&p).collect();
-        assert_eq!(runs.len(), 2);
-        assert_eq!(runs[1].len(), 2);
-    }
 
     #[test]
     fn unknown_extension_is_refused() {

@@ -115,7 +115,7 @@ pub enum Panel {
     },
     /// A network metric (by index into [`Layout::metrics`]) against time.
     Metric(usize),
-    /// The agents' paths in a plane, one line per agent.
+    /// The agents' paths in a plane, one line per agent, at one scale on both axes.
     Plane {
         /// The panel's title.
         title: String,
@@ -126,8 +126,9 @@ pub enum Panel {
         /// The axis label of both coordinates, unit included.
         label: String,
     },
-    /// The agents' paths in a plane of any two coordinates, each axis labelled, over
-    /// the contour lines of a map if one is given (the field their sensors read).
+    /// The agents' paths in a plane of any two coordinates of one unit, each axis
+    /// labelled, at one scale on both axes, over the contour lines of a map if one is
+    /// given (the field their sensors read).
     Map {
         /// The panel's title.
         title: String,
