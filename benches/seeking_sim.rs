@@ -123,10 +123,16 @@ fn camouflage(c: &mut Criterion) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(8));
-    let mut s = Scenario::from_toml(bundled("fig4_19_camouflage_seeking").unwrap()).unwrap();
+    // The scenario ends at capture (≈ 700 s); a capture radius no run reaches keeps
+    // the pair going for the whole 2000 s.
+    let text = bundled("fig4_19_camouflage_seeking")
+        .unwrap()
+        .replace("capture_radius = 0.05", "capture_radius = 1e-12");
+    let mut s = Scenario::from_toml(&text).unwrap();
     s.duration = 2000.0;
     s.record.every = s.steps();
     let runner = Runner::new(s).unwrap();
+    assert_eq!(runner.run(&mut NoHooks).unwrap().steps, 200_000);
     g.bench_function("fig4_19_seeking", |b| {
         b.iter(|| black_box(runner.run(&mut NoHooks).unwrap()))
     });

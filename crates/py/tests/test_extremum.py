@@ -234,7 +234,11 @@ def test_the_bundled_chapter_4_scenarios_run_from_python(name):
     elif name.startswith("fig4_08"):
         assert r.distance[-1] < 0.8
     else:
+        # the run ends at capture, with its event in the summary
         assert r.captured[-1] == 1.0
+        assert r.summary is not None and r.summary["ended"]["kind"] == "captured"
+        assert not r.summary["interrupted"]
+        assert r.t_network[-1] == pytest.approx(r.summary["ended"]["time"] + r.summary["step"])
 
 
 def test_a_scenario_takes_a_python_field_and_law_by_their_tables():

@@ -83,6 +83,26 @@ pub trait AgentCore: Send + Debug {
     /// command applied there (`previous`), or the current state with the command of the
     /// last [`AgentCore::evaluate`].
     fn sample(&self, previous: bool, time: f64, out: &mut AgentSample);
+
+    /// Whether the kind's end condition holds at the current state, time `t`, from
+    /// what the agent knows (its state and the neighbours heard for the last step):
+    /// a chaser within the capture radius of the evader it hears. Asked after every
+    /// step until it first holds; the run then ends shortly after (see
+    /// [`crate::stop`]). Never, by default.
+    fn ending(&self, t: f64) -> Option<Ending> {
+        let _ = t;
+        None
+    }
+}
+
+/// An agent's end condition, met ([`AgentCore::ending`]): recorded as an event of
+/// this kind and detail at the time it was met.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ending {
+    /// The event's kind (`"captured"`), the kind's [`crate::kinds::Kind::ending`].
+    pub kind: &'static str,
+    /// What was seen.
+    pub detail: String,
 }
 
 /// One agent's slice of a scenario: everything its step loop needs, nothing global.
@@ -101,6 +121,9 @@ pub struct AgentConfig {
     pub step: f64,
     /// Number of steps of the run.
     pub steps: u64,
+    /// How many steps past the one after which its end condition holds an agent
+    /// proposes as the run's last ([`crate::stop::ending_margin`]).
+    pub ending_margin: u64,
 }
 
 impl AgentConfig {
@@ -160,6 +183,8 @@ pub struct AgentRunner<T: Transport> {
     events: Vec<Event>,
     /// The last step to carry out, as far as this agent knows ([`StateMessage::stop`]).
     stop_at: u64,
+    /// Whether its end condition has held ([`AgentCore::ending`]).
+    ended: bool,
 }
 
 impl<T: Transport> AgentRunner<T> {
@@ -177,6 +202,7 @@ impl<T: Transport> AgentRunner<T> {
             counts: Counts::default(),
             events: Vec::new(),
             stop_at: StateMessage::NO_STOP,
+            ended: false,
         })
     }
 
@@ -203,6 +229,18 @@ impl<T: Transport> AgentRunner<T> {
     /// Steps done.
     pub fn steps_done(&self) -> u64 {
         self.step
+    }
+
+    /// The last step this agent will carry out, as far as it knows: proposed by its own
+    /// end condition or heard from its neighbours ([`StateMessage::NO_STOP`] while
+    /// there is none).
+    pub fn stop_at(&self) -> u64 {
+        self.stop_at
+    }
+
+    /// Whether the agent has carried out the last step it knows of ([`Self::stop_at`]).
+    pub fn stopped(&self) -> bool {
+        self.step >= self.stop_at
     }
 
     /// What the agent counted so far.
@@ -298,7 +336,9 @@ impl<T: Transport> AgentRunner<T> {
     }
 
     /// One step: barrier on and read exchange `k − 1`, integrate the own state over `h`
-    /// (neighbours held), publish exchange `k`.
+    /// (neighbours held), publish exchange `k`. When the agent's end condition first
+    /// holds after step `k`, it records the event and proposes `k` plus its
+    /// [`AgentConfig::ending_margin`] as the run's last step, in this very message.
     ///
     /// # Errors
     /// [`SimError::Transport`] when the transport fails, [`SimError::Diverged`] when
@@ -313,6 +353,20 @@ impl<T: Transport> AgentRunner<T> {
             });
         }
         self.step += 1;
+        if !self.ended
+            && let Some(ending) = self.config.core.ending(self.time_of(self.step))
+        {
+            self.ended = true;
+            self.stop_at = self
+                .stop_at
+                .min(self.step.saturating_add(self.config.ending_margin));
+            self.events.push(Event {
+                time: self.time_of(self.step),
+                agent: self.config.index,
+                kind: ending.kind.to_owned(),
+                detail: ending.detail,
+            });
+        }
         self.publish()
     }
 

@@ -62,6 +62,9 @@ pub struct Assembled {
     /// The step of the last instant handed on (by an assembly
     /// [`with_progress`](Assembler::with_progress); 0 otherwise).
     pub last_step: u64,
+    /// Whether an agent's end condition held (an event of the kind
+    /// [`Assembler::ending`] names arrived): the run ended by it.
+    pub ended: bool,
 }
 
 /// Assembles the records of `n` agents into instants for `hooks`.
@@ -75,6 +78,8 @@ pub struct Assembler<'h> {
     totals: Assembled,
     /// The step `h` and the number of steps, to report progress from sample times.
     clock: Option<(f64, u64)>,
+    /// The kind of the events by which agents end the run.
+    ending: Option<&'static str>,
 }
 
 impl std::fmt::Debug for Assembler<'_> {
@@ -112,6 +117,22 @@ impl<'h> Assembler<'h> {
             scratch: Vec::with_capacity(agents),
             totals: Assembled::default(),
             clock: None,
+            ending: None,
+        }
+    }
+
+    /// Events of the kind `kind` mark an agent's end condition (the agents' kind's
+    /// [`crate::kinds::Kind::ending`]): one of them ends the run
+    /// ([`Assembled::ended`]).
+    #[must_use]
+    pub fn ending(mut self, kind: Option<&'static str>) -> Self {
+        self.ending = kind;
+        self
+    }
+
+    fn note(&mut self, e: &Event) {
+        if self.ending.is_some_and(|k| k == e.kind) {
+            self.totals.ended = true;
         }
     }
 
@@ -139,7 +160,10 @@ impl<'h> Assembler<'h> {
                     q.push_back(s);
                 }
             }
-            Record::Event(e) => self.events.push(e),
+            Record::Event(e) => {
+                self.note(&e);
+                self.events.push(e);
+            }
             Record::Done(c) => {
                 if let Some(d) = self.done.get_mut(k) {
                     *d = true;
@@ -216,6 +240,7 @@ impl<'h> Assembler<'h> {
 
     /// An event now (for a runner that holds every agent).
     pub fn event(&mut self, e: Event) {
+        self.note(&e);
         self.events.push(e);
     }
 

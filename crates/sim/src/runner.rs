@@ -119,8 +119,12 @@ impl RunHooks for Fanout<'_> {
 pub struct RunOutcome {
     /// Steps carried out.
     pub steps: u64,
-    /// Whether the run was stopped before its end.
+    /// Whether the run was stopped before its end (cancelled: Ctrl-C, a hook, a
+    /// supervisor's request), not by its kind's end condition.
     pub interrupted: bool,
+    /// Whether the kind's end condition ended the run (a capture, see
+    /// [`crate::stop`]): its agents carried out the steps they agreed on after it held.
+    pub ended: bool,
     /// Sampling instants handed to the hooks.
     pub instants: u64,
     /// Events handed to the hooks.
@@ -130,10 +134,13 @@ pub struct RunOutcome {
 }
 
 impl RunOutcome {
-    fn new(steps: u64, interrupted: bool, a: Assembled) -> Self {
+    /// The outcome of a run that carried out `steps` of `total` steps: interrupted if
+    /// it stopped short of them but not by its kind's end condition.
+    pub(crate) fn new(steps: u64, total: u64, a: Assembled) -> Self {
         Self {
             steps,
-            interrupted,
+            interrupted: steps < total && !a.ended,
+            ended: a.ended,
             instants: a.instants,
             events: a.events,
             counts: a.counts,
@@ -246,6 +253,7 @@ impl Runner {
             hooks,
             self.switch_events(),
         )
+        .ending(self.scenario.kind().ending())
     }
 
     /// [`Runner::assembler`] reporting progress from the instants it assembles (for
@@ -273,6 +281,7 @@ impl Runner {
                 .collect(),
             step: s.step,
             steps: s.steps(),
+            ending_margin: crate::stop::ending_margin(s),
         })
     }
 
@@ -325,16 +334,20 @@ impl Runner {
             .collect();
         let mut alive = vec![true; n];
         let mut samples: Vec<AgentSample> = Vec::with_capacity(n);
-        let mut interrupted = false;
         let mut done = 0;
         let mut assembler = self.assembler(hooks);
         for k in 1..=total {
             if assembler.hooks().cancelled() {
-                interrupted = true;
+                break;
+            }
+            // Every live agent carried out the last step agreed on after an end
+            // condition.
+            let mut live = agents.iter().zip(&alive).filter(|(_, l)| **l);
+            if live.clone().next().is_some() && live.all(|(a, _)| a.stopped()) {
                 break;
             }
             for ((a, live), kill) in agents.iter_mut().zip(&mut alive).zip(&kills) {
-                if !*live {
+                if !*live || a.stopped() {
                     continue;
                 }
                 if *kill == Some(a.steps_done()) {
@@ -382,7 +395,7 @@ impl Runner {
                 });
             }
         }
-        Ok(RunOutcome::new(done, interrupted, assembler.finish()))
+        Ok(RunOutcome::new(done, total, assembler.finish()))
     }
 
     /// Runs the agents on `threads` threads (agents dealt round-robin), each agent in
@@ -436,7 +449,7 @@ impl Runner {
                 .enumerate()
                 .map(|(t, mut group)| {
                     let tx = tx.clone();
-                    scope.spawn(move || -> Result<(), SimError> {
+                    scope.spawn(move || -> Result<u64, SimError> {
                         let send = |k: u32, r: Record| {
                             let _ = tx.send((k, r));
                         };
@@ -448,8 +461,12 @@ impl Runner {
                             if !stop.allows(t, k) {
                                 break;
                             }
+                            let mut live = group.iter().zip(&alive).filter(|(_, l)| **l);
+                            if live.clone().next().is_some() && live.all(|(a, _)| a.stopped()) {
+                                break;
+                            }
                             for (a, live) in group.iter_mut().zip(alive.iter_mut()) {
-                                if !*live {
+                                if !*live || a.stopped() {
                                     continue;
                                 }
                                 let me = a.index();
@@ -479,7 +496,11 @@ impl Runner {
                                 a.finish(None, &mut |r| send(me, r));
                             }
                         }
-                        Ok(())
+                        Ok(group
+                            .iter()
+                            .map(AgentRunner::stop_at)
+                            .min()
+                            .unwrap_or(u64::MAX))
                     })
                 })
                 .collect();
@@ -490,21 +511,26 @@ impl Runner {
                     cancel.store(true, Ordering::Relaxed);
                 }
             }
-            let mut first = Ok(());
+            let mut first = Ok(u64::MAX);
             for (t, h) in handles.into_iter().enumerate() {
                 let r = h
                     .join()
                     .map_err(|_| SimError::AgentThread(u32::try_from(t).unwrap_or(u32::MAX)))
                     .and_then(|r| r);
-                if first.is_ok() {
-                    first = r;
-                }
+                first = match (first, r) {
+                    (Ok(a), Ok(b)) => Ok(a.min(b)),
+                    (Err(e), _) | (_, Err(e)) => Err(e),
+                };
             }
             first
         });
-        result?;
-        let steps = stop.last().map_or(total, |last| last.min(total));
-        Ok(RunOutcome::new(steps, steps < total, assembler.finish()))
+        // The last step agreed on: by a cancellation, or after an end condition.
+        let agreed = result?;
+        let steps = stop
+            .last()
+            .map_or(total, |last| last.min(total))
+            .min(agreed);
+        Ok(RunOutcome::new(steps, total, assembler.finish()))
     }
 }
 

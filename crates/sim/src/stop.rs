@@ -17,8 +17,44 @@
 //!
 //! Either way the agents then end as a finished run ends (final samples, counts), and
 //! the run is the sequential run stopped after `P`, bit for bit.
+//!
+//! # A run that ends at its kind's condition
+//! A kind may end its runs itself (a chaser within the capture radius of the evader,
+//! [`crate::agent::AgentCore::ending`]). The condition is the agent's own, a function
+//! of its state and the messages it heard, so it holds after the same step `k` over
+//! every transport; the agent records the event and proposes `P = k + m` in the
+//! message of that very step, with the margin `m` of [`ending_margin`], a function of
+//! the scenario alone. The proposal travels in the messages as above, and the margin
+//! covers its way through the graph, so every agent knows `P` before it passes it and
+//! every runner — sequential, threaded, over iceoryx2 — ends after the same step
+//! `P`: the run is the same, bit for bit, and ends `m` steps after the condition held
+//! (one step for the two agents of a pursuit). Such a run is not
+//! [`interrupted`](crate::runner::RunOutcome::interrupted): it is
+//! [`ended`](crate::runner::RunOutcome::ended).
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use crate::scenario::Scenario;
+
+/// Steps past the one after which an agent's end condition held that it proposes as
+/// the run's last: enough for the proposal to reach every agent before any passes it.
+///
+/// A proposal in the message of exchange `k` is read at the step that reads exchange
+/// `k`, step `k + 1 + d` under a link delay of `d` steps, after that step's check,
+/// so each hop costs `1 + d` steps; over at most `n − 1` hops that is
+/// `(n − 1)(1 + d)`. Where messages may be dropped, each hop gets 8 steps more, for
+/// a proposal that a lost message holds up (every later message carries it again).
+pub fn ending_margin(scenario: &Scenario) -> u64 {
+    let hops = u64::from(scenario.agent_count()).saturating_sub(1).max(1);
+    let faults = &scenario.faults;
+    let delay = faults
+        .link
+        .iter()
+        .filter_map(|l| l.delay)
+        .fold(faults.delay, u64::max);
+    let drops = faults.drop > 0.0 || faults.link.iter().any(|l| l.drop.is_some_and(|p| p > 0.0));
+    hops * (1 + delay) + if drops { 8 * hops } else { 0 }
+}
 
 /// How the threads of a lockstep run agree on the last step of a cancelled run without
 /// a barrier per step (in-process threads, and agents as threads over iceoryx2).

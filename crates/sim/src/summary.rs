@@ -88,6 +88,20 @@ pub struct AgentFinal {
     pub estimates: Vec<f64>,
 }
 
+/// The end condition that ended a run before its duration (a capture): the event an
+/// agent recorded when it first held.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Ended {
+    /// The event's kind (`"captured"`).
+    pub kind: String,
+    /// When it held \[s\].
+    pub time: f64,
+    /// The agent that saw it.
+    pub agent: u32,
+    /// What it saw.
+    pub detail: String,
+}
+
 /// What a run showed, as written to `--summary FILE.json`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
@@ -103,8 +117,12 @@ pub struct Summary {
     pub step: f64,
     /// Duration asked for \[s\].
     pub duration: f64,
-    /// Whether the run stopped early.
+    /// Whether the run was stopped early (cancelled).
     pub interrupted: bool,
+    /// The kind's end condition, if it held: the run then ended after the steps its
+    /// agents agreed on after it ([`crate::stop`]), or at its duration if that came
+    /// first.
+    pub ended: Option<Ended>,
     /// Counts.
     pub counts: Counts,
     /// Time of the first sampling instant \[s\].
@@ -220,6 +238,9 @@ pub struct SummaryBuilder {
     end: f64,
     layout: Layout,
     head: Head,
+    /// The kind of the events of the end condition, and the first of them.
+    ending: Option<&'static str>,
+    ended: Option<Ended>,
 }
 
 #[derive(Debug)]
@@ -259,6 +280,8 @@ impl SummaryBuilder {
             start: None,
             end: 0.0,
             layout,
+            ending: scenario.kind().ending(),
+            ended: None,
             head: Head {
                 scenario: scenario.name.clone(),
                 kind: scenario.kind().name().to_owned(),
@@ -308,6 +331,7 @@ impl SummaryBuilder {
             step: h.step,
             duration: h.duration,
             interrupted: outcome.interrupted,
+            ended: self.ended.clone().filter(|_| outcome.ended),
             counts: Counts {
                 agents: self.last.len(),
                 edges: h.edges,
@@ -376,5 +400,14 @@ impl RunHooks for SummaryBuilder {
         }
     }
 
-    fn event(&mut self, _event: &Event) {}
+    fn event(&mut self, event: &Event) {
+        if self.ended.is_none() && self.ending.is_some_and(|k| k == event.kind) {
+            self.ended = Some(Ended {
+                kind: event.kind.clone(),
+                time: event.time,
+                agent: event.agent,
+                detail: event.detail.clone(),
+            });
+        }
+    }
 }

@@ -635,7 +635,8 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
 }
 
 /// One line on stdout: the kind's disagreement and rate error (where it has them; its
-/// first metric otherwise), first and last, and when the rate error settled.
+/// first metric otherwise), first and last, when the rate error settled, and the end
+/// condition that ended the run (a capture) with its time.
 fn print_summary(s: &Scenario, sum: &Summary) {
     let layout = s.kind().layout();
     let named = |name: &str| {
@@ -663,6 +664,9 @@ fn print_summary(s: &Scenario, sum: &Summary) {
                 .rate_time
                 .map_or_else(|| "never".to_owned(), |t| format!("{t} s"))
         ));
+    }
+    if let Some(e) = &sum.ended {
+        parts.push(format!("{} at {} s", e.kind, e.time));
     }
     out!("{}: {}", s.name, parts.join(", "));
 }

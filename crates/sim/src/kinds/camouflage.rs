@@ -35,6 +35,12 @@
 //! the message (the previous exchange); between messages it dead-reckons the position
 //! along the velocity. Without a message its command is zero (it holds its course).
 //!
+//! The run ends at capture: after the first step at whose end the chaser is within
+//! `capture_radius` of the evader (as it knows it, the broadcast dead-reckoned), it
+//! records a `captured` event at that time and the pair carries out one step more,
+//! agreed on in their messages (see [`crate::stop`]), whatever the transport; the
+//! summary names the event ([`crate::summary::Summary::ended`]).
+//!
 //! Words: state `x, y, theta` (plane) or `x, y, z, q_w, q_x, q_y, q_z` (space);
 //! command `omega` or `u, v` \[rad/s\]; estimates `cost_low` (the seeker's low-passed
 //! cost; 0 for the evader; none for the analytic laws). The wire message is
@@ -66,7 +72,7 @@ use crate::error::{ScenarioError, SimError};
 use crate::graph::Graph;
 use crate::sample::AgentSample;
 use crate::scenario::{Problems, Scenario};
-use models::{Body, Planar, Spatial, chaser, evader};
+use models::{Body, CAPTURED, Planar, Spatial, chaser, evader};
 
 /// The registry entry of the kind.
 pub const ENTRY: KindEntry = KindEntry {
@@ -537,6 +543,7 @@ impl Kind for CamouflageKind {
         let planar_evader = Self::start2(e);
         let spatial_evader = Self::start3(e);
         let filters = !matches!(self.law, ChaserLaw::Analytic(_));
+        let chase = (c.speed, self.pair.capture_radius);
         let config = |what: &str| SimError::Config(format!("{what}: {}", self.pair.dimension));
         match (k, self.law) {
             (0, ChaserLaw::Seeker(law)) => {
@@ -544,14 +551,14 @@ impl Kind for CamouflageKind {
                 let target = Planar::target(&planar_evader, e.speed);
                 let filter = law.initial_estimate(&own, &target);
                 let plant = Unicycle::try_new(c.speed).map_err(|e| config(&e.to_string()))?;
-                Ok(chaser::<Planar, _, 2>(plant, law, c.speed, own, filter))
+                Ok(chaser::<Planar, _, 2>(plant, law, chase, own, filter))
             }
             (0, ChaserLaw::Analytic(law)) => {
                 let plant = Unicycle::try_new(c.speed).map_err(|e| config(&e.to_string()))?;
                 Ok(chaser::<Planar, _, 2>(
                     plant,
                     law,
-                    c.speed,
+                    chase,
                     Self::start2(c),
                     (),
                 ))
@@ -561,7 +568,7 @@ impl Kind for CamouflageKind {
                 let target = Spatial::target(&spatial_evader, e.speed);
                 let filter = law.initial_estimate(&own, &target);
                 let plant = SpatialVehicle::try_new(c.speed).map_err(|e| config(&e.to_string()))?;
-                Ok(chaser::<Spatial, _, 3>(plant, law, c.speed, own, filter))
+                Ok(chaser::<Spatial, _, 3>(plant, law, chase, own, filter))
             }
             (1, ChaserLaw::Spatial(_)) => {
                 let plant = SpatialVehicle::try_new(e.speed).map_err(|e| config(&e.to_string()))?;
@@ -594,6 +601,10 @@ impl Kind for CamouflageKind {
             capture_radius: self.pair.capture_radius,
             captured: false,
         })
+    }
+
+    fn ending(&self) -> Option<&'static str> {
+        Some(CAPTURED)
     }
 
     fn pose(&self, _k: u32, sample: &AgentSample) -> Pose {

@@ -302,6 +302,12 @@ pub trait Kind: Send + Sync + Debug {
 
     /// Where agent `k` is drawn in a recording at `sample`.
     fn pose(&self, k: u32, sample: &AgentSample) -> Pose;
+
+    /// The kind of the event by which its agents end a run before its duration (their
+    /// end condition, [`AgentCore::ending`]: `"captured"`), if they have one.
+    fn ending(&self) -> Option<&'static str> {
+        None
+    }
 }
 
 /// The parts of a scenario a kind reads besides its own sections.

@@ -25,7 +25,7 @@ use formation_wire::WORDS;
 
 use super::MessageSchema;
 use super::disturbance::Disturbance;
-use crate::agent::AgentCore;
+use crate::agent::{AgentCore, Ending};
 use crate::sample::AgentSample;
 
 /// The plant's state.
@@ -95,6 +95,18 @@ pub trait Model: Send + Sync + Debug + 'static {
 
     /// Appends the estimate words.
     fn estimate_words(&self, estimate: &EstimateOf<Self>, out: &mut Vec<f64>);
+
+    /// The kind's end condition at the state `x` at time `t`, from the neighbours'
+    /// messages `heard` for the last step ([`AgentCore::ending`]). Never, by default.
+    fn ending(
+        &self,
+        t: f64,
+        x: &StateOf<Self>,
+        heard: &[Neighbor<f64, MessageOf<Self>>],
+    ) -> Option<Ending> {
+        let _ = (t, x, heard);
+        None
+    }
 }
 
 /// One agent: its plant, its law, its two state slots and what it heard.
@@ -246,5 +258,10 @@ where
         self.model.state_words(time, &slot.0, &mut out.state);
         self.model.command_words(command, &mut out.command);
         self.model.estimate_words(&slot.1, &mut out.estimates);
+    }
+
+    fn ending(&self, t: f64) -> Option<Ending> {
+        let (x, _) = &self.slots[self.current & 1];
+        self.model.ending(t, x, &self.heard)
     }
 }

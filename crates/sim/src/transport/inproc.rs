@@ -24,9 +24,10 @@ use formation_wire::{StateMessage, WORDS as MESSAGE_WORDS};
 use super::{Transport, TransportError};
 use crate::sample::Event;
 
-/// Words of a slot: agent and kind, schema and length, step, sequence, time, then the
+/// Words of a slot: agent and kind, schema and length, step, sequence, time, the last
+/// step its sender will carry out (the stop agreement of [`crate::stop`]), then the
 /// message words.
-const HEADER: usize = 5;
+const HEADER: usize = 6;
 const WORDS: usize = HEADER + MESSAGE_WORDS;
 
 /// One message in atomic words under a sequence lock: `seq` is 0 before the first
@@ -59,6 +60,7 @@ impl Slot {
             msg.step,
             sequence,
             msg.time.to_bits(),
+            msg.stop,
         ];
         let (head_words, payload_words) = self.words.split_at(HEADER);
         for (word, value) in head_words.iter().zip(head) {
@@ -134,6 +136,7 @@ impl Slot {
         msg.step = self.word(2);
         msg.sequence = self.word(3);
         msg.time = self.real(4);
+        msg.stop = self.word(5);
         let words = self.words.get(HEADER..HEADER + new).unwrap_or(&[]);
         for (x, w) in msg.words.iter_mut().zip(words) {
             *x = f64::from_bits(w.load(Ordering::Relaxed));

@@ -259,6 +259,7 @@ pub fn run_cores(
     RunOutcome {
         steps,
         interrupted: false,
+        ended: done.ended,
         instants: done.instants,
         events: done.events,
         counts: done.counts,

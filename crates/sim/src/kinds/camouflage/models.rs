@@ -13,7 +13,7 @@ use formation_law::{AgentLaw, Manifold, Neighbor, Output, Plant, VectorSpace};
 use formation_so3::nalgebra::{SVector, Vector2, Vector3};
 
 use super::{SCHEMA, TurnSpec};
-use crate::agent::AgentCore;
+use crate::agent::{AgentCore, Ending};
 use crate::kinds::MessageSchema;
 use crate::kinds::disturbance::Disturbance;
 use crate::kinds::vehicle::{Model, Vehicle};
@@ -240,6 +240,8 @@ impl FilterWords for formation_extremum::camouflage::CamouflageFilter<f64> {
 pub struct PursuitModel<L, B, const N: usize> {
     /// Whether the pair records a filter word the evader fills with 0.
     pad_filter: bool,
+    /// The chaser's capture radius \[m\] (none for the evader).
+    capture_radius: Option<f64>,
     law: PhantomData<fn() -> (L, B)>,
 }
 
@@ -247,6 +249,7 @@ impl<L, B, const N: usize> Debug for PursuitModel<L, B, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PursuitModel")
             .field("pad_filter", &self.pad_filter)
+            .field("capture_radius", &self.capture_radius)
             .finish()
     }
 }
@@ -320,13 +323,32 @@ where
             out.push(0.0);
         }
     }
+
+    /// Capture: the chaser within its capture radius of the evader, whose position it
+    /// knows as it steers by it (the last broadcast, dead-reckoned to `t`).
+    fn ending(&self, t: f64, x: &B::State, heard: &[Neighbor<f64, Sighting<N>>]) -> Option<Ending> {
+        let radius = self.capture_radius?;
+        let m = &heard.first()?.message;
+        let evader = m.position + m.velocity * (t - m.time);
+        let distance = (B::position(x) - evader).norm();
+        (distance < radius).then(|| Ending {
+            kind: CAPTURED,
+            detail: format!(
+                "the chaser is {distance:.6} m from the evader, within the capture radius {radius} m"
+            ),
+        })
+    }
 }
 
-/// The chaser: `law` (its target the evader's broadcast) on `plant` at `state`.
+/// The event of a capture.
+pub const CAPTURED: &str = "captured";
+
+/// The chaser: `law` (its target the evader's broadcast) on `plant` at `state`,
+/// ending the run once within `capture_radius` \[m\] of the evader.
 pub fn chaser<B, L, const N: usize>(
     plant: B::Plant,
     law: L,
-    speed: f64,
+    (speed, capture_radius): (f64, f64),
     state: B::State,
     estimate: L::Estimate,
 ) -> Box<dyn AgentCore>
@@ -347,6 +369,7 @@ where
     Box::new(Vehicle::new(
         Arc::new(PursuitModel::<Observing<L, B, N>, B, N> {
             pad_filter: false,
+            capture_radius: Some(capture_radius),
             law: PhantomData,
         }),
         plant,
@@ -376,6 +399,7 @@ pub fn evader<B: Body<N>, const N: usize>(
     Box::new(Vehicle::new(
         Arc::new(PursuitModel::<Plan<B, N>, B, N> {
             pad_filter,
+            capture_radius: None,
             law: PhantomData,
         }),
         plant,

@@ -129,7 +129,7 @@ pub fn run_threads_until(
             .map(|k| {
                 let (links, tx) = (&links, tx.clone());
                 let options = ipc.options(runner);
-                let handle = scope.spawn(move || -> Result<(), SimError> {
+                let handle = scope.spawn(move || -> Result<u64, SimError> {
                     let transport =
                         faulty(runner, IceoryxTransport::connect(options, links, k)?, k)?;
                     let mut agent = AgentRunner::new(runner.agent_config(k)?, transport)?;
@@ -143,7 +143,7 @@ pub fn run_threads_until(
                         },
                     )?;
                     // Dropping the agent closes its node: its neighbours see it gone.
-                    Ok(())
+                    Ok(agent.stop_at())
                 });
                 (k, handle)
             })
@@ -155,37 +155,29 @@ pub fn run_threads_until(
                 cancel.store(true, Ordering::Relaxed);
             }
         }
-        let mut first = Ok(());
+        let mut first = Ok(u64::MAX);
         for (k, h) in handles {
             let r = h
                 .join()
                 .map_err(|_| SimError::AgentThread(k))
                 .and_then(|r| r);
-            if first.is_ok() {
-                first = r;
-            }
+            first = match (first, r) {
+                (Ok(a), Ok(b)) => Ok(a.min(b)),
+                (Err(e), _) | (_, Err(e)) => Err(e),
+            };
         }
         first
     });
     // Every node is closed now: nothing of the run stays in shared memory (best
     // effort; a failure here does not spoil the run).
     let _ = ipc.domain.release();
-    result?;
-    let steps = stop.last().map_or(total, |last| last.min(total));
-    Ok(RunOutcome {
-        steps,
-        interrupted: steps < total,
-        ..outcome(assembler.finish())
-    })
-}
-
-fn outcome(a: crate::assemble::Assembled) -> RunOutcome {
-    RunOutcome {
-        instants: a.instants,
-        events: a.events,
-        counts: a.counts,
-        ..RunOutcome::default()
-    }
+    // The last step agreed on: by a cancellation, or after an end condition.
+    let agreed = result?;
+    let steps = stop
+        .last()
+        .map_or(total, |last| last.min(total))
+        .min(agreed);
+    Ok(RunOutcome::new(steps, total, assembler.finish()))
 }
 
 /// The body of one agent process: connects agent `k`, runs its loop, writes its
@@ -402,10 +394,5 @@ pub fn run_processes(
     // The agents ended after the last step they agreed on (all of them, if no stop was
     // asked for, by the supervisor or by an agent's own signal): the last instant's.
     let steps = assembled.last_step.min(total);
-    let run = RunOutcome {
-        steps,
-        interrupted: steps < total,
-        ..outcome(assembled)
-    };
-    Ok((run, exits))
+    Ok((RunOutcome::new(steps, total, assembled), exits))
 }
