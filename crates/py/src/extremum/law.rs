@@ -17,6 +17,7 @@ use formation_extremum::unicycle::{SourceSeeking, Unicycle};
 use formation_law::integrator::closed_loop_step;
 use formation_law::{AgentLaw, Manifold, Neighbor, Plant};
 use formation_sim::kinds::camouflage::{self, ChaserLaw};
+use formation_sim::kinds::cooperative::LawSpec;
 use formation_sim::kinds::field::SimField;
 use formation_sim::kinds::holonomic_seeker::{self, HolonomicLaw};
 use formation_sim::kinds::{spatial_seeker, unicycle_seeker};

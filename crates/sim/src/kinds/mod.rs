@@ -30,6 +30,7 @@
 
 pub mod attitude;
 pub mod camouflage;
+pub mod cooperative;
 pub mod disturbance;
 pub mod field;
 pub mod holonomic_seeker;

@@ -47,16 +47,14 @@ use std::sync::Arc;
 use formation_extremum::Goal;
 use formation_extremum::sensing::Sensed;
 use formation_extremum::unicycle::{SeekingMessage, SourceSeeking, Unicycle, UnicycleState};
-use formation_law::{AgentLaw, Circle, Manifold, Neighbor};
+use formation_law::{AgentLaw, Circle, Manifold};
 use formation_so3::nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 
+use super::cooperative::{Cooperative, CooperativeSpec, Group};
 use super::field::{FieldSpec, SimField};
 use super::points::{HeadingSpec, PositionSpec};
-use super::seeking::{
-    CooperativeObserver, CostPointSpec, FilterSpec, FormationSpec, GoalSpec, backdrop,
-    cooperative_metrics, graph_of, names, validate_indices,
-};
+use super::seeking::{backdrop, cooperative_metrics, names};
 use super::vehicle::{Model, Vehicle};
 use super::{
     Context, Kind, KindEntry, Layout, MessageSchema, NetworkObserver, Panel, Pose, Word,
@@ -125,140 +123,42 @@ pub enum Law {
     SourceSeeking(SeekingSpec),
 }
 
-/// The gains of [`SourceSeeking`].
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SeekingSpec {
-    /// The heading dither's amplitude `a > 0` \[rad\].
-    pub amplitude: f64,
-    /// Its frequency `ω > 0` \[rad/s\].
-    pub frequency: f64,
-    /// The steering gain `c > 0`.
-    pub steering: f64,
-    /// The damping gain `d ≥ 0`.
-    #[serde(default)]
-    pub damping: f64,
-    /// The sensor's offset `q ≥ 0` \[m\].
-    #[serde(default)]
-    pub sensor_offset: f64,
-    /// The signal filter.
-    pub filter: FilterSpec,
-    /// The formation cost.
-    #[serde(default)]
-    pub formation: FormationSpec,
-    /// Where the formation cost is evaluated.
-    #[serde(default)]
-    pub cost_point: CostPointSpec,
-    /// Maximize or minimize.
-    #[serde(default)]
-    pub goal: GoalSpec,
-    /// `|ω| ≤ turn_limit` \[rad/s\].
-    #[serde(default)]
-    pub turn_limit: Option<f64>,
-}
-
-impl SeekingSpec {
-    /// Agent `k`'s law (`blind`: without a sensor).
-    ///
-    /// # Errors
-    /// The core's message naming the first bad parameter.
-    pub fn law(&self, k: u32, blind: bool) -> Result<SourceSeeking<f64>, String> {
-        let high_pass = match self.filter {
-            FilterSpec::HighPass { cutoff } => cutoff,
-            FilterSpec::Derivative { .. } => 1.0,
-        };
-        let mut b =
-            SourceSeeking::builder(self.amplitude, self.frequency, self.steering, high_pass)
-                .damping(self.damping)
-                .sensor_offset(self.sensor_offset)
-                .goal(self.goal.into())
-                .formation(self.formation.for_agent::<2>(k))
-                .cost_point(self.cost_point.into());
-        if let FilterSpec::Derivative { bandwidth } = self.filter {
-            b = b.derivative(bandwidth);
-        }
-        if blind {
-            b = b.blind();
-        }
-        if let Some(l) = self.turn_limit {
-            b = b.turn_limit(l);
-        }
-        b.build().map_err(|e| e.to_string())
-    }
-}
+/// The gains of [`SourceSeeking`]: one heading dither.
+pub type SeekingSpec = CooperativeSpec<f64>;
 
 type Agent = Sensed<SourceSeeking<f64>, SimField<2>, 2>;
 
 #[derive(Debug)]
 struct SeekerKind {
     agents: SeekerAgents,
-    plant: Unicycle<f64>,
-    laws: Vec<Agent>,
-    formation: FormationSpec,
-    goal: Goal,
+    net: Cooperative<SourceSeeking<f64>, Unicycle<f64>, 2>,
     layout: Layout,
-}
-
-/// The key path of a law parameter named in a core error message.
-fn law_key(message: &str) -> String {
-    let name = message.split(' ').next().unwrap_or("");
-    let key = match name {
-        "high_pass" => "filter.cutoff",
-        "bandwidth" => "filter.bandwidth",
-        "formation_weight" => "formation.weight",
-        "formation_distance" => "formation.distance",
-        "formation_offset" => "formation.offsets",
-        other => other,
-    };
-    format!("law.{key}")
 }
 
 fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError> {
     let spec: Spec = toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
     let Agents::UnicycleSeeker(agents) = spec.agents;
     let Law::SourceSeeking(gains) = spec.law;
-    let mut v = Problems::default();
-    if agents.count == 0 {
-        v.push("agents.count", 0, "at least 1 agent");
-    }
-    agents
-        .position
-        .validate(&mut v, "agents.position", agents.count, 2);
-    agents
-        .heading
-        .validate(&mut v, "agents.heading", agents.count);
-    validate_indices(&mut v, "agents.blind", &agents.blind, agents.count);
-    let plant = Unicycle::try_new(agents.speed);
-    if let Err(e) = &plant {
-        v.push("agents.speed", agents.speed, e.to_string());
-    }
-    gains.formation.validate(&mut v, agents.count, 2);
-    let field = spec.field.build::<2>("field");
-    if let Err((key, value, expected)) = &field {
-        v.push(key, value, expected.clone());
-    }
-    if let Err(e) = gains.law(0, false) {
-        v.push(&law_key(&e), "…", e);
-    }
-    v.finish()?;
-    let (Ok(plant), Ok(field)) = (plant, field) else {
-        return Err(ScenarioError::invalid("agents", "…", "valid parameters"));
+    let group = Group {
+        count: agents.count,
+        speed: agents.speed,
+        position: &agents.position,
+        blind: &agents.blind,
     };
-    let mut laws = Vec::new();
-    for k in 0..agents.count {
-        let law = gains
-            .law(k, agents.blind.contains(&k))
-            .map_err(|e| ScenarioError::invalid(&law_key(&e), "…", e))?;
-        laws.push(Sensed::new(law, field.clone()));
-    }
-    let goal: Goal = gains.goal.into();
-    let layout = layout(&field, goal, agents.count);
+    let heading = |v: &mut Problems| {
+        agents.heading.validate(v, "agents.heading", agents.count);
+    };
+    let net = Cooperative::parse(
+        &group,
+        heading,
+        &gains,
+        &spec.field,
+        Unicycle::try_new(agents.speed),
+    )?;
+    let layout = layout(&net.field(), net.goal, agents.count);
     Ok(Box::new(SeekerKind {
         agents,
-        plant,
-        laws,
-        formation: gains.formation,
-        goal,
+        net,
         layout,
     }))
 }
@@ -320,9 +220,6 @@ impl Kind for SeekerKind {
     }
 
     fn core(&self, k: u32, scenario: &Scenario) -> Result<Box<dyn AgentCore>, SimError> {
-        let Some(agent) = self.laws.get(k as usize) else {
-            return Err(SimError::Config(format!("no agent {k}")));
-        };
         let start = |j: u32| -> UnicycleState<f64> {
             let p = self.agents.position.of(scenario.seed, j, 2);
             let c = |i: usize| p.get(i).copied().unwrap_or(0.0);
@@ -333,25 +230,14 @@ impl Kind for SeekerKind {
         };
         // The filters start at rest on the first reading and the formation cost with
         // the neighbours' first messages (whose innovations are zero at rest).
-        let graph = graph_of(scenario)?;
-        let heard: Vec<Neighbor<f64, SeekingMessage<f64, 2>>> = graph
-            .neighbors(k as usize)
-            .iter()
-            .map(|l| Neighbor {
-                weight: l.weight,
-                message: SeekingMessage {
-                    point: start(l.agent).0 - self.formation.offset::<2>(l.agent),
-                    innovation: 0.0,
-                },
-            })
-            .collect();
+        let (agent, heard) = self.net.first_messages(scenario, k, |j| start(j).0)?;
         let state = start(k);
         let estimate = agent
             .law
             .initial_estimate(&state, agent.reading(&state), &heard);
         Ok(Box::new(Vehicle::new(
             Arc::new(SeekerModel),
-            self.plant,
+            self.net.plant,
             Arc::new(agent.clone()),
             (),
             Disturbance::None,
@@ -363,16 +249,7 @@ impl Kind for SeekerKind {
     }
 
     fn observer(&self, _scenario: &Scenario) -> Box<dyn NetworkObserver> {
-        let field = self
-            .laws
-            .first()
-            .map_or_else(|| SimField::Sum(Arc::from(Vec::new())), |a| a.field.clone());
-        Box::new(CooperativeObserver::new(
-            self.laws.iter().map(|a| a.law).collect(),
-            field,
-            self.formation.clone(),
-            self.goal,
-        ))
+        self.net.observer()
     }
 
     fn pose(&self, _k: u32, sample: &AgentSample) -> Pose {
