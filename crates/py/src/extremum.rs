@@ -537,6 +537,45 @@ impl SeekingLawPy {
         ))
     }
 
+    /// One step of the agent's computer from ``t`` over ``step`` [s]: ``(command,
+    /// estimate)``, the command at ``t`` and the estimates at ``t + step``, integrated
+    /// by RK4 with the state, the reading ``input`` and the neighbours held.
+    #[pyo3(signature = (t, state, input = None, estimate = None, neighbours = None, weights = None, *, step))]
+    #[allow(clippy::too_many_arguments)]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        state: ArrayIn<'py>,
+        input: Option<ArrayIn<'py>>,
+        estimate: Option<ArrayIn<'py>>,
+        neighbours: Option<ArrayIn<'py>>,
+        weights: Option<ArrayIn<'py>>,
+        step: f64,
+    ) -> PyResult<(Array1Py<'py>, Array1Py<'py>)> {
+        let (mv, wv, len) = self::neighbours(neighbours.as_ref(), weights.as_ref())?;
+        let heard: Vec<(f64, &[f64])> = wv
+            .iter()
+            .enumerate()
+            .map(|(k, w)| (*w, mv.get(k * len..(k + 1) * len).unwrap_or(&[])))
+            .collect();
+        let (u, e) = self
+            .agent
+            .step(
+                t,
+                step,
+                &flat(&state).0,
+                &words_of(input.as_ref()),
+                &words_of(estimate.as_ref()),
+                &heard,
+            )
+            .map_err(PyValueError::new_err)?;
+        Ok((
+            Array1::from_vec(u).into_pyarray(py),
+            Array1::from_vec(e).into_pyarray(py),
+        ))
+    }
+
     /// The message the agent broadcasts (a sensing law's carries the reading ``input``).
     #[pyo3(signature = (state, estimate = None, input = None))]
     fn broadcast<'py>(

@@ -133,6 +133,57 @@ def test_a_failing_callable_is_raised_after_the_run():
         law.run(es.Field.from_callable(broken, 2), [0.0, 0.0], duration=1.0, step=0.01)
 
 
+def test_one_step_of_an_agent_is_rk4_on_its_estimates_with_the_reading_held():
+    dither = es.Dither(x=es.tone(0.1, 20.0), y=es.tone(0.1, 20.0, waveform="cosine"))
+    law = es.GradientSeeker(gain=1.0, dither=dither, high_pass=1.0, tracking=5.0)
+    x, y, t, h = np.array([0.2, -0.1]), [0.7], 0.3, 0.01
+    e = law.initial_estimate(x, [0.5])
+    u, e1 = law.step(t, x, y, e, step=h)
+    # the command is the law's at the start of the step
+    np.testing.assert_array_equal(u, law.output(t, x, y, e)[0])
+    # the estimates move by classic RK4, the state and the reading held
+    rate = lambda s, est: law.output(s, x, y, est)[1]  # noqa: E731
+    k1 = rate(t, e)
+    k2 = rate(t + h / 2, e + h / 2 * k1)
+    k3 = rate(t + h / 2, e + h / 2 * k2)
+    k4 = rate(t + h, e + h * k3)
+    np.testing.assert_allclose(e1, e + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), rtol=0, atol=1e-14)
+    with pytest.raises(ValueError, match="step"):
+        law.step(t, x, y, e, step=0.0)
+    with pytest.raises(ValueError, match="state must have 2 words"):
+        law.step(t, [0.0], y, e, step=h)
+
+
+def test_an_agent_stepped_once_per_reading_finds_the_source():
+    # GIVEN a vehicle ẋ = u whose computer reads the field once per step of 5 ms
+    field = thesis_field()
+    dither = es.Dither(x=es.tone(0.1, 20.0), y=es.tone(0.1, 20.0, waveform="cosine"))
+    law = es.GradientSeeker(gain=1.0, dither=dither, high_pass=1.0, tracking=5.0)
+    x, h = np.array([0.0, 0.1]), 0.005
+    e = law.initial_estimate(x, [field.value(x)])
+    # WHEN it steps 30 s, one call per reading
+    for k in range(6000):
+        u, e = law.step(k * h, x, [field.value(x)], e, step=h)
+        x = x + h * u
+    # THEN its estimate and the vehicle are at the maximum
+    np.testing.assert_allclose(e[:2], [1.0, 1.0], atol=0.02)
+    np.testing.assert_allclose(x, [1.0, 1.0], atol=0.2)
+    # AND a Newton seeker's step keeps its Hessian estimate and inverse symmetric
+    newton = es.NewtonSeeker(
+        gain=0.5,
+        dither=es.Dither(x=es.tone(0.1, 50.0), y=es.tone(0.1, 70.0)),
+        hessian_cutoff=0.5,
+        riccati_rate=2.0,
+        inverse_scale=0.5,
+        high_pass=0.5,
+    )
+    e = newton.initial_estimate([0.7, 0.6], [0.3])
+    _, e = newton.step(0.1, [0.7, 0.6], [0.3], e, step=0.01)
+    names = newton.names["estimate"]
+    assert e[names.index("h_xy")] == e[names.index("h_yx")]
+    assert e[names.index("gamma_xy")] == e[names.index("gamma_yx")]
+
+
 def test_the_unicycle_law_steps_on_words_and_circles_at_the_averaged_orbit():
     law = es.SourceSeeking(
         amplitude=1.0, frequency=60.0, steering=10.0, damping=300.0, sensor_offset=0.1, high_pass=1.0

@@ -406,6 +406,17 @@ class SeekingLaw:
         neighbours: Optional[npt.ArrayLike] = None,
         weights: Optional[npt.ArrayLike] = None,
     ) -> Tuple[_F, _F]: ...
+    def step(
+        self,
+        t: float,
+        state: npt.ArrayLike,
+        input: Optional[npt.ArrayLike] = None,
+        estimate: Optional[npt.ArrayLike] = None,
+        neighbours: Optional[npt.ArrayLike] = None,
+        weights: Optional[npt.ArrayLike] = None,
+        *,
+        step: float,
+    ) -> Tuple[_F, _F]: ...
     def broadcast(
         self,
         state: npt.ArrayLike,

@@ -16,8 +16,10 @@ The same laws, fields and dithers as the simulator's seeking kinds, from Python:
   :class:`CamouflageSeeker`, :class:`SpatialCamouflageSeeker` (Fig. 4.18, 4.22) and
   :class:`CamouflageChaser` (4.139), (4.142). Each is built from the ``[law]`` table a
   scenario has (``law.spec``), evaluates its command on flat word arrays named by
-  ``law.names`` (the simulator's word order), and runs one vehicle closed loop in a
-  field (:meth:`Law.run`, the field read at every Runge–Kutta stage).
+  ``law.names`` (the simulator's word order), steps one agent's computer at a time
+  (:meth:`Law.step`: state and measured value in, command and next estimates out),
+  and runs one vehicle closed loop in a field (:meth:`Law.run`, the field read at
+  every Runge–Kutta stage).
 
 Networks of seekers and the bundled scenarios of the chapter run through
 :func:`formation.sim.run` (a scenario dict takes ``field.spec`` and ``law.spec``).
@@ -277,6 +279,43 @@ class Law:
         """``(command, estimate_rate)`` at time ``t`` [s]; ``neighbours`` ``(M, L)``
         messages with their ``weights`` ``(M,)``."""
         return self._native.output(t, state, input, estimate, neighbours, weights)
+
+    def step(
+        self,
+        t: float,
+        state: npt.ArrayLike,
+        input: Optional[npt.ArrayLike] = None,
+        estimate: Optional[npt.ArrayLike] = None,
+        neighbours: Optional[npt.ArrayLike] = None,
+        weights: Optional[npt.ArrayLike] = None,
+        *,
+        step: float,
+    ) -> Tuple[Array, Array]:
+        """One step of the agent's computer from ``t`` over ``step`` [s]:
+        ``(command, estimate)``, the command to apply from ``t`` on and the estimates at
+        ``t + step``, integrated by RK4 with the ``state``, the measured ``input`` and
+        the ``neighbours`` held over the step — what a vehicle that samples its sensor
+        every ``step`` seconds runs, one agent at a time.
+
+        Examples
+        --------
+        A holonomic vehicle ``ẋ = u`` (integrated here by Euler's rule) that reads the
+        field once per step:
+
+        >>> import numpy as np
+        >>> from formation import extremum as es
+        >>> field = es.Field.quadratic(centre=[1.0, 1.0], hessian=[[-2.0, 0.0], [0.0, -2.4]], value=1.0)
+        >>> dither = es.Dither(x=es.tone(0.1, 20.0), y=es.tone(0.1, 20.0, waveform="cosine"))
+        >>> law = es.GradientSeeker(gain=1.0, dither=dither, high_pass=1.0, tracking=5.0)
+        >>> x, h = np.array([0.0, 0.1]), 0.005
+        >>> e = law.initial_estimate(x, [field.value(x)])
+        >>> for k in range(6000):
+        ...     u, e = law.step(k * h, x, [field.value(x)], e, step=h)
+        ...     x = x + h * u
+        >>> bool(abs(e[:2] - [1.0, 1.0]).max() < 0.05)
+        True
+        """
+        return self._native.step(t, state, input, estimate, neighbours, weights, step=step)
 
     def broadcast(
         self,

@@ -14,7 +14,7 @@ use formation_extremum::newton::NewtonSeeker;
 use formation_extremum::sensing::{Sensed, SensingLaw};
 use formation_extremum::spatial::{SpatialSourceSeeking, SpatialVehicle};
 use formation_extremum::unicycle::{SourceSeeking, Unicycle};
-use formation_law::integrator::closed_loop_step;
+use formation_law::integrator::{closed_loop_step, rk4_with};
 use formation_law::{AgentLaw, Manifold, Neighbor, Plant};
 use formation_sim::kinds::camouflage::{self, ChaserLaw};
 use formation_sim::kinds::cooperative::LawSpec;
@@ -84,6 +84,23 @@ pub trait Agent: Send + Sync {
     fn output(
         &self,
         t: f64,
+        state: &[f64],
+        input: &[f64],
+        estimate: &[f64],
+        heard: &[(f64, &[f64])],
+    ) -> Result<(Vec<f64>, Vec<f64>), String>;
+    /// One step of the agent's computer from `t` over `h` \[s\]: the command at `t`
+    /// and the estimates at `t + h`, integrated by RK4 with the state, the input and
+    /// the neighbours' messages held over the step (what a vehicle that samples its
+    /// sensor every `h` runs).
+    ///
+    /// # Errors
+    /// As [`Agent::output`]; a message naming `step` unless `h` is finite and
+    /// positive.
+    fn step(
+        &self,
+        t: f64,
+        h: f64,
         state: &[f64],
         input: &[f64],
         estimate: &[f64],
@@ -199,7 +216,7 @@ where
     L: AgentLaw<f64> + Send + Sync,
     L::State: Words,
     L::Input: Words,
-    L::Estimate: Words,
+    L::Estimate: Words + Manifold<f64, Tangent = L::Estimate>,
     L::Message: Words,
     L::Command: Words,
 {
@@ -225,6 +242,33 @@ where
         let n = heard::<L::Message>(neighbours)?;
         let out = self.law.output(t, &x, &u, &e, &n);
         Ok((words(&out.command), words(&out.estimate_rate)))
+    }
+
+    fn step(
+        &self,
+        t: f64,
+        h: f64,
+        state: &[f64],
+        input: &[f64],
+        estimate: &[f64],
+        neighbours: &[(f64, &[f64])],
+    ) -> Result<(Vec<f64>, Vec<f64>), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("step = {h}: expected a finite step > 0 in s"));
+        }
+        if !t.is_finite() {
+            return Err(format!("t = {t}: expected a finite time in s"));
+        }
+        let x = read::<L::State>("state", state, true)?;
+        let u = read::<L::Input>("input", input, false)?;
+        let e = read::<L::Estimate>("estimate", estimate, true)?;
+        let n = heard::<L::Message>(neighbours)?;
+        let (mut next, command) = rk4_with(&e, t, h, |t, e| {
+            let out = self.law.output(t, &x, &u, e, &n);
+            (out.estimate_rate, out.command)
+        });
+        self.law.constrain(&mut next);
+        Ok((words(&command), words(&next)))
     }
 
     fn broadcast(
