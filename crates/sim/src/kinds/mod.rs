@@ -30,6 +30,7 @@
 
 pub mod attitude;
 pub mod camouflage;
+pub mod cooperative;
 pub mod disturbance;
 pub mod field;
 pub mod holonomic_seeker;
@@ -115,7 +116,7 @@ pub enum Panel {
     },
     /// A network metric (by index into [`Layout::metrics`]) against time.
     Metric(usize),
-    /// The agents' paths in a plane, one line per agent.
+    /// The agents' paths in a plane, one line per agent, at one scale on both axes.
     Plane {
         /// The panel's title.
         title: String,
@@ -126,8 +127,9 @@ pub enum Panel {
         /// The axis label of both coordinates, unit included.
         label: String,
     },
-    /// The agents' paths in a plane of any two coordinates, each axis labelled, over
-    /// the contour lines of a map if one is given (the field their sensors read).
+    /// The agents' paths in a plane of any two coordinates of one unit, each axis
+    /// labelled, at one scale on both axes, over the contour lines of a map if one is
+    /// given (the field their sensors read).
     Map {
         /// The panel's title.
         title: String,
@@ -301,6 +303,12 @@ pub trait Kind: Send + Sync + Debug {
 
     /// Where agent `k` is drawn in a recording at `sample`.
     fn pose(&self, k: u32, sample: &AgentSample) -> Pose;
+
+    /// The kind of the event by which its agents end a run before its duration (their
+    /// end condition, [`AgentCore::ending`]: `"captured"`), if they have one.
+    fn ending(&self) -> Option<&'static str> {
+        None
+    }
 }
 
 /// The parts of a scenario a kind reads besides its own sections.
