@@ -14,6 +14,7 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand, ValueEnum};
 use formation_sim::output::{Output, check_distinct};
 use formation_sim::plot::{self, PlotOptions};
+use formation_sim::record::RecordErrorKind;
 use formation_sim::runner::RunHooks;
 use formation_sim::scenario::{ALIASES, BUNDLED, bundled};
 use formation_sim::session::{Exchange, Session};
@@ -36,7 +37,7 @@ macro_rules! out {
 #[command(
     name = "formation",
     version,
-    about = "Formation-control scenarios: run, validate, list, sweep"
+    about = "Formation-control scenarios: run, validate, list, sweep, recover recordings"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -134,6 +135,15 @@ enum Command {
         #[arg(long, value_name = "FILE.toml")]
         out: Option<PathBuf>,
     },
+    /// Rewrite a recording cut short (a killed run, a power loss) into a finished,
+    /// indexed one holding its every complete chunk.
+    Recover {
+        /// The damaged recording.
+        file: PathBuf,
+        /// The recovered recording (default: `NAME.recovered.mcap` beside the input).
+        #[arg(short, long, value_name = "OUT.mcap")]
+        out: Option<PathBuf>,
+    },
     /// Run a scenario over many seeds and tabulate convergence.
     Sweep {
         /// Scenario file or bundled name.
@@ -224,6 +234,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Validate { scenario } => validate(&scenario),
+        Command::Recover { file, out } => recover(&file, out),
         Command::Sweep {
             scenario,
             seeds,
@@ -339,6 +350,28 @@ fn validate(source: &str) -> Result<(), Failure> {
         s.steps(),
         s.step
     );
+    Ok(())
+}
+
+/// `formation recover`: exit 2 if the input is missing or not an MCAP file.
+fn recover(file: &Path, out: Option<PathBuf>) -> Result<(), Failure> {
+    if !file.is_file() {
+        return Err(fail(2, format!("{}: no such file", file.display())));
+    }
+    let out = out.unwrap_or_else(|| file.with_extension("recovered.mcap"));
+    let out = Output::new("--out", &out).map_err(|e| fail(2, e.to_string()))?;
+    check_distinct(&[&out], Some(file)).map_err(|e| fail(2, e.to_string()))?;
+    let kept = formation_sim::record::recover(file, out.partial()).map_err(|e| {
+        let _ = std::fs::remove_file(out.partial());
+        let code = if matches!(e.kind, RecordErrorKind::Mcap(_)) {
+            2
+        } else {
+            1
+        };
+        fail(code, e.to_string())
+    })?;
+    out.commit().map_err(|e| fail(1, e.to_string()))?;
+    out!("{}: {kept} of {}", out.path().display(), file.display());
     Ok(())
 }
 

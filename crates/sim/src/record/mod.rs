@@ -24,7 +24,8 @@
 //! that is never called, when the recorder is dropped — also while unwinding from a
 //! panic or after an early stop on Ctrl-C (see [`interrupt_flag`]).
 //!
-//! [`read`] turns a recording back into a [`RunLog`](crate::sample::RunLog).
+//! [`read`] turns a recording back into a [`RunLog`](crate::sample::RunLog); [`recover`]
+//! rewrites a recording cut short (a killed process, a power loss) into a finished one.
 //!
 //! # Examples
 //! ```
@@ -53,6 +54,7 @@ mod interrupt;
 mod message;
 mod read;
 mod recorder;
+mod recover;
 
 pub use error::{RecordError, RecordErrorKind, Result};
 pub use interrupt::interrupt_flag;
@@ -63,6 +65,7 @@ pub use read::{Recording, read, read_recording};
 pub use recorder::{
     Compression, PoseFn, RecordLayout, RecordOptions, RecordStats, Recorder, write,
 };
+pub use recover::{Recovered, recover};
 
 /// Topic of the network metrics.
 pub const NETWORK_TOPIC: &str = "/network";
