@@ -333,6 +333,16 @@ pub enum SimError {
     /// An agent thread panicked.
     #[error("agent thread {0} panicked")]
     AgentThread(u32),
+    /// Every agent of the run failed (none started, or none ran to its end): there is
+    /// no run to report.
+    #[error("all {agents} agents failed: {reason}")]
+    AgentsFailed {
+        /// Number of agents.
+        agents: u32,
+        /// How the first of them failed (its exit status and its last line of error
+        /// output).
+        reason: String,
+    },
     /// A feature this build does not have.
     #[error("{0}")]
     Unavailable(String),

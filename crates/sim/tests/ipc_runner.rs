@@ -88,3 +88,41 @@ fn tree13_scenario_is_bit_identical_in_process_threads_and_processes() {
     assert_eq!(back.agents.len(), 13);
     assert_eq!(back, inproc.log);
 }
+
+#[test]
+fn a_process_run_whose_every_agent_fails_to_start_is_an_error_with_the_reason() {
+    use formation_sim::SimError;
+    use formation_sim::session::{Exchange, Session};
+    let scenario = Scenario::from_toml(bundled(TREE).unwrap()).unwrap();
+    let ipc = IpcRun::new(Domain::unique("fmt_rfail").unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    let (prefix, run) = (ipc.domain.prefix().to_owned(), ipc.run.clone());
+    // Every agent is started with a scenario it cannot load: each exits at once.
+    let exchange = Exchange::Iceoryx2Processes {
+        ipc,
+        dir: dir.path().to_path_buf(),
+        timeout: Duration::from_secs(60),
+        command: Box::new(move |k, log| {
+            let mut c = Command::new(env!("CARGO_BIN_EXE_formation"));
+            c.arg("agent")
+                .arg("no_such_scenario")
+                .args(["--agent", &k.to_string()])
+                .args(["--domain", &prefix])
+                .args(["--run", &run])
+                .arg("--log")
+                .arg(log);
+            c
+        }),
+    };
+    let err = Session::new(scenario).unwrap().run(&exchange).unwrap_err();
+    let SimError::AgentsFailed { agents, reason } = &err else {
+        panic!("{err:?}");
+    };
+    assert_eq!(*agents, 13);
+    let text = err.to_string();
+    assert!(text.contains("all 13 agents failed"), "{text}");
+    assert!(reason.contains("exit status: 2"), "{reason}");
+    assert!(reason.contains("no_such_scenario"), "{reason}");
+    // Nothing is left in the directory of the agents' logs.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

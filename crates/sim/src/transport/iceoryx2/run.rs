@@ -300,6 +300,61 @@ fn log_error(e: crate::supervisor::SupervisorError) -> SimError {
     SimError::Transport(TransportError::Backend(e.to_string()))
 }
 
+/// The agent processes that failed, each with how ([`failure_of`]); the error files are
+/// removed. Every agent failed: [`SimError::AgentsFailed`] (the logs are removed too).
+fn failures(
+    exits: &[AgentExit],
+    errors: &[PathBuf],
+    logs: &[PathBuf],
+) -> Result<Vec<(u32, String)>, SimError> {
+    let failures: Vec<(u32, String)> = exits
+        .iter()
+        .filter(|e| !e.succeeded() && e.status.and_then(|s| s.code()) != Some(KILLED_EXIT))
+        .map(|e| (e.agent, failure_of(e, errors.get(e.agent as usize))))
+        .collect();
+    for err in errors {
+        let _ = std::fs::remove_file(err);
+    }
+    if let Some((agent, why)) = failures.first()
+        && failures.len() == exits.len()
+    {
+        for log in logs {
+            let _ = std::fs::remove_file(log);
+        }
+        return Err(SimError::AgentsFailed {
+            agents: u32::try_from(exits.len()).unwrap_or(u32::MAX),
+            reason: format!("agent {agent}: {why}"),
+        });
+    }
+    Ok(failures)
+}
+
+/// How an agent process failed: its status, its run time and the last line of its
+/// error output (`err`), if it wrote any.
+fn failure_of(e: &AgentExit, err: Option<&PathBuf>) -> String {
+    let status = e
+        .status
+        .map_or_else(|| "killed".to_owned(), |s| s.to_string());
+    let said = err
+        .and_then(|p| std::fs::read(p).ok())
+        .map(|bytes| {
+            // The last line is the error; the file may hold a long log before it.
+            let tail = &bytes[bytes.len().saturating_sub(4096)..];
+            String::from_utf8_lossy(tail)
+                .lines()
+                .rev()
+                .find(|l| !l.trim().is_empty())
+                .map(|l| l.trim().to_owned())
+                .unwrap_or_default()
+        })
+        .unwrap_or_default();
+    if said.is_empty() {
+        format!("{status} after {:?}", e.elapsed)
+    } else {
+        format!("{status} after {:?}: {said}", e.elapsed)
+    }
+}
+
 /// Launches one process per agent (`command(k, log)` builds agent `k`'s command line,
 /// which must end up in [`run_agent_process`] with the same [`IpcRun`]), supervises
 /// them (at most `timeout`), then hands their logs, read as they were written, to the
@@ -308,7 +363,10 @@ fn log_error(e: crate::supervisor::SupervisorError) -> SimError {
 /// in shared memory unless another run still uses it.
 ///
 /// # Errors
-/// [`SimError::Transport`] if a process cannot be started or a log not read.
+/// [`SimError::Transport`] if a process cannot be started or a log not read,
+/// [`SimError::AgentsFailed`] if every agent process failed (the reason of the first:
+/// its exit status and its last line of error output). A run in which only some fail
+/// goes on without them, each failure an `agent_exit` event.
 pub fn run_processes(
     runner: &Runner,
     ipc: &IpcRun,
@@ -322,10 +380,20 @@ pub fn run_processes(
     let logs: Vec<PathBuf> = (0..n)
         .map(|k| dir.join(format!("{}-agent-{k}.log", ipc.run)))
         .collect();
+    // Each agent's error output goes to a file beside its log, so that a failure can
+    // say why.
+    let errors: Vec<PathBuf> = logs.iter().map(|l| l.with_extension("err")).collect();
     let commands = logs
         .iter()
+        .zip(&errors)
         .zip(0..n)
-        .map(|(log, k)| (k, command(k, log)))
+        .map(|((log, err), k)| {
+            let mut c = command(k, log);
+            if let Ok(f) = std::fs::File::create(err) {
+                c.stderr(f);
+            }
+            (k, c)
+        })
         .collect();
     let request = stop_request(dir, &ipc.run);
     let _ = std::fs::remove_file(&request);
@@ -352,24 +420,16 @@ pub fn run_processes(
     // Removes killed agents' stale nodes and, the domain then empty, its management
     // segment (best effort; a failure here does not spoil the run).
     let _ = ipc.domain.release();
+    let failures = failures(&exits, &errors, &logs)?;
     let mut assembler = runner.assembler_with_progress(hooks);
     let mut readers: Vec<Option<AgentLogReader>> =
         logs.iter().map(|p| AgentLogReader::open(p).ok()).collect();
-    for e in exits.iter().filter(|e| !e.succeeded()) {
-        if e.status.and_then(|s| s.code()) == Some(KILLED_EXIT) {
-            continue;
-        }
+    for (agent, why) in failures {
         assembler.event(Event {
             time: 0.0,
-            agent: e.agent,
+            agent,
             kind: "agent_exit".to_owned(),
-            detail: format!(
-                "the process of agent {} ended abnormally ({}) after {:?}",
-                e.agent,
-                e.status
-                    .map_or_else(|| "killed".to_owned(), |s| s.to_string()),
-                e.elapsed
-            ),
+            detail: format!("the process of agent {agent} ended abnormally: {why}"),
         });
     }
     // Pull from each log until it has a sample waiting or has ended, then let the
