@@ -4,6 +4,8 @@ import json
 import os
 import shutil
 import subprocess
+import sys
+import textwrap
 import tomllib
 from pathlib import Path
 
@@ -193,6 +195,35 @@ def test_bad_scenarios_raise_scenario_error_naming_the_key(fig36_text):
     with pytest.raises(formation.ScenarioError):
         sim.run("name = 3\nthis is not toml = =")
     assert issubclass(formation.ScenarioError, ValueError)
+
+
+def test_validate_of_a_tracking_scenario_of_1e8_seconds_returns_at_once():
+    """Nothing proportional to the run's length is built by validate: a tracking run of
+    10^8 s (10^11 steps) validates (or is refused with a ScenarioError naming the
+    duration) in seconds and little memory. In a subprocess: an abort would end it,
+    not the test session."""
+    code = textwrap.dedent(
+        """
+        import resource, time, tomllib
+        import formation
+        from formation import sim
+        for name in ["tracking_fuel_depletion", "tracking_moving_mass"]:
+            d = tomllib.loads(sim.scenario_text(name))
+            d["duration"] = 1e8
+            started = time.monotonic()
+            try:
+                sim.validate(d)
+            except formation.ScenarioError as e:
+                assert "duration" in str(e), e
+            assert time.monotonic() - started < 30, name
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        assert peak < 1_000_000, f"peak memory {peak} KiB"
+        """
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=False
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr)
 
 
 def test_unknown_scenario_names_and_types_raise():
