@@ -16,6 +16,8 @@ pub struct Problem {
     pub value: String,
     /// What was expected there.
     pub expected: String,
+    /// The known key or name nearest to a misspelled one, if one is near enough.
+    pub suggestion: Option<String>,
 }
 
 impl fmt::Display for Problem {
@@ -24,7 +26,16 @@ impl fmt::Display for Problem {
             f,
             "{}: {}, expected {}",
             self.path, self.value, self.expected
-        )
+        )?;
+        did_you_mean(f, self.suggestion.as_deref())
+    }
+}
+
+/// ` (did you mean `x`?)`, or nothing.
+fn did_you_mean(f: &mut fmt::Formatter<'_>, suggestion: Option<&str>) -> fmt::Result {
+    match suggestion {
+        Some(s) => write!(f, " (did you mean `{s}`?)"),
+        None => Ok(()),
     }
 }
 
@@ -40,6 +51,8 @@ pub enum ScenarioError {
         line: usize,
         /// The parser's message (it names the value and the expected type or keys).
         message: String,
+        /// For an unknown key or name, the known one nearest to it (if near enough).
+        suggestion: Option<String>,
     },
     /// Parsed, but values break the rules: every problem found.
     Invalid(Vec<Problem>),
@@ -58,6 +71,8 @@ pub enum ScenarioError {
         value: String,
         /// Why.
         reason: String,
+        /// The known kind nearest to the one named (if near enough).
+        suggestion: Option<String>,
     },
 }
 
@@ -70,13 +85,15 @@ impl fmt::Display for ScenarioError {
                 path,
                 line,
                 message,
+                suggestion,
             } => {
                 let at = if path.is_empty() {
                     String::from("(top level)")
                 } else {
                     path.clone()
                 };
-                write!(f, "{at}: {message} (line {line})")
+                write!(f, "{at}: {message} (line {line})")?;
+                did_you_mean(f, suggestion.as_deref())
             }
             Self::Invalid(problems) => {
                 for (k, p) in problems.iter().enumerate() {
@@ -92,7 +109,11 @@ impl fmt::Display for ScenarioError {
                 path,
                 value,
                 reason,
-            } => write!(f, "{path}: \"{value}\", {reason}"),
+                suggestion,
+            } => {
+                write!(f, "{path}: \"{value}\", {reason}")?;
+                did_you_mean(f, suggestion.as_deref())
+            }
         }
     }
 }
@@ -104,7 +125,19 @@ impl ScenarioError {
             path: path.to_owned(),
             value: value.to_string(),
             expected: expected.into(),
+            suggestion: None,
         }])
+    }
+
+    /// The first suggestion of the error ("did you mean …?"), if it has one.
+    pub fn suggestion(&self) -> Option<&str> {
+        match self {
+            Self::Parse { suggestion, .. } | Self::Unsupported { suggestion, .. } => {
+                suggestion.as_deref()
+            }
+            Self::Invalid(problems) => problems.iter().find_map(|p| p.suggestion.as_deref()),
+            Self::Rejected { .. } => None,
+        }
     }
 
     /// Converts a `toml` error, locating the key path of its span in `text`.
@@ -129,10 +162,12 @@ impl ScenarioError {
             }
             Err(_) => (String::new(), line),
         };
+        let suggestion = crate::scenario::suggest::from_message(&message);
         Self::Parse {
             path,
             line,
             message,
+            suggestion,
         }
     }
 }

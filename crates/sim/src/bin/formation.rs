@@ -134,6 +134,13 @@ enum Command {
         #[arg(long, value_name = "FILE.toml")]
         out: Option<PathBuf>,
     },
+    /// Print the JSON Schema of scenario files (for TOML editors: a first line
+    /// `#:schema path/to/scenario.schema.json`), or the scenario reference page.
+    Schema {
+        /// The reference page (Markdown: every key, type, default, unit, equation).
+        #[arg(long)]
+        reference: bool,
+    },
     /// Run a scenario over many seeds and tabulate convergence.
     Sweep {
         /// Scenario file or bundled name.
@@ -224,6 +231,15 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Validate { scenario } => validate(&scenario),
+        Command::Schema { reference } => {
+            use formation_sim::scenario::{reference, schema};
+            if reference {
+                print!("{}", reference::reference_markdown());
+            } else {
+                print!("{}", schema::scenario_schema_text());
+            }
+            Ok(())
+        }
         Command::Sweep {
             scenario,
             seeds,

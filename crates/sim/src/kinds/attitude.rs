@@ -6,12 +6,13 @@ use std::f64::consts::PI;
 use formation_so3::SO3;
 use formation_so3::nalgebra::{Quaternion, Vector3};
 use rand::RngExt;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::{MAX_AGENTS, Problems, Purpose, in_ball, stream, uniform_so3, unit_vector};
 
 /// Initial attitudes.
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AttitudeSpec {
     /// Every agent at the identity.
@@ -44,7 +45,7 @@ pub enum AttitudeSpec {
 }
 
 /// Initial body rates \[rad/s\].
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RateSpec {
     /// Every agent at rest.

@@ -54,7 +54,8 @@ use formation_extremum::spatial::{SpatialVehicle, heading as spatial_heading};
 use formation_extremum::unicycle::Unicycle;
 use formation_law::{Certificate, Circle};
 use formation_so3::nalgebra::{UnitQuaternion, Vector2, Vector3};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::seeking::names;
 use super::{
@@ -72,6 +73,7 @@ use models::{Body, Planar, Spatial, chaser, evader};
 pub const ENTRY: KindEntry = KindEntry {
     name: "camouflage",
     keys: &["agents", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -86,13 +88,13 @@ pub const SCHEMA: MessageSchema = MessageSchema {
     check: any_content,
 };
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     Camouflage(Pair),
@@ -107,11 +109,12 @@ fn capture() -> f64 {
 }
 
 /// The chaser and the evader (`[agents]`, `kind = "camouflage"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Pair {
     /// 2 (the plane) or 3 (space).
     #[serde(default = "two")]
+    #[schemars(range(min = 2, max = 3))]
     pub dimension: usize,
     /// The distance counted as capture \[m\].
     #[serde(default = "capture")]
@@ -123,7 +126,7 @@ pub struct Pair {
 }
 
 /// One vehicle of the pair.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleSpec {
     /// Its speed \[m/s\].
@@ -142,7 +145,7 @@ pub struct VehicleSpec {
 }
 
 /// One turning rate of the evader's plan, `u(t) = bias + amplitude sin(frequency t + phase)`.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TurnSpec {
     /// \[rad/s\].
@@ -168,7 +171,7 @@ impl TurnSpec {
 }
 
 /// One value, or one per dither (space).
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(untagged)]
 pub enum OneOrTwo {
     /// One value.
@@ -178,7 +181,7 @@ pub enum OneOrTwo {
 }
 
 /// The chaser's robust term of the analytic laws.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RobustnessSpec {
     /// None.
@@ -200,7 +203,7 @@ pub enum RobustnessSpec {
 }
 
 /// The chaser's law.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Law {
     /// Extremum seeking on the camouflage cost.
@@ -210,8 +213,10 @@ pub enum Law {
         /// `ω` \[rad/s\] (`[ω₁, ω₂]` in space).
         frequency: OneOrTwo,
         /// `k > 0`.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
         /// `h > 0` \[rad/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         high_pass: f64,
         /// The cost (default: `index` in the plane, `approach` in space).
         #[serde(default)]
@@ -220,6 +225,7 @@ pub enum Law {
     /// The analytic laws (4.139), (4.142) (plane only).
     Analytic {
         /// `k₁ > 0` \[1/m\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
         /// The robust term.
         robustness: RobustnessSpec,
@@ -227,7 +233,7 @@ pub enum Law {
 }
 
 /// The camouflage cost a seeker descends.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CostSpec {
     /// `I = 1 − P²`.

@@ -38,12 +38,13 @@ use std::sync::Arc;
 use formation_extremum::Goal;
 use formation_extremum::field::{Field, Gaussian, Grid, Quadratic};
 use formation_so3::nalgebra::{SMatrix, SVector};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::Problems;
 
 /// A `[field]` section as written.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FieldSpec {
     /// `f* + ½ (p − p*)ᵀ H (p − p*)` with a symmetric Hessian `H`.
@@ -86,7 +87,7 @@ pub enum FieldSpec {
 }
 
 /// Nested arrays of numbers (a grid's values).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(untagged)]
 pub enum Nested {
     /// A value.
@@ -363,7 +364,7 @@ mod tests {
     use super::*;
 
     fn parse(text: &str) -> FieldSpec {
-        #[derive(Deserialize)]
+        #[derive(Deserialize, Serialize, JsonSchema)]
         struct S {
             field: FieldSpec,
         }

@@ -82,6 +82,7 @@ pub use spec::{DitherSpec, HolonomicAgents, HolonomicLaw, Law, MeasurementSpec};
 pub const ENTRY: KindEntry = KindEntry {
     name: "holonomic_seeker",
     keys: &["agents", "field", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 

@@ -315,12 +315,27 @@ pub struct Context {
 /// A kind's parser: its sections of the scenario text to the built kind.
 pub type ParseFn = fn(&str, &Context) -> Result<Box<dyn Kind>, ScenarioError>;
 
-/// One kind in the registry: its name, the top-level sections it owns, and its parser.
+/// A kind's sections as a JSON Schema: the schema of the type its parser reads them
+/// into (an object whose properties are the kind's top-level keys).
+pub type SchemaFn = fn(&mut schemars::SchemaGenerator) -> schemars::Schema;
+
+/// The schema of `T` itself (not a reference to it), for [`KindEntry::schema`].
+pub fn schema_of<T: schemars::JsonSchema>(
+    generator: &mut schemars::SchemaGenerator,
+) -> schemars::Schema {
+    T::json_schema(generator)
+}
+
+/// One kind in the registry: its name, the top-level sections it owns, their schema and
+/// its parser.
 pub struct KindEntry {
     /// The value of `agents.kind` that selects it.
     pub name: &'static str,
-    /// The top-level keys its sections use (besides the common ones).
+    /// The top-level keys its sections use (besides the common ones): the properties of
+    /// [`KindEntry::schema`] (a test holds the two equal).
     pub keys: &'static [&'static str],
+    /// The JSON Schema of its sections, derived from the types its parser reads.
+    pub schema: SchemaFn,
     /// Parses and validates its sections of the scenario text (every problem found, with
     /// its key path), giving the built kind.
     pub parse: ParseFn,

@@ -2,12 +2,13 @@
 //! seeded stream.
 
 use rand::RngExt;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::{Problems, Purpose, stream};
 
 /// Initial positions in ℝᴺ \[m\] (the kind fixes `N`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PositionSpec {
     /// One point per agent.
@@ -72,7 +73,7 @@ impl PositionSpec {
 }
 
 /// Initial headings \[rad\].
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum HeadingSpec {
     /// Every agent heading along `+x`.

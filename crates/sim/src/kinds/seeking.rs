@@ -10,7 +10,8 @@ use formation_extremum::field::Field;
 use formation_extremum::unicycle::{CostPoint, FormationCost, SeekingView, SignalFilter};
 use formation_law::Certificate;
 use formation_so3::nalgebra::SVector;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::field::SimField;
 use super::{Backdrop, Metric, NetworkObserver, Present};
@@ -20,7 +21,7 @@ use crate::sample::AgentSample;
 use crate::scenario::{Problems, Scenario};
 
 /// Which extremum the agents seek.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum GoalSpec {
     /// A maximum (a source).
@@ -40,7 +41,7 @@ impl From<GoalSpec> for Goal {
 }
 
 /// The waveform of a dither tone.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum WaveformSpec {
     /// `a sin(ωt + φ)`.
@@ -53,15 +54,17 @@ pub enum WaveformSpec {
 }
 
 /// One dither tone `{ waveform, amplitude, frequency, phase }`.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ToneSpec {
     /// The waveform (default sine).
     #[serde(default)]
     pub waveform: WaveformSpec,
     /// `a > 0` (the unit of the dithered quantity).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub amplitude: f64,
     /// `ω > 0` \[rad/s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub frequency: f64,
     /// `φ` \[rad\] (default 0).
     #[serde(default)]
@@ -94,17 +97,19 @@ impl ToneSpec {
 }
 
 /// The filter of the measured signal (`law.filter`).
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FilterSpec {
     /// The distributed high-pass filter (4.120) with cutoff `h` \[rad/s\].
     HighPass {
         /// `h` \[rad/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         cutoff: f64,
     },
     /// `b s/(s + b)` in place of the high-pass filter (a sensor at the centre, Fig. 4.11).
     Derivative {
         /// `b` \[rad/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         bandwidth: f64,
     },
 }
@@ -120,7 +125,7 @@ impl FilterSpec {
 }
 
 /// The formation cost of the cooperative laws (`law.formation`).
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FormationSpec {
     /// No formation term.
@@ -129,13 +134,16 @@ pub enum FormationSpec {
     /// Keep the distance `δ ≥ 0` \[m\] to every neighbour (0: meet), weight `β ≥ 0`.
     Distance {
         /// `β` \[1/m²\].
+        #[schemars(range(min = 0))]
         weight: f64,
         /// `δ` \[m\].
+        #[schemars(range(min = 0))]
         distance: f64,
     },
     /// Keep each agent's offset from the formation's centre, weight `β ≥ 0`.
     Offset {
         /// `β` \[1/m²\].
+        #[schemars(range(min = 0))]
         weight: f64,
         /// One offset per agent \[m\].
         offsets: Vec<Vec<f64>>,
@@ -187,7 +195,7 @@ impl FormationSpec {
 }
 
 /// Where the formation cost is evaluated (`law.cost_point`).
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CostPointSpec {
     /// At the sensor point (the default).

@@ -30,7 +30,8 @@ use std::sync::Arc;
 use formation_consensus::linear::{LinearConsensus, SingleIntegrator};
 use formation_law::Certificate;
 use formation_so3::nalgebra::Vector3;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::disturbance::DisturbanceSpec;
 use super::points::PositionSpec;
@@ -49,13 +50,14 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "single_integrator",
     keys: &["agents", "law", "disturbance"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
 /// The kind's tag on the wire.
 pub const TAG: u32 = 3;
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     law: Law,
@@ -63,27 +65,29 @@ struct Spec {
     disturbance: DisturbanceSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     SingleIntegrator(IntegratorAgents),
 }
 
 /// A group of single integrators in ℝ³ (`[agents]`, `kind = "single_integrator"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// Their initial positions \[m\].
     pub position: PositionSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Law {
     LinearConsensus {
         /// The gain `k > 0` \[1/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
     },
 }

@@ -50,7 +50,8 @@ use formation_extremum::spatial::{SpatialSourceSeeking, SpatialState, SpatialVeh
 use formation_extremum::unicycle::SeekingMessage;
 use formation_law::{AgentLaw, Neighbor};
 use formation_so3::nalgebra::{UnitQuaternion, Vector2, Vector3};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::attitude::AttitudeSpec;
 use super::field::{FieldSpec, SimField};
@@ -71,6 +72,7 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "spatial_seeker",
     keys: &["agents", "field", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -85,26 +87,28 @@ pub const SCHEMA: MessageSchema = MessageSchema {
     check: super::any_content,
 };
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     field: FieldSpec,
     law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     SpatialSeeker(SpatialAgents),
 }
 
 /// A group of seeking vehicles in space (`[agents]`, `kind = "spatial_seeker"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SpatialAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// The speed `U > 0` \[m/s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed: f64,
     /// Initial positions \[m\].
     pub position: PositionSpec,
@@ -117,7 +121,7 @@ pub struct SpatialAgents {
 }
 
 /// The law section (`[law]`, `kind = "source_seeking"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Law {
     /// Cooperative source seeking with two heading dithers.
@@ -125,7 +129,7 @@ pub enum Law {
 }
 
 /// The gains of [`SpatialSourceSeeking`].
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SpatialSeekingSpec {
     /// The dithers' amplitudes `a₁, a₂ > 0` \[rad\].
@@ -133,12 +137,15 @@ pub struct SpatialSeekingSpec {
     /// Their frequencies `ω₁ ≠ ω₂` \[rad/s\].
     pub frequency: [f64; 2],
     /// The steering gain `c > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub steering: f64,
     /// The damping gain `d ≥ 0`.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub damping: f64,
     /// The sensor's offset `q ≥ 0` \[m\].
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub sensor_offset: f64,
     /// The signal filter.
     pub filter: FilterSpec,

@@ -28,7 +28,8 @@ use std::sync::Arc;
 use formation_extremum::unicycle::{HeadingConsensus, Unicycle, UnicycleState};
 use formation_law::{AgentLaw, Certificate, Circle};
 use formation_so3::nalgebra::{Vector2, Vector3};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::points::{HeadingSpec, PositionSpec};
 use super::vehicle::{Model, Vehicle};
@@ -47,31 +48,34 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "unicycle",
     keys: &["agents", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
 /// The kind's tag on the wire.
 pub const TAG: u32 = 4;
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     Unicycle(UnicycleAgents),
 }
 
 /// A group of unicycles (`[agents]`, `kind = "unicycle"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct UnicycleAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// The forward speed `U > 0` \[m/s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed: f64,
     /// Initial positions in the plane \[m\].
     pub position: PositionSpec,
@@ -80,7 +84,7 @@ pub struct UnicycleAgents {
     pub heading: HeadingSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Law {
     HeadingConsensus {
@@ -88,6 +92,7 @@ enum Law {
         omega0: f64,
         /// `k ≥ 0` \[1/s\] (default 0: every vehicle turns at `ω₀`).
         #[serde(default)]
+        #[schemars(range(min = 0))]
         gain: f64,
     },
 }

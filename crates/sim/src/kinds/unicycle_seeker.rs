@@ -49,7 +49,8 @@ use formation_extremum::sensing::Sensed;
 use formation_extremum::unicycle::{SeekingMessage, SourceSeeking, Unicycle, UnicycleState};
 use formation_law::{AgentLaw, Circle, Manifold, Neighbor};
 use formation_so3::nalgebra::{Vector2, Vector3};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::field::{FieldSpec, SimField};
 use super::points::{HeadingSpec, PositionSpec};
@@ -72,6 +73,7 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "unicycle_seeker",
     keys: &["agents", "field", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -86,26 +88,28 @@ pub const SCHEMA: MessageSchema = MessageSchema {
     check: any_content,
 };
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     field: FieldSpec,
     law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     UnicycleSeeker(SeekerAgents),
 }
 
 /// A group of seeking unicycles (`[agents]`, `kind = "unicycle_seeker"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SeekerAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// The forward speed `U > 0` \[m/s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed: f64,
     /// Initial positions \[m\].
     pub position: PositionSpec,
@@ -118,7 +122,7 @@ pub struct SeekerAgents {
 }
 
 /// The law section (`[law]`, `kind = "source_seeking"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Law {
     /// Cooperative source seeking (4.118)–(4.120).
@@ -126,20 +130,25 @@ pub enum Law {
 }
 
 /// The gains of [`SourceSeeking`].
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SeekingSpec {
     /// The heading dither's amplitude `a > 0` \[rad\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub amplitude: f64,
     /// Its frequency `ω > 0` \[rad/s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub frequency: f64,
     /// The steering gain `c > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub steering: f64,
     /// The damping gain `d ≥ 0`.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub damping: f64,
     /// The sensor's offset `q ≥ 0` \[m\].
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub sensor_offset: f64,
     /// The signal filter.
     pub filter: FilterSpec,

@@ -40,11 +40,15 @@ mod bundled;
 pub mod common;
 mod problems;
 mod random;
+pub mod reference;
+pub mod schema;
+pub mod suggest;
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 pub use bundled::{ALIASES, BUNDLED, bundled};
 pub use common::{
@@ -77,24 +81,39 @@ pub const COMMON_KEYS: &[&str] = &[
 ];
 
 /// The common sections as written (the kind's sections are read by the kind).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Common {
+    /// Short name of the scenario (used in reports and recordings).
     name: String,
+    /// What the scenario reproduces.
     #[serde(default)]
     description: String,
+    /// Master seed of every random stream (initial conditions, disturbances, random
+    /// graphs, message loss).
     #[serde(default)]
     seed: u64,
+    /// Duration of the run \[s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     duration: f64,
+    /// Fixed integration step `h` \[s\]: at most `duration`, and short enough for the
+    /// fastest rate of the closed loop.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     step: f64,
+    /// The integrator.
     #[serde(default)]
     integrator: Integrator,
+    /// The communication graph.
     graph: GraphSpec,
+    /// What is sampled and recorded.
     #[serde(default)]
     record: RecordSpec,
+    /// Thresholds of the summary.
     #[serde(default)]
     summary: SummarySpec,
+    /// Link faults: message loss and delay, killed agents.
     #[serde(default)]
     faults: FaultsSpec,
+    /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
     #[serde(default)]
     topology: Vec<TopologySpec>,
 }
@@ -170,6 +189,8 @@ impl Scenario {
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
+            suggestion: suggest::closest(&kind_name, kinds::KINDS.iter().map(|k| k.name))
+                .map(str::to_owned),
         })?;
         let mut v = Problems::default();
         for key in table.keys() {
@@ -177,7 +198,7 @@ impl Scenario {
                 let mut allowed: Vec<&str> =
                     COMMON_KEYS.iter().chain(entry.keys).copied().collect();
                 allowed.sort_unstable();
-                v.push(
+                v.unknown(
                     key,
                     "unknown key",
                     format!(
@@ -185,6 +206,8 @@ impl Scenario {
                         allowed.join(", "),
                         entry.name
                     ),
+                    key,
+                    allowed.iter().copied(),
                 );
             }
         }

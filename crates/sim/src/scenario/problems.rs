@@ -19,6 +19,25 @@ impl Problems {
             path: path.to_owned(),
             value: value.to_string(),
             expected: expected.into(),
+            suggestion: None,
+        });
+    }
+
+    /// Records one problem about a misspelled key or name: `written` is what the file
+    /// has, `known` what it may have; the nearest known one is suggested.
+    pub fn unknown<'a>(
+        &mut self,
+        path: &str,
+        value: impl core::fmt::Display,
+        expected: impl Into<String>,
+        written: &str,
+        known: impl IntoIterator<Item = &'a str>,
+    ) {
+        self.0.push(Problem {
+            path: path.to_owned(),
+            value: value.to_string(),
+            expected: expected.into(),
+            suggestion: super::suggest::closest(written, known).map(str::to_owned),
         });
     }
 

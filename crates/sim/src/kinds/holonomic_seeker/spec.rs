@@ -6,20 +6,21 @@ use formation_extremum::dither::Dither;
 use formation_extremum::gradient::GradientSeeker;
 use formation_extremum::newton::NewtonSeeker;
 use formation_so3::nalgebra::SVector;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::kinds::field::FieldSpec;
 use crate::kinds::points::PositionSpec;
 use crate::kinds::seeking::{GoalSpec, ToneSpec};
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 pub(super) struct Spec {
     pub(super) agents: Agents,
     pub(super) field: FieldSpec,
     pub(super) law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub(super) enum Agents {
     HolonomicSeeker(HolonomicAgents),
@@ -30,13 +31,15 @@ fn two() -> usize {
 }
 
 /// A group of holonomic seekers (`[agents]`, `kind = "holonomic_seeker"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct HolonomicAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// 2 (the plane) or 3 (space).
     #[serde(default = "two")]
+    #[schemars(range(min = 2, max = 3))]
     pub dimension: usize,
     /// Initial positions \[m\].
     pub position: PositionSpec,
@@ -46,7 +49,7 @@ pub struct HolonomicAgents {
 }
 
 /// One agent's dither: a tone per coordinate, each optional.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DitherSpec {
     /// The tone on `x`.
@@ -83,7 +86,7 @@ impl DitherSpec {
 }
 
 /// What the adaptive law measures.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum MeasurementSpec {
     /// The squared distance `d²` to the source (the field is `‖r − r*‖²`).
@@ -96,12 +99,13 @@ pub enum MeasurementSpec {
 }
 
 /// The law section.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Law {
     /// Perturbation (gradient) extremum seeking.
     Gradient {
         /// `K > 0`.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
         /// Maximize or minimize.
         #[serde(default)]
@@ -114,9 +118,11 @@ pub enum Law {
         low_pass: Option<f64>,
         /// `κ ≥ 0` \[1/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         consensus: f64,
         /// `k_p ≥ 0` \[1/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         tracking: f64,
         /// The speed limit \[m/s\].
         #[serde(default)]
@@ -127,25 +133,31 @@ pub enum Law {
     /// Newton-based extremum seeking.
     Newton {
         /// `K > 0` \[1/s\], the averaged rate.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
         /// Maximize or minimize.
         #[serde(default)]
         goal: GoalSpec,
         /// `ω_H > 0` \[rad/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         hessian_cutoff: f64,
         /// `ω_R > 0` \[1/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         riccati_rate: f64,
         /// `γ₀ > 0` of `Γ(0) = ±γ₀ I` (default 1).
         #[serde(default)]
+        #[schemars(extend("exclusiveMinimum" = 0))]
         inverse_scale: Option<f64>,
         /// The high-pass cutoff \[rad/s\].
         #[serde(default)]
         high_pass: Option<f64>,
         /// `κ ≥ 0` \[1/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         consensus: f64,
         /// `k_p ≥ 0` \[1/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         tracking: f64,
         /// The speed limit \[m/s\].
         #[serde(default)]
@@ -156,8 +168,10 @@ pub enum Law {
     /// Adaptive localization.
     Adaptive {
         /// `γ > 0`.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         adaptation: f64,
         /// `α > 0` \[rad/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         cutoff: f64,
         /// `K`, one gain per coordinate \[1/s\].
         position_gain: Vec<f64>,
@@ -165,6 +179,7 @@ pub enum Law {
         measurement: MeasurementSpec,
         /// `κ ≥ 0` \[1/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         consensus: f64,
         /// The speed limit \[m/s\].
         #[serde(default)]

@@ -17,10 +17,11 @@ use formation_consensus::formation::Reference;
 use formation_consensus::formation::lagrangian::LagrangianState;
 use formation_law::{AgentLaw, Neighbor, Output};
 use formation_so3::nalgebra::Vector3;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// The hold of the neighbours' messages (`law.hold`).
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Hold {
     /// The message as sent, held constant (the simulator's exchange).

@@ -66,7 +66,8 @@ use formation_consensus::formation::centre::CentreFormation;
 use formation_consensus::formation::lagrangian::{InertiaModel, LagrangianAgent, LagrangianState};
 use formation_law::AgentLaw;
 use formation_so3::nalgebra::Vector3;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use self::hold::{Held, Hold, Timed};
 use self::spec::{FormationGains, FormationLawSpec, Inertia, LagrangianAgents, ReferenceSpec};
@@ -86,6 +87,7 @@ use crate::scenario::{GraphSpec, Problems, Scenario, graph_from_spec};
 pub const ENTRY: KindEntry = KindEntry {
     name: "lagrangian",
     keys: &["agents", "law", "reference", "disturbance"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -101,7 +103,7 @@ pub const SCHEMA: MessageSchema = MessageSchema {
     check: any_content,
 };
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     law: FormationLawSpec,
@@ -110,7 +112,7 @@ struct Spec {
     disturbance: DisturbanceSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     Lagrangian(LagrangianAgents),

@@ -6,17 +6,19 @@ use formation_consensus::formation::centre::CentreGains;
 use formation_consensus::formation::lagrangian::{ConstantInertia, PeriodicInertia};
 use formation_consensus::formation::{FormationError, Reference};
 use formation_so3::nalgebra::Vector3;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::hold::Hold;
 use crate::kinds::points::PositionSpec;
 use crate::scenario::Problems;
 
 /// A group of Lagrangian agents (`[agents]`, `kind = "lagrangian"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LagrangianAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// Initial positions `rᵢ(0)` \[m\].
     pub position: PositionSpec,
@@ -28,26 +30,31 @@ pub struct LagrangianAgents {
 }
 
 /// The inertia model of (5.37), one for every agent.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InertiaSpec {
     /// `M = m I`, `C = c I`.
     Constant {
         /// `m > 0` \[kg\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         mass: f64,
         /// `c ≥ 0` \[kg/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         damping: f64,
     },
     /// `M(r) = diag(m + μ sin² r_y, m + μ sin² r_z, m + μ sin² r_x)` with its
     /// Christoffel Coriolis matrix plus `c I`.
     Periodic {
         /// `m > 0` \[kg\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         mass: f64,
         /// `μ ≥ 0` \[kg\].
+        #[schemars(range(min = 0))]
         variation: f64,
         /// `c ≥ 0` \[kg/s\].
         #[serde(default)]
+        #[schemars(range(min = 0))]
         damping: f64,
     },
 }
@@ -81,20 +88,25 @@ impl InertiaSpec {
 }
 
 /// The formation law (`[law]`) and every agent's offset in the shape.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FormationLawSpec {
     /// The law (5.76) of a balanced graph.
     BalancedFormation {
         /// `k₁ > 0`, relative damping \[N·s/m\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k1: f64,
         /// `k₂ > 0`, relative stiffness \[N/m\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k2: f64,
         /// `k₃ > 0`, tracking damping \[1/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k3: f64,
         /// `k₄ > 0`, tracking stiffness \[1/s²\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k4: f64,
         /// `ε > 0`, the ratio of the time scales.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         epsilon: f64,
         /// The offsets `dᵢ` \[m\], one per agent: the shape is formed when every
         /// `rᵢ − dᵢ` agrees.
@@ -106,14 +118,19 @@ pub enum FormationLawSpec {
     /// The centre-and-offset law (5.65) of the complete graph.
     CentreFormation {
         /// `k_r1 > 0`, centre stiffness \[1/s²\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k_r1: f64,
         /// `k_r2 > 0`, centre damping \[1/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k_r2: f64,
         /// `k_e1 > 0`, shape stiffness (over `ε²`).
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k_e1: f64,
         /// `k_e2 > 0`, shape damping (over `ε`).
+        #[schemars(extend("exclusiveMinimum" = 0))]
         k_e2: f64,
         /// `ε > 0`, the ratio of the time scales.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         epsilon: f64,
         /// The offsets `dᵢ` from the centre \[m\], one per agent (summing to zero).
         offsets: Vec<[f64; 3]>,
@@ -194,7 +211,7 @@ impl FormationLawSpec {
 }
 
 /// The reference trajectory `R_r(t)` of the formation's centre (`[reference]`).
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ReferenceSpec {
     /// At rest at `position`.

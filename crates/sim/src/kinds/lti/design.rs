@@ -23,7 +23,8 @@ use formation_consensus::lmi::{
     SpectrumError, design_hinf_consensus, design_robust_consensus,
 };
 use formation_so3::nalgebra::DMatrix;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::polytope::{Matrices, PolytopeSpec};
 use crate::error::ScenarioError;
@@ -327,7 +328,7 @@ impl Design {
 }
 
 /// The `[network]` of a design file.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 struct NetworkSpec {
     #[serde(default)]
@@ -342,7 +343,7 @@ struct NetworkSpec {
     seed: u64,
 }
 
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 struct DesignFile {
     polytope: PolytopeSpec,
@@ -350,7 +351,7 @@ struct DesignFile {
 }
 
 /// What a scenario of the kind `lti` contributes to a design.
-#[derive(Deserialize)]
+#[derive(Deserialize, Serialize, JsonSchema)]
 struct ScenarioParts {
     polytope: PolytopeSpec,
     graph: GraphSpec,

@@ -49,7 +49,8 @@ use formation_consensus::lti_consensus::{LtiConsensus, LtiSums};
 use formation_law::{AgentLaw, Certificate};
 use formation_so3::nalgebra::{DMatrix, SMatrix, SVector, Vector3};
 use rand::RngExt;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use self::polytope::{Matrices, Nonlinearity, PolytopeSpec, Rows};
 use super::disturbance::DisturbanceSpec;
@@ -69,13 +70,14 @@ use crate::scenario::{Problems, Purpose, Scenario, stream};
 pub const ENTRY: KindEntry = KindEntry {
     name: "lti",
     keys: &["agents", "polytope", "law", "disturbance"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
 /// The kind's tag on the wire.
 pub const TAG: u32 = 12;
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     polytope: PolytopeSpec,
@@ -84,17 +86,18 @@ struct Spec {
     disturbance: DisturbanceSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     Lti(LtiAgents),
 }
 
 /// A group of linear agents (`[agents]`, `kind = "lti"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LtiAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// Initial states, `n` coordinates each.
     pub state: PositionSpec,
@@ -104,7 +107,7 @@ pub struct LtiAgents {
 }
 
 /// The agents' `A(ρ)`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ModelPoint {
     /// The vertex `A_index`.
@@ -128,7 +131,7 @@ impl Default for ModelPoint {
 }
 
 /// The law section (`[law]`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum LtiLawSpec {
     /// (5.7) with a given gain.
@@ -143,12 +146,14 @@ pub enum LtiLawSpec {
     RobustDesign {
         /// `k₂ = coupling · k₃/λ₂`, `coupling ≥ 1`.
         #[serde(default = "one")]
+        #[schemars(range(min = 1))]
         coupling: f64,
     },
     /// (5.7) with the H∞ gain of the vertex LMI, designed at start-up.
     HinfDesign {
         /// `k₂ = coupling · k₃/λ₂`, `coupling ≥ 1`.
         #[serde(default = "one")]
+        #[schemars(range(min = 1))]
         coupling: f64,
     },
 }

@@ -19,7 +19,8 @@
 //! ```
 
 use formation_so3::nalgebra::DMatrix;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::Problems;
 
@@ -33,7 +34,7 @@ pub const MAX_DISTURBANCES: usize = 3;
 pub type Rows = Vec<Vec<f64>>;
 
 /// The `[polytope]` section as written.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PolytopeSpec {
     /// The vertices `Aₖ`, each `n × n`.
@@ -52,12 +53,13 @@ pub struct PolytopeSpec {
 }
 
 /// `B₁ f(x)` with `f` Lipschitz with constant `k₁` (5.2).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct NonlinearitySpec {
     /// `B₁`, `n × q`.
     pub b1: Rows,
     /// `k₁ ≥ 0`.
+    #[schemars(range(min = 0))]
     pub lipschitz: f64,
     /// The function the agents have (the synthesis knows only `k₁`).
     #[serde(default)]
@@ -66,7 +68,7 @@ pub struct NonlinearitySpec {
 
 /// The nonlinearity `f: ℝⁿ → ℝ^q` of the simulated agents: componentwise on the first
 /// `q` states, scaled by `k₁`, so its Lipschitz constant is `k₁`.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Nonlinearity {
     /// `fⱼ(x) = k₁ sin(xⱼ)`.

@@ -77,6 +77,7 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "rigid_body",
     keys: &["agents", "law", "disturbance", "observer"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -128,7 +129,13 @@ impl Form for SO3<f64> {
 fn law_parameters(g: &SyncSpec, v: &mut Problems) -> Option<(SyncLawKind, SyncParameters<f64>)> {
     let kind = SyncLawKind::from_name(&g.kind);
     if kind.is_none() {
-        v.push("law.kind", format!("\"{}\"", g.kind), known_laws());
+        v.unknown(
+            "law.kind",
+            format!("\"{}\"", g.kind),
+            known_laws(),
+            &g.kind,
+            SyncLawKind::ALL.iter().map(|k| k.name()),
+        );
     }
     if let EstimateSpec::Scaled { factor } = g.estimate {
         v.positive("law.estimate.factor", factor, "a positive factor");
@@ -215,11 +222,15 @@ fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError>
     }) = toml::from_str::<LawName>(text)
         && SyncLawKind::from_name(&kind).is_none()
     {
-        return Err(ScenarioError::invalid(
+        let mut v = Problems::default();
+        v.unknown(
             "law.kind",
             format!("\"{kind}\""),
             known_laws(),
-        ));
+            &kind,
+            SyncLawKind::ALL.iter().map(|k| k.name()),
+        );
+        return Err(ScenarioError::Invalid(v.0));
     }
     let spec: Spec = toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
     let Agents::RigidBody(agents) = &spec.agents;

@@ -1,16 +1,17 @@
 //! The rigid-body kind's scenario sections as written: agents, law, observer.
 
 use formation_so3::nalgebra::{Matrix3, Vector3};
-use formation_so3::sync::{GainError, Inertia};
+use formation_so3::sync::{GainError, Inertia, SyncLawKind};
 use rand::RngExt;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::super::attitude::{AttitudeSpec, RateSpec};
 use super::super::disturbance::DisturbanceSpec;
 use crate::scenario::{Problems, Purpose, stream};
 
 /// The kind's sections as written.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 pub(super) struct Spec {
     pub(super) agents: Agents,
     pub(super) law: SyncSpec,
@@ -20,17 +21,18 @@ pub(super) struct Spec {
     pub(super) observer: ObserverSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub(super) enum Agents {
     RigidBody(RigidBodyAgents),
 }
 
 /// A group of rigid-body agents (`[agents]`, `kind = "rigid_body"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RigidBodyAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// Their inertias.
     pub inertia: InertiaSpec,
@@ -43,7 +45,7 @@ pub struct RigidBodyAgents {
 }
 
 /// Inertia matrices `J` \[kg·m²\].
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InertiaSpec {
     /// The same principal moments for every agent, `J = diag(values)`.
@@ -124,7 +126,7 @@ impl InertiaSpec {
 }
 
 /// Initial inertia estimates `Ĵ(0)` of an adaptive law.
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EstimateSpec {
     /// `Ĵ(0) = J` (no initial error).
@@ -132,6 +134,7 @@ pub enum EstimateSpec {
     /// `Ĵ(0) = factor · J`.
     Scaled {
         /// The factor (> 0).
+        #[schemars(extend("exclusiveMinimum" = 0))]
         factor: f64,
     },
     /// `Ĵ(0) = diag(values)` for every agent.
@@ -153,32 +156,40 @@ pub(super) fn one() -> f64 {
 }
 
 /// The synchronization law and its gains (`[law]`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SyncSpec {
-    /// The law: a name of [`SyncLawKind::name`](formation_so3::sync::SyncLawKind::name).
+    /// The law: a name of [`SyncLawKind::name`](formation_so3::sync::SyncLawKind::name)
+    /// (or of its type).
+    #[schemars(schema_with = "law_names")]
     pub kind: String,
     /// `μ > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub mu: f64,
     /// `α > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub alpha: f64,
     /// `Ω_d` \[rad/s\], default `[0, 0, 1]`.
     #[serde(default = "default_omega_d")]
     pub omega_d: [f64; 3],
     /// Backstepping weight `l > 0` of the Lyapunov function (default 1).
     #[serde(default = "one")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub l: f64,
     /// Adaptation gain `d_k > 0` (adaptive laws; default 1).
     #[serde(default = "one")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub adaptation: f64,
     /// Disturbance bound `Δ` \[N·m\] (robust laws).
     #[serde(default)]
     pub delta: Option<f64>,
     /// Smoothing `ε > 0` (robust smooth laws).
     #[serde(default)]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub epsilon: Option<f64>,
     /// σ-modification `σ ≥ 0` (robust adaptive laws).
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub sigma: Option<f64>,
     /// Boundary layer of the sign term (0: the exact sign).
     #[serde(default)]
@@ -191,8 +202,18 @@ pub struct SyncSpec {
     pub antipodal: Antipodal,
 }
 
+/// `law.kind` in the schema: the laws' names in scenarios, and their type names.
+fn law_names(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    let names: Vec<&str> = SyncLawKind::ALL
+        .iter()
+        .map(|k| k.name())
+        .chain(SyncLawKind::ALL.iter().map(|k| k.type_name()))
+        .collect();
+    schemars::json_schema!({ "type": "string", "enum": names })
+}
+
 /// The policy at exactly `θ = π` of the half-angle laws.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Antipodal {
     /// The printed "otherwise" branch of (3.47): no torque from an exact half-turn.
@@ -203,7 +224,7 @@ pub enum Antipodal {
 }
 
 /// The disagreement function the observer reports.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DisagreementKind {
     /// `Σ (2 − √(1 + tr RᵢᵀRⱼ))`, the optimal norm (3.46).
@@ -214,7 +235,7 @@ pub enum DisagreementKind {
 }
 
 /// Which pairs the disagreement sums over.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum PairSet {
     /// `Σᵢ Σ_{j∈Nᵢ}`: each edge counted twice (as Ψ₂ of Fig. 3.12), `O(edges)`.
@@ -229,7 +250,7 @@ pub(super) fn yes() -> bool {
 }
 
 /// The observer's metrics (`[observer]`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverSpec {
     /// The disagreement function.

@@ -105,6 +105,7 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "sensing",
     keys: &["agents", "source", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 

@@ -1,17 +1,18 @@
 //! The sensing kind's scenario sections as written: `[agents]` with one motion per
 //! agent, `[source]` (the quadratic field and its drift) and `[law]` (the estimator).
 
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// The kind's sections as written.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 pub(super) struct Spec {
     pub(super) agents: Agents,
     pub(super) source: SourceSpec,
     pub(super) law: LawSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub(super) enum Agents {
     Sensing(SensingAgents),
@@ -23,16 +24,18 @@ fn one() -> f64 {
 
 /// A group of holonomic sensing agents `θ̇ᵢ = uᵢ` in ℝ² or ℝ³ (`[agents]`,
 /// `kind = "sensing"`; the dimension is that of `source.position`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SensingAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// How each agent moves (`[[agents.motion]]`, one entry per agent, in order).
     pub motion: Vec<MotionSpec>,
     /// The gain `k ≥ 0` \[1/s\] of the path-tracking law `u = ṗ(t) + k (p(t) − θ)`
     /// (default 1).
     #[serde(default = "one")]
+    #[schemars(range(min = 0))]
     pub tracking: f64,
     /// The survey paths whose readings a recorded-data estimator remembers
     /// (`[[agents.survey]]`, one per agent; only with `law.kind = "recorded_data"`).
@@ -42,7 +45,7 @@ pub struct SensingAgents {
 
 /// How one agent moves: along a path `p(t)` (followed by the tracking law), or under the
 /// orbit law.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum MotionSpec {
     /// Standing still at `position` \[m\].
@@ -103,7 +106,7 @@ pub enum MotionSpec {
 
 /// The field the agents measure (`[source]`): `F(θ) = (θ − θ*(t))ᵀ H (θ − θ*(t)) + c₁`
 /// (4.1), (4.3), the source at `θ*(t)`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SourceSpec {
     /// `θ*(0)` \[m\]: 2 or 3 coordinates, the dimension of the run.
@@ -119,7 +122,7 @@ pub struct SourceSpec {
 }
 
 /// The motion of the source.
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DriftSpec {
     /// A fixed source.
@@ -140,12 +143,13 @@ pub enum DriftSpec {
 }
 
 /// The estimator each agent runs (`[law]`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LawSpec {
     /// Which estimator.
     pub kind: EstimatorKind,
     /// The estimation gain `γ` (`> 0`; `≥ 0` for recorded data).
+    #[schemars(range(min = 0))]
     pub gamma: f64,
     /// The parametrization of the field (default `"full"`; `"isotropic"` for
     /// `drifting_source`).
@@ -153,21 +157,26 @@ pub struct LawSpec {
     pub parametrization: Option<ParametrizationKind>,
     /// The pole `a > 0` \[1/s\] of the regressor filters `s/(s + a)` (default 1).
     #[serde(default = "one")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub pole: f64,
     /// The initial estimate `η̂ᵢ(0)` of every agent (default 0).
     #[serde(default)]
     pub initial: Option<Vec<f64>>,
     /// `normalized`: the normalization gain `κ ≥ 0` of `mᵢ² = 1 + κ φᵢᵀφᵢ`.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub kappa: Option<f64>,
     /// `two_time_scale`: the tracking filter `β > 0` \[1/s\].
     #[serde(default)]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub beta: Option<f64>,
     /// `two_time_scale`: the time-scale ratio `ε > 0` \[s\].
     #[serde(default)]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub epsilon: Option<f64>,
     /// `recorded_data`: the memory gain `ρ > 0`.
     #[serde(default)]
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub rho: Option<f64>,
     /// `recorded_data`: how the survey is sampled.
     #[serde(default)]
@@ -175,7 +184,7 @@ pub struct LawSpec {
 }
 
 /// The estimators.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum EstimatorKind {
     /// (4.11).
@@ -193,7 +202,7 @@ pub enum EstimatorKind {
 }
 
 /// The parametrizations of the field.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum ParametrizationKind {
     /// Any symmetric `H`, (4.5)–(4.6).
@@ -207,7 +216,7 @@ pub enum ParametrizationKind {
 /// What a recorded-data agent remembers: the survey of its `[[agents.survey]]` path
 /// over `[0, duration]` before the run, its filters' regression `(φ, z)` (exactly
 /// discretized at the scenario step) kept every `every` seconds.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MemorySpec {
     /// How long the survey lasted \[s\].

@@ -84,6 +84,7 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "time_varying_inertia",
     keys: &["agents", "law", "reference", "disturbance"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 

@@ -5,14 +5,15 @@ use formation_so3::SO3;
 use formation_so3::nalgebra::Vector3;
 use formation_so3::plant::MassMotion;
 use formation_so3::tracking::FuelTank;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::super::attitude::{AttitudeSpec, RateSpec};
 use super::super::disturbance::DisturbanceSpec;
 use crate::scenario::Problems;
 
 /// The kind's sections as written.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 pub(super) struct Spec {
     pub(super) agents: Agents,
     pub(super) law: Law,
@@ -21,13 +22,13 @@ pub(super) struct Spec {
     pub(super) disturbance: DisturbanceSpec,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub(super) enum Agents {
     TimeVaryingInertia(TimeVaryingInertiaAgents),
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub(super) enum Law {
     GeometricTracking(TrackingSpec),
@@ -35,10 +36,11 @@ pub(super) enum Law {
 
 /// A group of spacecraft whose inertia varies in time, by one of two models (exactly
 /// one of `fuel_tank` and `moving_mass`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TimeVaryingInertiaAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// A depleting fuel tank (3.94)–(3.99), the same on every agent.
     #[serde(default)]
@@ -56,7 +58,7 @@ pub struct TimeVaryingInertiaAgents {
 
 /// The fuel-tank inertia model (3.94)–(3.99): `I(ψ) = I_dry + (m₀ − c₁ψ₁)α₁`,
 /// `ψ̇₁ = ‖M‖` while fuel remains.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FuelTankSpec {
     /// Principal moments of the dry spacecraft \[kg·m²\].
@@ -81,7 +83,7 @@ pub struct FuelTankSpec {
 ///
 /// (3.93) assumes that the centre of mass does not move (`Σ rᵢmᵢ = 0`): read the mass
 /// as one of a balanced pair, or as a body small against the spacecraft.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MovingMassSpec {
     /// Principal moments of `I₀ = I_main + I_m`, the spacecraft with the moving body's
@@ -105,7 +107,7 @@ pub struct MovingMassSpec {
 }
 
 /// A reference trajectory: `R_r(0)` and a smooth `ω_r(t)`, `Ṙ_r = R_r hat(ω_r)` (3.91).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[non_exhaustive]
 pub enum ReferenceSpec {
@@ -176,7 +178,7 @@ impl ReferenceSpec {
 }
 
 /// The adaptation of the tracking law, per term `[Î₀, Î₁]`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TrackingAdaptationSpec {
     /// The gradient law (3.116).
@@ -196,7 +198,7 @@ pub enum TrackingAdaptationSpec {
 }
 
 /// Gains of the geometric adaptive tracking law (3.108), `b₂` from (3.126).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TrackingSpec {
     /// Eigenvalues of the error weight `K_p` (distinct, positive).
@@ -206,8 +208,10 @@ pub struct TrackingSpec {
     #[serde(default)]
     pub weight_rotation: [f64; 3],
     /// `b₁ > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub b1: f64,
     /// `d₁ > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub d1: f64,
     /// Lower bound `σ_min` on the eigenvalues of the inertia \[kg·m²\].
     pub sigma_min: f64,
