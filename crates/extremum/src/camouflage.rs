@@ -181,10 +181,7 @@ mod tests {
             }
         }
         let d = r.norm_squared() * v.norm_squared();
-        (
-            (r.dot(v) / d.sqrt()).clamp(-1.0, 1.0),
-            (cross / d).min(1.0),
-        )
+        ((r.dot(v) / d.sqrt()).clamp(-1.0, 1.0), (cross / d).min(1.0))
     }
 
     #[test]

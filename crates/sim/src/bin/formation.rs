@@ -144,6 +144,13 @@ enum Command {
         #[arg(short, long, value_name = "OUT.mcap")]
         out: Option<PathBuf>,
     },
+    /// Print the JSON Schema of scenario files (for TOML editors: a first line
+    /// `#:schema path/to/scenario.schema.json`), or the scenario reference page.
+    Schema {
+        /// The reference page (Markdown: every key, type, default, unit, equation).
+        #[arg(long)]
+        reference: bool,
+    },
     /// Run a scenario over many seeds and tabulate convergence.
     Sweep {
         /// Scenario file or bundled name.
@@ -235,6 +242,15 @@ fn main() -> ExitCode {
         }
         Command::Validate { scenario } => validate(&scenario),
         Command::Recover { file, out } => recover(&file, out),
+        Command::Schema { reference } => {
+            use formation_sim::scenario::{reference, schema};
+            if reference {
+                print!("{}", reference::reference_markdown());
+            } else {
+                print!("{}", schema::scenario_schema_text());
+            }
+            Ok(())
+        }
         Command::Sweep {
             scenario,
             seeds,

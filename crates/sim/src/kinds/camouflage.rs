@@ -60,7 +60,8 @@ use formation_extremum::spatial::{SpatialVehicle, heading as spatial_heading};
 use formation_extremum::unicycle::Unicycle;
 use formation_law::{Certificate, Circle};
 use formation_so3::nalgebra::{UnitQuaternion, Vector2, Vector3};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::seeking::names;
 use super::{
@@ -78,6 +79,7 @@ use models::{Body, CAPTURED, Planar, Spatial, chaser, evader};
 pub const ENTRY: KindEntry = KindEntry {
     name: "camouflage",
     keys: &["agents", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -92,13 +94,13 @@ pub const SCHEMA: MessageSchema = MessageSchema {
     check: any_content,
 };
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     Camouflage(Pair),
@@ -113,11 +115,12 @@ fn capture() -> f64 {
 }
 
 /// The chaser and the evader (`[agents]`, `kind = "camouflage"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Pair {
     /// 2 (the plane) or 3 (space).
     #[serde(default = "two")]
+    #[schemars(range(min = 2, max = 3))]
     pub dimension: usize,
     /// The distance counted as capture \[m\].
     #[serde(default = "capture")]
@@ -129,7 +132,7 @@ pub struct Pair {
 }
 
 /// One vehicle of the pair.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleSpec {
     /// Its speed \[m/s\].
@@ -148,7 +151,7 @@ pub struct VehicleSpec {
 }
 
 /// One turning rate of the evader's plan, `u(t) = bias + amplitude sin(frequency t + phase)`.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct TurnSpec {
     /// \[rad/s\].
@@ -174,7 +177,7 @@ impl TurnSpec {
 }
 
 /// One value, or one per dither (space).
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(untagged)]
 pub enum OneOrTwo {
     /// One value.
@@ -184,7 +187,7 @@ pub enum OneOrTwo {
 }
 
 /// The chaser's robust term of the analytic laws.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RobustnessSpec {
     /// None.
@@ -206,7 +209,7 @@ pub enum RobustnessSpec {
 }
 
 /// The chaser's law.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Law {
     /// Extremum seeking on the camouflage cost.
@@ -216,8 +219,10 @@ pub enum Law {
         /// `ω` \[rad/s\] (`[ω₁, ω₂]` in space).
         frequency: OneOrTwo,
         /// `k > 0`.
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
         /// `h > 0` \[rad/s\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         high_pass: f64,
         /// The cost (default: `index` in the plane, `approach` in space).
         #[serde(default)]
@@ -226,6 +231,7 @@ pub enum Law {
     /// The analytic laws (4.139), (4.142) (plane only).
     Analytic {
         /// `k₁ > 0` \[1/m\].
+        #[schemars(extend("exclusiveMinimum" = 0))]
         gain: f64,
         /// The robust term.
         robustness: RobustnessSpec,
@@ -233,7 +239,7 @@ pub enum Law {
 }
 
 /// The camouflage cost a seeker descends.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CostSpec {
     /// `I = 1 − P²`.

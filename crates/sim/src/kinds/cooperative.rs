@@ -14,7 +14,8 @@ use formation_extremum::spatial::SpatialSourceSeeking;
 use formation_extremum::unicycle::{SeekingMessage, SeekingView, SourceSeeking};
 use formation_law::{Certificate, Neighbor};
 use formation_so3::nalgebra::SVector;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::NetworkObserver;
 use super::field::{FieldSpec, SimField};
@@ -29,20 +30,25 @@ use crate::scenario::{Problems, Scenario};
 /// The gains of cooperative source seeking (`[law]`, `kind = "source_seeking"`):
 /// `D` is one dither parameter, `f64` on a unicycle (its heading dither), `[f64; 2]`
 /// in space (a dither on each turning rate).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct CooperativeSpec<D> {
     /// The dither's amplitude `a > 0` \[rad\] (`[a₁, a₂]` in space).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub amplitude: D,
     /// Its frequency `ω > 0` \[rad/s\] (`[ω₁, ω₂]`, distinct, in space).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub frequency: D,
     /// The steering gain `c > 0`.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub steering: f64,
     /// The damping gain `d ≥ 0`.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub damping: f64,
     /// The sensor's offset `q ≥ 0` \[m\].
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub sensor_offset: f64,
     /// The signal filter.
     pub filter: FilterSpec,

@@ -49,7 +49,8 @@ use formation_extremum::sensing::Sensed;
 use formation_extremum::unicycle::{SeekingMessage, SourceSeeking, Unicycle, UnicycleState};
 use formation_law::{AgentLaw, Circle, Manifold};
 use formation_so3::nalgebra::{Vector2, Vector3};
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::cooperative::{Cooperative, CooperativeSpec, Group};
 use super::field::{FieldSpec, SimField};
@@ -70,6 +71,7 @@ use crate::scenario::{Problems, Scenario};
 pub const ENTRY: KindEntry = KindEntry {
     name: "unicycle_seeker",
     keys: &["agents", "field", "law"],
+    schema: super::schema_of::<Spec>,
     parse,
 };
 
@@ -84,26 +86,28 @@ pub const SCHEMA: MessageSchema = MessageSchema {
     check: any_content,
 };
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 struct Spec {
     agents: Agents,
     field: FieldSpec,
     law: Law,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Agents {
     UnicycleSeeker(SeekerAgents),
 }
 
 /// A group of seeking unicycles (`[agents]`, `kind = "unicycle_seeker"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SeekerAgents {
     /// Number of agents.
+    #[schemars(range(min = 1, max = 1_000_000))]
     pub count: u32,
     /// The forward speed `U > 0` \[m/s\].
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed: f64,
     /// Initial positions \[m\].
     pub position: PositionSpec,
@@ -116,7 +120,7 @@ pub struct SeekerAgents {
 }
 
 /// The law section (`[law]`, `kind = "source_seeking"`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Law {
     /// Cooperative source seeking (4.118)–(4.120).
