@@ -5,6 +5,8 @@
 //! The repository ships the page as `docs/scenario-reference.md`; a test holds it equal
 //! to [`reference_markdown`], and `formation schema --reference` prints it.
 
+use std::fmt::Write as _;
+
 use serde_json::{Map, Value};
 
 use super::schema::{TITLE, scenario_schema};
@@ -27,7 +29,8 @@ pub fn reference_markdown() -> String {
         .unwrap_or(&empty);
     let walker = Walker { definitions };
     let mut out = String::new();
-    out.push_str(&format!(
+    let _ = write!(
+        out,
         "# Scenario reference\n\n\
          <!-- Generated from the {TITLE} schema by `formation schema --reference`; \
          edit the rustdoc of the scenario types, not this page. -->\n\n\
@@ -43,7 +46,7 @@ pub fn reference_markdown() -> String {
          written `graph{{tree}}.branching` is the key `branching` of `graph` when \
          `graph.kind = \"tree\"`; `faults.kill[]` is an entry of the array of tables \
          `[[faults.kill]]`.\n\n"
-    ));
+    );
     let variants = schema
         .get("oneOf")
         .and_then(Value::as_array)
@@ -70,7 +73,7 @@ pub fn reference_markdown() -> String {
             .strip_prefix("agents of kind \"")
             .and_then(|t| t.strip_suffix('"'))
             .unwrap_or(title);
-        out.push_str(&format!("## Kind `{name}`\n\n"));
+        let _ = write!(out, "## Kind `{name}`\n\n");
         let mut rows = Vec::new();
         if let Some(props) = variant.get("properties").and_then(Value::as_object) {
             for (key, s) in props {
@@ -95,15 +98,16 @@ fn table(out: &mut String, rows: &[Row]) {
     out.push_str("| Key | Type | Default | Unit | Equations | Description |\n");
     out.push_str("|---|---|---|---|---|---|\n");
     for r in rows {
-        out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} | {} |\n",
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {} | {} |",
             r.key,
             r.kind,
             r.default,
             unit_of(&r.description),
             equations_of(&r.description),
             cell(&r.description),
-        ));
+        );
     }
     out.push('\n');
 }
@@ -414,8 +418,7 @@ fn toml_value(v: &Value) -> String {
 /// The unit of a description: its first bracketed unit outside code (`[rad/s]`).
 fn unit_of(description: &str) -> String {
     let mut in_code = false;
-    let mut chars = description.char_indices().peekable();
-    while let Some((i, c)) = chars.next() {
+    for (i, c) in description.char_indices() {
         match c {
             '`' => in_code = !in_code,
             '[' if !in_code => {

@@ -200,7 +200,7 @@ fn plain_markdown(doc: &str) -> String {
         let Some(close) = text[start..].find("`]").map(|i| start + i) else {
             break;
         };
-        let inner = text[start + 1..close + 1].to_owned();
+        let inner = text[(start + 1)..=close].to_owned();
         let mut end = close + 2;
         if text[end..].starts_with('(')
             && let Some(paren) = text[end..].find(')')
