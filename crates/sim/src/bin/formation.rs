@@ -33,6 +33,7 @@ macro_rules! out {
     }};
 }
 
+#[path = "formation/sweep.rs"]
 mod sweep;
 use sweep::sweep;
 
