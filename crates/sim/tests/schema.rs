@@ -2,6 +2,7 @@
 //! every bundled scenario validates against it, and it rejects the broken scenarios of
 //! the scenario tests that a schema can judge (unknown keys and kinds, wrong types,
 //! values out of range, missing keys) — as the parser does.
+#![allow(clippy::expect_used, clippy::panic)] // test helpers
 
 use formation_sim::Scenario;
 use formation_sim::scenario::reference::reference_markdown;

@@ -63,8 +63,8 @@ fn given_b2_at_the_w_root_when_checking_then_rounding_is_not_a_failure() {
     // Just past the root, W is negative and refused.
     assert!(matches!(
         check_b2(&k, b1, d1, b2 * 1.001, &b),
-        Err(TrackingGainError::WNotPositiveDefinite { .. })
-            | Err(TrackingGainError::QNotPositiveDefinite { .. })
+        Err(TrackingGainError::WNotPositiveDefinite { .. }
+            | TrackingGainError::QNotPositiveDefinite { .. })
     ));
 }
 
