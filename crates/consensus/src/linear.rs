@@ -93,6 +93,21 @@ impl<T: Real, const N: usize> LinearConsensus<T, N> {
     }
 }
 
+/// `Σⱼ aᵢⱼ (xᵢ − xⱼ)` over the neighbours' broadcast states: the Laplacian row of
+/// agent `i` applied to the network's states, which every linear consensus law feeds
+/// through its gain.
+#[inline]
+pub fn weighted_disagreement<T: Real, const N: usize>(
+    own: &SVector<T, N>,
+    neighbours: &[Neighbor<T, SVector<T, N>>],
+) -> SVector<T, N> {
+    let mut sum = SVector::<T, N>::zeros();
+    for n in neighbours {
+        sum += (own - n.message) * n.weight;
+    }
+    sum
+}
+
 impl<T: Real, const N: usize> AgentLaw<T> for LinearConsensus<T, N> {
     type State = SVector<T, N>;
     type Input = ();
@@ -109,10 +124,7 @@ impl<T: Real, const N: usize> AgentLaw<T> for LinearConsensus<T, N> {
         _estimate: &(),
         neighbours: &[Neighbor<T, SVector<T, N>>],
     ) -> Output<SVector<T, N>, ()> {
-        let mut sum = SVector::<T, N>::zeros();
-        for n in neighbours {
-            sum += (own - n.message) * n.weight;
-        }
+        let sum = weighted_disagreement(own, neighbours);
         Output {
             command: sum * -self.gain,
             estimate_rate: (),

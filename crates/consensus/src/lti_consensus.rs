@@ -5,6 +5,8 @@ use core::fmt;
 use formation_law::{AgentLaw, Certificate, Figures, Neighbor, Output, Real};
 use nalgebra::{SMatrix, SVector};
 
+use crate::linear::weighted_disagreement;
+
 /// Gains the constructor of [`LtiConsensus`] refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
@@ -119,10 +121,7 @@ impl<T: Real, const N: usize, const M: usize> AgentLaw<T> for LtiConsensus<T, N,
         _estimate: &(),
         neighbours: &[Neighbor<T, SVector<T, N>>],
     ) -> Output<SVector<T, M>, ()> {
-        let mut sum = SVector::<T, N>::zeros();
-        for n in neighbours {
-            sum += (own - n.message) * n.weight;
-        }
+        let sum = weighted_disagreement(own, neighbours);
         Output {
             command: self.gain * sum,
             estimate_rate: (),
