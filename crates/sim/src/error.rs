@@ -357,7 +357,8 @@ pub enum SimError {
     /// An agent's state stopped being finite: the run diverged (step too large for the
     /// gains, or an unstable law); reported instead of a summary full of NaN.
     #[error(
-        "agent {agent}: the state is no longer finite at t = {time} s (the run diverged; try a smaller step)"
+        "agent {agent}: the state is no longer finite at t = {} s (the run diverged; try a smaller step)",
+        crate::number::rounded(*.time, 6)
     )]
     Diverged {
         /// The agent.
@@ -370,7 +371,7 @@ pub enum SimError {
     AgentThread(u32),
     /// Every agent of the run failed (none started, or none ran to its end): there is
     /// no run to report.
-    #[error("all {agents} agents failed: {reason}")]
+    #[error("{} failed: {reason}", every_agent(*.agents))]
     AgentsFailed {
         /// Number of agents.
         agents: u32,
@@ -386,9 +387,32 @@ pub enum SimError {
     Record(#[from] crate::record::RecordError),
 }
 
+/// `the only agent` or `all 3 agents`.
+fn every_agent(n: u32) -> String {
+    if n == 1 {
+        "the only agent".to_owned()
+    } else {
+        format!("all {n} agents")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn failures_are_worded_for_their_number() {
+        let one = SimError::AgentsFailed {
+            agents: 1,
+            reason: "exit 1".to_owned(),
+        };
+        assert_eq!(one.to_string(), "the only agent failed: exit 1");
+        let time = SimError::Diverged {
+            agent: 0,
+            time: 1.630_000_000_000_000_1,
+        };
+        assert!(time.to_string().contains("t = 1.63 s"), "{time}");
+    }
 
     #[test]
     fn path_of_nested_value() {

@@ -13,6 +13,7 @@ pub mod agent;
 pub mod assemble;
 pub mod error;
 pub mod kinds;
+pub mod number;
 pub mod output;
 pub mod plot;
 pub mod record;

@@ -102,7 +102,11 @@ fn assert_bad(text: &str, needles: &[&str]) {
 fn unknown_key_is_one_line_naming_the_key_and_exit_2() {
     assert_bad(
         &GOOD.replace("alpha = 1.0", "alpha = 1.0\ngamma = 2.0"),
-        &["law", "gamma", "unknown field"],
+        &["law.gamma", "unknown key", "alpha"],
+    );
+    assert_bad(
+        &GOOD.replace("alpha = 1.0", "alpah = 1.0"),
+        &["law.alpah", "unknown key", "(did you mean `alpha`?)"],
     );
 }
 
@@ -250,8 +254,9 @@ fn bundled_tree_records_and_plots_and_recordings_are_identical_across_runs() {
 }
 
 #[test]
-fn a_diverging_run_is_an_error_not_a_summary_of_nan() {
-    // μ = 5000 with h = 0.1 s: RK4 is far outside its stability region.
+fn a_step_too_long_for_the_gains_is_refused_before_the_run() {
+    // μ = 5000 with h = 0.1 s: RK4 is far outside its stability region, which the
+    // validation finds before the run (it used to diverge at run time).
     let dir = tempfile::tempdir().unwrap();
     let text = GOOD
         .replace("mu = 5.0", "mu = 5000.0")
@@ -259,9 +264,14 @@ fn a_diverging_run_is_an_error_not_a_summary_of_nan() {
     let path = write(dir.path(), "diverge.toml", &text);
     let sum = dir.path().join("s.json");
     let o = formation(&["run", &path, "--summary", sum.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("diverged"), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("step: 0.1, expected a step ≤ 5.56e-4 s") && err.contains("`law.mu`"),
+        "{err}"
+    );
     assert!(!sum.exists());
+    assert_bad(&text, &["step", "law.mu", "RK4"]);
 }
 
 /// A run of 4 agents long enough (10⁶ steps) to be interrupted well before it ends.

@@ -54,7 +54,7 @@ use crate::agent::AgentCore;
 use crate::error::{ScenarioError, SimError};
 use crate::graph::Graph;
 use crate::sample::{AgentSample, NetworkSample};
-use crate::scenario::Scenario;
+use crate::scenario::{Problems, Scenario};
 
 /// Which word of a sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -308,6 +308,41 @@ pub trait Kind: Send + Sync + Debug {
     /// end condition, [`AgentCore::ending`]: `"captured"`), if they have one.
     fn ending(&self) -> Option<&'static str> {
         None
+    }
+
+    /// Adds to `v` every setting of the kind that cannot apply on `graph` (the graph at
+    /// the key path `path`: `graph` or `topology[k].graph`), e.g. a law whose theorem is
+    /// for a line graph only.
+    fn check_graph(&self, _graph: &Graph, _path: &str, _v: &mut Problems) {}
+
+    /// The fastest rate of the kind's closed loop linearised at its equilibrium on
+    /// `graph`, which the integration step must resolve; `None` for a kind that does
+    /// not say.
+    fn fastest_rate(&self, _graph: &Graph) -> Option<Rate> {
+        None
+    }
+}
+
+/// The fastest rate of a linearised closed loop, and where it comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rate {
+    /// The rate \[1/s\] (the largest magnitude of an eigenvalue).
+    pub rate: f64,
+    /// How it is made, with the values, e.g. `μ/λ_min(J) = 5/0.5`.
+    pub formula: String,
+    /// The key of the gain that sets it (the other key to change than `step`).
+    pub key: &'static str,
+}
+
+impl Rate {
+    /// The fastest of `rates` (the first of equal ones), `None` if there is none.
+    pub fn fastest(rates: impl IntoIterator<Item = Self>) -> Option<Self> {
+        rates
+            .into_iter()
+            .fold(None, |best: Option<Self>, r| match best {
+                Some(b) if b.rate >= r.rate => Some(b),
+                _ => Some(r),
+            })
     }
 }
 

@@ -97,6 +97,8 @@ struct IntegratorKind {
     agents: IntegratorAgents,
     disturbance: DisturbanceSpec,
     law: LinearConsensus<f64, 3>,
+    /// The gain `k` of the law.
+    gain: f64,
     layout: Layout,
 }
 
@@ -159,6 +161,7 @@ fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError>
         agents,
         disturbance: spec.disturbance,
         law,
+        gain,
         layout,
     }))
 }
@@ -194,6 +197,20 @@ impl Kind for IntegratorKind {
 
     fn needs_connected_graph(&self) -> bool {
         true
+    }
+
+    /// `ẋ = −k L x` (in each coordinate): the fastest rate is `k λ_max(L)`.
+    fn fastest_rate(&self, graph: &Graph) -> Option<super::Rate> {
+        let lambda = crate::scenario::laplacian_lambda_max(graph);
+        Some(super::Rate {
+            rate: self.gain * lambda,
+            formula: format!(
+                "k λ_max(L) with k = {}, λ_max(L) = {}",
+                crate::number::rounded(self.gain, 4),
+                crate::number::rounded(lambda, 4)
+            ),
+            key: "law.gain",
+        })
     }
 
     fn core(&self, k: u32, scenario: &Scenario) -> Result<Box<dyn AgentCore>, SimError> {

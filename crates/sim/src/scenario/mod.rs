@@ -38,6 +38,8 @@
 
 mod bundled;
 pub mod common;
+mod dynamics;
+mod keys;
 mod problems;
 mod random;
 pub mod reference;
@@ -55,6 +57,7 @@ pub use common::{
     FaultsSpec, GraphSpec, Integrator, KillSpec, LinkFaultSpec, RecordSpec, SummarySpec,
     TopologySpec,
 };
+pub use dynamics::{RK4_BOUND, is_path, laplacian_lambda_max};
 pub use problems::Problems;
 pub use random::{Purpose, in_ball, stream, uniform_so3, unit_vector};
 
@@ -167,6 +170,16 @@ impl Scenario {
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
         let table: toml::Table =
             toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
+        // Unknown keys first, in every section: a misspelled `kind` would otherwise be
+        // reported as a missing one.
+        let named = table
+            .get("agents")
+            .and_then(|a| a.get("kind"))
+            .and_then(toml::Value::as_str)
+            .filter(|k| kinds::entry(k).is_some());
+        let mut v = Problems::default();
+        keys::unknown_keys(&table, named, &mut v);
+        v.finish()?;
         let common: Common =
             toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
         if !table.contains_key("agents") {
@@ -192,26 +205,6 @@ impl Scenario {
             suggestion: suggest::closest(&kind_name, kinds::KINDS.iter().map(|k| k.name))
                 .map(str::to_owned),
         })?;
-        let mut v = Problems::default();
-        for key in table.keys() {
-            if !COMMON_KEYS.contains(&key.as_str()) && !entry.keys.contains(&key.as_str()) {
-                let mut allowed: Vec<&str> =
-                    COMMON_KEYS.iter().chain(entry.keys).copied().collect();
-                allowed.sort_unstable();
-                v.unknown(
-                    key,
-                    "unknown key",
-                    format!(
-                        "one of {} for agents of kind \"{}\"",
-                        allowed.join(", "),
-                        entry.name
-                    ),
-                    key,
-                    allowed.iter().copied(),
-                );
-            }
-        }
-        v.finish()?;
         let steps = steps_of(common.duration, common.step);
         let kind = (entry.parse)(
             text,
@@ -251,6 +244,7 @@ impl Scenario {
         scenario.kind = Arc::from(kind);
         v.finish()?;
         scenario.validate_graph()?;
+        scenario.validate_dynamics()?;
         Ok(scenario)
     }
 

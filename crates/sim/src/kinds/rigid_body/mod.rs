@@ -53,6 +53,7 @@ use formation_so3::sync::{
     SyncParameters, SyncSums,
 };
 
+mod checks;
 mod spec;
 
 use spec::{Agents, Spec, rejected};
@@ -250,6 +251,7 @@ fn parse(text: &str, _context: &Context) -> Result<Box<dyn Kind>, ScenarioError>
     let Some((kind, params)) = law_parameters(&spec.law, &mut v) else {
         return Err(ScenarioError::Invalid(v.0));
     };
+    checks::inapplicable_gains(text, kind, &mut v);
     // The law of every agent, built once here by the core's constructor: a law that
     // knows its agent's inertia is built with agent 0's, the others then only change
     // the inertia (validated per agent below).
@@ -417,6 +419,14 @@ impl Kind for RigidBodyKind {
 
     fn message_schema(&self) -> MessageSchema {
         SCHEMA
+    }
+
+    fn check_graph(&self, graph: &Graph, path: &str, v: &mut Problems) {
+        self.check_line_graph(graph, path, v);
+    }
+
+    fn fastest_rate(&self, graph: &Graph) -> Option<super::Rate> {
+        Some(self.rate_on(graph))
     }
 
     fn needs_connected_graph(&self) -> bool {
