@@ -2,13 +2,14 @@
 //!
 //! Exit codes: 0 success, 2 a bad scenario or bad arguments (one line on stderr),
 //! 3 a design whose LMIs are infeasible (`formation design`: no gain), 1 any other
-//! failure.
+//! failure. A scenario argument `-` reads the scenario from standard input; `--quiet`
+//! leaves out the progress bar and the report lines (errors are still printed).
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -22,7 +23,7 @@ use formation_sim::session::{Exchange, Session};
 use formation_sim::transport::iceoryx2::Domain;
 #[cfg(feature = "iceoryx2")]
 use formation_sim::transport::iceoryx2::run::{self as ipc_runs, IpcRun};
-use formation_sim::{Runner, Scenario, SimError, Summary};
+use formation_sim::{Runner, Scenario, SimError};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// A line on standard output; a closed one (`| head`, a broken pipe) is no failure:
@@ -33,9 +34,37 @@ macro_rules! out {
     }};
 }
 
+/// Set by `--quiet`: no progress bar, no report lines ([`say!`], [`note!`]).
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// A report line on standard output, left out under `--quiet`.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        if !QUIET.load(Ordering::Relaxed) {
+            out!($($t)*);
+        }
+    }};
+}
+
+/// A report line on standard error, left out under `--quiet`.
+macro_rules! note {
+    ($($t:tt)*) => {{
+        if !QUIET.load(Ordering::Relaxed) {
+            eprintln!($($t)*);
+        }
+    }};
+}
+
+#[path = "formation/completions.rs"]
+mod completions;
+#[path = "formation/report.rs"]
+mod report;
 #[path = "formation/sweep.rs"]
 mod sweep;
 use sweep::sweep;
+
+/// The scenario argument that reads the scenario from standard input.
+const STDIN: &str = "-";
 
 #[derive(Parser)]
 #[command(
@@ -44,6 +73,9 @@ use sweep::sweep;
     about = "Formation-control scenarios: run, validate, list, sweep, recover recordings"
 )]
 struct Cli {
+    /// No progress bar and no report lines (errors are still printed).
+    #[arg(short, long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -155,6 +187,12 @@ enum Command {
         #[arg(long)]
         reference: bool,
     },
+    /// Print the completion script of a shell (bash, zsh, fish, elvish, powershell).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
     /// Run a scenario over many seeds and tabulate convergence.
     Sweep {
         /// Scenario file or bundled name.
@@ -209,6 +247,7 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    QUIET.store(cli.quiet, Ordering::Relaxed);
     let result = match cli.command {
         Command::Run {
             scenario,
@@ -253,6 +292,10 @@ fn main() -> ExitCode {
             } else {
                 print!("{}", schema::scenario_schema_text());
             }
+            Ok(())
+        }
+        Command::Completions { shell } => {
+            completions::completions(shell);
             Ok(())
         }
         Command::Sweep {
@@ -311,8 +354,15 @@ fn design(
     Ok(())
 }
 
-/// Reads a scenario file, or a bundled scenario by name; prefixes errors with the source.
+/// Reads a scenario file, a bundled scenario by name, or (`-`) standard input;
+/// prefixes errors with the source (`stdin` for standard input).
 fn load(source: &str) -> Result<Scenario, Failure> {
+    if source == STDIN {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+            .map_err(|e| fail(2, format!("stdin: {e}")))?;
+        return Scenario::from_toml(&text).map_err(|e| fail(2, format!("stdin: {e}")));
+    }
     let path = Path::new(source);
     // A name with a directory or an extension is a file, never a bundled scenario.
     let file_like = path.extension().is_some() || path.components().count() > 1;
@@ -360,16 +410,8 @@ fn list() {
 fn validate(source: &str) -> Result<(), Failure> {
     let scenario = load(source)?;
     let runner = prepare(source, scenario)?;
-    let s = runner.scenario();
-    out!(
-        "{source}: ok — {} {} agents, {} edges, law {}, {} steps of {} s",
-        s.agent_count(),
-        s.kind().name(),
-        runner.graph().edge_count(),
-        runner.law_name(),
-        s.steps(),
-        s.step
-    );
+    let label = if source == STDIN { "stdin" } else { source };
+    say!("{}", report::validated(label, &runner));
     Ok(())
 }
 
@@ -391,7 +433,7 @@ fn recover(file: &Path, out: Option<PathBuf>) -> Result<(), Failure> {
         fail(code, e.to_string())
     })?;
     out.commit().map_err(|e| fail(1, e.to_string()))?;
-    out!("{}: {kept} of {}", out.path().display(), file.display());
+    say!("{}: {kept} of {}", out.path().display(), file.display());
     Ok(())
 }
 
@@ -491,6 +533,7 @@ fn available(transport: TransportKind) -> Result<(), Failure> {
 #[cfg(feature = "iceoryx2")]
 fn exchange_of(
     source: &str,
+    text: &str,
     exchange: &ExchangeArgs,
 ) -> Result<(Exchange, Option<tempfile::TempDir>), Failure> {
     if !matches!(exchange.transport, TransportKind::Iceoryx2) {
@@ -504,18 +547,29 @@ fn exchange_of(
     let ipc = ipc_run(&exchange.domain)?;
     let cleaned = ipc.domain.cleanup_stale().map_err(SimError::from)?;
     if cleaned > 0 {
-        eprintln!("removed the stale resources of {cleaned} dead iceoryx2 node(s)");
+        note!(
+            "removed the stale resources of {}",
+            formation_sim::number::count(
+                u64::try_from(cleaned).unwrap_or(u64::MAX),
+                "dead iceoryx2 node"
+            )
+        );
     }
     if !exchange.processes {
         return Ok((Exchange::Iceoryx2Threads { ipc }, None));
     }
     let exe = std::env::current_exe().map_err(|e| fail(1, e.to_string()))?;
     let dir = tempfile_dir()?;
-    let (source, prefix, run) = (
-        source.to_owned(),
-        ipc.domain.prefix().to_owned(),
-        ipc.run.clone(),
-    );
+    // The agent processes read the scenario again: one read from standard input is
+    // handed to them as a file in the run's private directory.
+    let source = if source == STDIN {
+        let file = dir.path().join("scenario.toml");
+        std::fs::write(&file, text).map_err(|e| fail(1, format!("{}: {e}", file.display())))?;
+        file.to_string_lossy().into_owned()
+    } else {
+        source.to_owned()
+    };
+    let (source, prefix, run) = (source, ipc.domain.prefix().to_owned(), ipc.run.clone());
     Ok((
         Exchange::Iceoryx2Processes {
             ipc,
@@ -541,6 +595,7 @@ fn exchange_of(
 #[cfg(not(feature = "iceoryx2"))]
 fn exchange_of(
     _source: &str,
+    _text: &str,
     exchange: &ExchangeArgs,
 ) -> Result<(Exchange, Option<tempfile::TempDir>), Failure> {
     available(exchange.transport)?;
@@ -590,6 +645,13 @@ fn reserve(source: &str, paths: [Option<&Path>; 3]) -> Result<[Option<Output>; 3
 fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), Failure> {
     let (record, plot_path, summary) = (out.record, out.plot, out.summary);
     available(exchange.transport)?;
+    if exchange.processes && !matches!(exchange.transport, TransportKind::Iceoryx2) {
+        return Err(fail(
+            2,
+            "--processes: agents run as processes only over shared memory; add \
+             `--transport iceoryx2` (or leave out --processes)",
+        ));
+    }
     if let Some(p) = plot_path {
         plot::check_path(p).map_err(|e| fail(2, e.to_string()))?;
     }
@@ -615,9 +677,10 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
         next: 0,
         shown: false,
         start: Instant::now(),
-        interactive: std::io::stderr().is_terminal(),
+        interactive: std::io::stderr().is_terminal() && !QUIET.load(Ordering::Relaxed),
     };
-    let (ex, tmp) = exchange_of(source, exchange)?;
+    let text = session.runner().scenario().text().to_owned();
+    let (ex, tmp) = exchange_of(source, &text, exchange)?;
     let scenario = session.runner().scenario().clone();
     let law = session.runner().law_name();
     if let Some(out) = &record_out {
@@ -651,19 +714,17 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
     let elapsed = started.elapsed();
     let s = &scenario;
     let sum = &result.summary;
-    #[allow(clippy::cast_precision_loss)]
-    let rate = (result.outcome.steps * u64::from(s.agent_count())) as f64
-        / elapsed.as_secs_f64().max(1e-9);
-    eprintln!(
-        "{}: {} steps × {} agents in {:.3} s ({rate:.3e} agent-steps/s)",
-        s.name,
-        result.outcome.steps,
-        s.agent_count(),
-        elapsed.as_secs_f64()
+    note!(
+        "{}",
+        report::timing(s, result.outcome.steps, elapsed.as_secs_f64())
     );
     if let (Some(out), Some(stats)) = (&record_out, result.record) {
         commit(out)?;
-        eprintln!("{}: {} messages", out.path().display(), stats.messages);
+        note!(
+            "{}: {}",
+            out.path().display(),
+            formation_sim::number::count(stats.messages, "message")
+        );
     }
     if let Some(out) = &summary_out {
         std::fs::write(out.partial(), sum.to_json() + "\n")
@@ -677,49 +738,12 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
         };
         plot::render(data, out.partial(), &options).map_err(|e| fail(1, e.to_string()))?;
         commit(out)?;
-        eprintln!("{}: plot written", out.path().display());
+        note!("{}: plot written", out.path().display());
     }
     // Last, so that a closed standard output (`| head`) loses only this line.
-    print_summary(s, sum);
+    say!("{}", report::summary_line(s, sum));
     if result.outcome.interrupted {
         return Err(fail(130, "interrupted"));
     }
     Ok(())
-}
-
-/// One line on stdout: the kind's disagreement and rate error (where it has them; its
-/// first metric otherwise), first and last, when the rate error settled, and the end
-/// condition that ended the run (a capture) with its time.
-fn print_summary(s: &Scenario, sum: &Summary) {
-    let layout = s.kind().layout();
-    let named = |name: &str| {
-        let i = layout.metric(name)?;
-        let m = sum.metric(name)?;
-        Some((layout.metrics.get(i)?.title.clone(), m))
-    };
-    let mut parts = Vec::new();
-    let mut names = vec!["disagreement", "rate_error"];
-    if names.iter().all(|n| layout.metric(n).is_none())
-        && let Some(first) = layout.metrics.first()
-    {
-        names = vec![first.name.as_str()];
-    }
-    for name in names {
-        if let Some((title, m)) = named(name) {
-            parts.push(format!("{title} {:.6e} → {:.6e}", m.initial, m.last));
-        }
-    }
-    if layout.metric("rate_error").is_some() {
-        parts.push(format!(
-            "settled (rate ≤ {}) at {}",
-            sum.convergence.rate_tolerance,
-            sum.convergence
-                .rate_time
-                .map_or_else(|| "never".to_owned(), |t| format!("{t} s"))
-        ));
-    }
-    if let Some(e) = &sum.ended {
-        parts.push(format!("{} at {} s", e.kind, e.time));
-    }
-    out!("{}: {}", s.name, parts.join(", "));
 }
