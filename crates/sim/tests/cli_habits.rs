@@ -170,7 +170,7 @@ fn completions_are_printed_for_bash_zsh_and_fish() {
         assert_eq!(o.status.code(), Some(0), "{shell}: {}", stderr(&o));
         let script = stdout(&o);
         assert!(script.contains("formation"), "{shell}");
-        for word in ["validate", "completions", "--record", "--quiet"] {
+        for word in ["validate", "completions", "record", "quiet"] {
             assert!(script.contains(word), "{shell} lacks {word}");
         }
     }

@@ -42,6 +42,14 @@ fn walk(table: &toml::Table, nodes: &[&Value], path: &str, suffix: Option<&str>,
     let Some(known) = known_keys(nodes) else {
         return;
     };
+    // A `kind` that names none of the table's alternatives (another kind's law, say) is
+    // the parser's to report, by its name: the keys of such a table are not judged.
+    if let Some(toml::Value::String(kind)) = table.get("kind") {
+        let names = kind_names(nodes);
+        if !names.is_empty() && !names.contains(kind.as_str()) {
+            return;
+        }
+    }
     for (key, value) in table {
         let at = if path.is_empty() {
             key.clone()
@@ -143,5 +151,24 @@ fn property<'a>(nodes: &[&'a Value], key: &str) -> Vec<&'a Value> {
         .iter()
         .flat_map(|n| alternatives(*n))
         .filter_map(|n| n.get("properties")?.get(key))
+        .collect()
+}
+
+/// The values `kind` may take in the tables described by `nodes` (`const` or `enum`
+/// of the property), empty if none is given.
+fn kind_names<'a>(nodes: &[&'a Value]) -> BTreeSet<&'a str> {
+    property(nodes, "kind")
+        .into_iter()
+        .flat_map(alternatives)
+        .flat_map(|n| {
+            let one = n.get("const").and_then(Value::as_str);
+            let many = n
+                .get("enum")
+                .and_then(Value::as_array)
+                .into_iter()
+                .flatten()
+                .filter_map(Value::as_str);
+            one.into_iter().chain(many)
+        })
         .collect()
 }
