@@ -86,7 +86,8 @@ fn descend(value: &toml::Value, nodes: &[&Value], path: &str, v: &mut Problems) 
         toml::Value::Array(items) => {
             let inner: Vec<&Value> = nodes
                 .iter()
-                .flat_map(|n| alternatives(*n))
+                .copied()
+                .flat_map(alternatives)
                 .filter_map(|n| n.get("items"))
                 .flat_map(alternatives)
                 .collect();
@@ -133,7 +134,7 @@ fn resolve(reference: &str) -> Option<&'static Value> {
 fn known_keys<'a>(nodes: &[&'a Value]) -> Option<BTreeSet<&'a str>> {
     let mut keys = BTreeSet::new();
     let mut closed = false;
-    for n in nodes.iter().flat_map(|n| alternatives(*n)) {
+    for n in nodes.iter().copied().flat_map(alternatives) {
         if let Some(Value::Object(props)) = n.get("properties") {
             keys.extend(props.keys().map(String::as_str));
             closed = true;
@@ -149,7 +150,8 @@ fn known_keys<'a>(nodes: &[&'a Value]) -> Option<BTreeSet<&'a str>> {
 fn property<'a>(nodes: &[&'a Value], key: &str) -> Vec<&'a Value> {
     nodes
         .iter()
-        .flat_map(|n| alternatives(*n))
+        .copied()
+        .flat_map(alternatives)
         .filter_map(|n| n.get("properties")?.get(key))
         .collect()
 }

@@ -21,8 +21,11 @@ use crate::kinds::Rate;
 use crate::number::rounded;
 use crate::scenario::{Problems, is_path, laplacian_lambda_max};
 
+/// Whether a law has a key.
+type Has = fn(SyncLawKind) -> bool;
+
 /// The keys of `[law]` only some laws have: which laws, and what the key is.
-const OPTIONAL: &[(&str, fn(SyncLawKind) -> bool, &str)] = &[
+const OPTIONAL: &[(&str, Has, &str)] = &[
     ("delta", |k| k.robust().is_some(), "disturbance bound Δ"),
     (
         "epsilon",
