@@ -48,7 +48,7 @@ use formation_wire::{StateMessage, WORDS};
 
 use crate::error::SimError;
 use crate::graph::Link;
-use crate::kinds::MessageSchema;
+use crate::kinds::{Envelope, MessageSchema};
 use crate::sample::{AgentSample, Event};
 use crate::transport::Transport;
 use crate::transport::validate::Rejection;
@@ -124,6 +124,9 @@ pub struct AgentConfig {
     /// How many steps past the one after which its end condition holds an agent
     /// proposes as the run's last ([`crate::stop::ending_margin`]).
     pub ending_margin: u64,
+    /// The bounds a neighbour's message must lie in ([`crate::kinds::Kind::envelope`]):
+    /// a message outside them is refused like one of another kind.
+    pub envelope: Envelope,
 }
 
 impl AgentConfig {
@@ -168,8 +171,17 @@ pub enum Record {
 pub struct Counts {
     /// Neighbour messages that had not arrived when a step needed them.
     pub missed: u64,
-    /// Neighbour messages refused (wrong kind, schema version or length).
+    /// Neighbour messages refused (wrong kind, schema version or length, or outside
+    /// the scenario's envelope).
     pub rejected: u64,
+}
+
+/// A sender's last accepted message, for the envelope's step-to-step bounds.
+#[derive(Debug)]
+struct Last {
+    agent: u32,
+    step: Option<u64>,
+    words: [f64; WORDS],
 }
 
 /// An agent's step loop: its config, its dynamics, and its transport endpoint.
@@ -185,6 +197,9 @@ pub struct AgentRunner<T: Transport> {
     stop_at: u64,
     /// Whether its end condition has held ([`AgentCore::ending`]).
     ended: bool,
+    /// Per neighbour (ascending), its last accepted message, when the envelope bounds
+    /// step-to-step changes (empty otherwise).
+    last: Vec<Last>,
 }
 
 impl<T: Transport> AgentRunner<T> {
@@ -194,6 +209,19 @@ impl<T: Transport> AgentRunner<T> {
     /// None today; kept for endpoints whose set-up can fail.
     pub fn new(config: AgentConfig, transport: T) -> Result<Self, SimError> {
         let schema = config.core.schema();
+        let last = if config.envelope.bounds_jumps() {
+            config
+                .listens_to()
+                .into_iter()
+                .map(|agent| Last {
+                    agent,
+                    step: None,
+                    words: [0.0; WORDS],
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(Self {
             config,
             schema,
@@ -203,6 +231,7 @@ impl<T: Transport> AgentRunner<T> {
             events: Vec::new(),
             stop_at: StateMessage::NO_STOP,
             ended: false,
+            last,
         })
     }
 
@@ -283,8 +312,8 @@ impl<T: Transport> AgentRunner<T> {
     }
 
     /// Waits for and reads the neighbours' messages of the exchange `self.step`; a
-    /// message of another kind, schema version or length is refused, counted and
-    /// recorded.
+    /// message of another kind, schema version or length, or outside the scenario's
+    /// envelope, is refused, counted and recorded.
     fn gather(&mut self) -> Result<(), SimError> {
         let k = self.step;
         self.transport.barrier(k)?;
@@ -295,8 +324,10 @@ impl<T: Transport> AgentRunner<T> {
             counts,
             events,
             stop_at,
+            last,
             ..
         } = self;
+        let envelope = &config.envelope;
         let core = &mut config.core;
         core.forget_neighbours();
         let links = config
@@ -309,14 +340,22 @@ impl<T: Transport> AgentRunner<T> {
         let mut stop = *stop_at;
         for link in links {
             let mut refused = None;
-            let heard =
-                transport.receive_with(link.agent, k, &mut |m| match accepts(schema, m) {
-                    Ok(words) => {
-                        stop = stop.min(m.stop);
-                        core.hear(link.weight, words);
-                    }
-                    Err(r) => refused = Some(r),
-                })?;
+            let mut slot = last
+                .binary_search_by_key(&link.agent, |l| l.agent)
+                .ok()
+                .and_then(|i| last.get_mut(i));
+            let heard = transport.receive_with(link.agent, k, &mut |m| match admits(
+                schema,
+                envelope,
+                slot.as_deref_mut(),
+                m,
+            ) {
+                Ok(words) => {
+                    stop = stop.min(m.stop);
+                    core.hear(link.weight, words);
+                }
+                Err(r) => refused = Some(r),
+            })?;
             if let Some(r) = refused {
                 counts.rejected += 1;
                 #[allow(clippy::cast_precision_loss)]
@@ -514,6 +553,38 @@ impl<T: Transport> AgentRunner<T> {
         }
         record(Record::Done(self.counts));
     }
+}
+
+/// The words of `m` if it is a message of `schema`'s kind, version and length inside
+/// `envelope` (its jumps measured from `last`, the sender's last accepted message,
+/// which an accepted message replaces).
+#[inline]
+fn admits<'m>(
+    schema: &MessageSchema,
+    envelope: &Envelope,
+    last: Option<&mut Last>,
+    m: &'m StateMessage,
+) -> Result<&'m [f64], Rejection> {
+    let words = accepts(schema, m)?;
+    if envelope.words.is_empty() {
+        return Ok(words);
+    }
+    let checked = match last {
+        None => envelope.check(words, None, 1),
+        Some(l) => {
+            let steps = l.step.map_or(1, |s| m.step.abs_diff(s));
+            let checked = envelope.check(words, l.step.map(|_| &l.words[..]), steps);
+            if checked.is_ok() {
+                l.step = Some(m.step);
+                for (d, w) in l.words.iter_mut().zip(words) {
+                    *d = *w;
+                }
+            }
+            checked
+        }
+    };
+    checked.map_err(Rejection::Envelope)?;
+    Ok(words)
 }
 
 /// The words of `m` if it is a message of `schema`'s kind, version and length.

@@ -163,6 +163,7 @@ pub struct Runner {
     scenario: Scenario,
     graph: Graph,
     switches: Vec<(u64, Graph)>,
+    envelope: crate::kinds::Envelope,
 }
 
 impl Runner {
@@ -182,7 +183,9 @@ impl Runner {
                 kind.law_name()
             )));
         }
+        let envelope = kind.envelope(&scenario);
         Ok(Self {
+            envelope,
             scenario,
             graph,
             switches,
@@ -282,6 +285,7 @@ impl Runner {
             step: s.step,
             steps: s.steps(),
             ending_margin: crate::stop::ending_margin(s),
+            envelope: self.envelope.clone(),
         })
     }
 

@@ -173,6 +173,17 @@ impl RateSpec {
         }
     }
 
+    /// The largest initial rate `‖Ω(0)‖` of any agent \[rad/s\].
+    pub fn max_norm(&self) -> f64 {
+        let norm = |v: &[f64; 3]| Vector3::from(*v).norm();
+        match self {
+            Self::Zero => 0.0,
+            Self::Same { value } => norm(value),
+            Self::Given { values } => values.iter().map(norm).fold(0.0, f64::max),
+            Self::UniformBall { max } => *max,
+        }
+    }
+
     /// The initial body rate of agent `k` \[rad/s\].
     pub fn of(&self, seed: u64, k: u32) -> Vector3<f64> {
         match self {

@@ -39,6 +39,16 @@ pub enum DisturbanceSpec {
 }
 
 impl DisturbanceSpec {
+    /// The largest magnitude `‖δ‖` the disturbance takes (0 for none).
+    pub fn max_norm(&self) -> f64 {
+        match self {
+            Self::None => 0.0,
+            Self::Constant { value } => Vector3::from(*value).norm(),
+            Self::Sinusoidal { amplitude, .. } => Vector3::from(*amplitude).norm(),
+            Self::BoundedRandom { bound } => bound.abs(),
+        }
+    }
+
     /// Checks every value (finite, bound ≥ 0), keys under `disturbance.`.
     pub fn validate(&self, v: &mut Problems) {
         match self {

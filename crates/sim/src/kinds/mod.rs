@@ -261,6 +261,145 @@ pub fn any_content(_: &[f64]) -> Result<(), &'static str> {
     Ok(())
 }
 
+/// The bounds one word of a neighbour's message must lie in ([`Envelope`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WordBound {
+    /// Largest magnitude `|w|` the word can legitimately take (`f64::INFINITY`: any).
+    pub max_abs: f64,
+    /// Largest change of the word per step between two messages of one sender
+    /// (`f64::INFINITY`: any): messages `n` steps apart may differ by `n` times this.
+    pub max_step_change: f64,
+}
+
+impl WordBound {
+    /// No bound.
+    pub const ANY: Self = Self {
+        max_abs: f64::INFINITY,
+        max_step_change: f64::INFINITY,
+    };
+
+    /// A bound on the magnitude only.
+    pub const fn magnitude(max_abs: f64) -> Self {
+        Self {
+            max_abs,
+            max_step_change: f64::INFINITY,
+        }
+    }
+}
+
+/// Where a word breaks its kind's [`Envelope`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Breach {
+    /// The word's magnitude exceeds its bound.
+    Magnitude {
+        /// The word's index in the message.
+        word: u32,
+        /// Its value.
+        value: f64,
+        /// The bound on `|value|`.
+        bound: f64,
+    },
+    /// The word changed more since the sender's last accepted message than it can in
+    /// that many steps.
+    Jump {
+        /// The word's index in the message.
+        word: u32,
+        /// The change.
+        change: f64,
+        /// The largest change possible over those steps.
+        bound: f64,
+    },
+}
+
+/// The bounds a received message of a kind must lie in, derived from the scenario (its
+/// initial conditions, gains, speeds, duration) by the kind ([`Kind::envelope`]): a
+/// finite message outside them comes from a broken or hostile neighbour and never
+/// reaches the law. The bounds are generous (a margin of 10–100 over what any agent of
+/// the scenario can reach), so a legitimate message never breaks them.
+///
+/// One [`WordBound`] per message word, in order; missing words are unbounded, and an
+/// empty envelope ([`Envelope::none`], the default of every kind) bounds nothing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Envelope {
+    /// The bounds of the words, in the message's order.
+    pub words: Vec<WordBound>,
+}
+
+impl Envelope {
+    /// No bound at all.
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    /// Whether some word has a step-to-step bound (the receiver then keeps each
+    /// sender's last accepted words).
+    pub fn bounds_jumps(&self) -> bool {
+        self.words.iter().any(|b| b.max_step_change < f64::INFINITY)
+    }
+
+    /// Checks `words`, given the sender's last accepted words `previous` and the number
+    /// of steps `steps` between the two messages (a jump bound grows with them; at
+    /// least one step is allowed).
+    ///
+    /// # Errors
+    /// The first [`Breach`] found.
+    ///
+    /// # Examples
+    /// ```
+    /// use formation_sim::kinds::{Breach, Envelope, WordBound};
+    /// let e = Envelope { words: vec![WordBound { max_abs: 10.0, max_step_change: 0.5 }] };
+    /// assert_eq!(e.check(&[3.0], Some(&[2.0]), 2), Ok(()));
+    /// assert!(matches!(e.check(&[11.0], None, 1), Err(Breach::Magnitude { word: 0, .. })));
+    /// assert!(matches!(e.check(&[3.0], Some(&[2.0]), 1), Err(Breach::Jump { word: 0, .. })));
+    /// ```
+    pub fn check(&self, words: &[f64], previous: Option<&[f64]>, steps: u64) -> Result<(), Breach> {
+        #[allow(clippy::cast_precision_loss)]
+        let steps = steps.max(1) as f64;
+        for (i, (b, &w)) in self.words.iter().zip(words).enumerate() {
+            let word = u32::try_from(i).unwrap_or(u32::MAX);
+            // `!(a <= b)` so that a NaN word breaks the bound too.
+            if !(w.abs() <= b.max_abs) {
+                return Err(Breach::Magnitude {
+                    word,
+                    value: w,
+                    bound: b.max_abs,
+                });
+            }
+            if let Some(&p) = previous.and_then(|p| p.get(i)) {
+                let bound = b.max_step_change * steps;
+                let change = (w - p).abs();
+                if !(change <= bound) {
+                    return Err(Breach::Jump {
+                        word,
+                        change,
+                        bound,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl core::fmt::Display for Breach {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Magnitude { word, value, bound } => write!(
+                f,
+                "word {word} = {value:e} lies outside the scenario's envelope |w| ≤ {bound:e}"
+            ),
+            Self::Jump {
+                word,
+                change,
+                bound,
+            } => write!(
+                f,
+                "word {word} changed by {change:e} since the last accepted message, more than the {bound:e} its sender can move"
+            ),
+        }
+    }
+}
+
 /// The network metrics of a kind, evaluated by the observer (the global view) at each
 /// sampling instant. Never read by a law.
 pub trait NetworkObserver: Send + Debug {
@@ -308,6 +447,14 @@ pub trait Kind: Send + Sync + Debug {
     /// end condition, [`AgentCore::ending`]: `"captured"`), if they have one.
     fn ending(&self) -> Option<&'static str> {
         None
+    }
+
+    /// The bounds a neighbour's message must lie in for this scenario (rates,
+    /// positions, estimates, step-to-step changes), enforced with the other message
+    /// checks by every agent over every transport. None, by default.
+    fn envelope(&self, scenario: &Scenario) -> Envelope {
+        let _ = scenario;
+        Envelope::none()
     }
 }
 

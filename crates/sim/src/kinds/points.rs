@@ -54,6 +54,16 @@ impl PositionSpec {
         }
     }
 
+    /// The largest coordinate magnitude of any agent's initial point (the box's
+    /// corners bound those drawn in it).
+    pub fn extent(&self) -> f64 {
+        let max = |p: &[f64]| p.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        match self {
+            Self::Given { values } => values.iter().map(|p| max(p)).fold(0.0, f64::max),
+            Self::UniformBox { min, max: upper } => max(min).max(max(upper)),
+        }
+    }
+
     /// Coordinate `i` of agent `k`'s initial point under `seed`.
     pub fn of(&self, seed: u64, k: u32, dim: usize) -> Vec<f64> {
         match self {

@@ -37,8 +37,8 @@ use super::disturbance::DisturbanceSpec;
 use super::points::PositionSpec;
 use super::vehicle::{Model, Vehicle};
 use super::{
-    Context, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel, Pose, Present,
-    Word, any_content,
+    Context, Envelope, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel,
+    Pose, Present, Word, WordBound, any_content,
 };
 use crate::agent::AgentCore;
 use crate::error::{ScenarioError, SimError};
@@ -224,6 +224,16 @@ impl Kind for IntegratorKind {
         Pose {
             translation: [c(0), c(1), c(2)],
             rotation: [1.0, 0.0, 0.0, 0.0],
+        }
+    }
+    /// Positions within 100 times the reach of the scenario's data: consensus keeps
+    /// every point in the convex hull of the initial ones, which the disturbance can
+    /// only shift by `‖δ‖max · duration`, so `|xᵢ| ≤ 100 (1 m + extent + ‖δ‖max T)`.
+    fn envelope(&self, scenario: &Scenario) -> Envelope {
+        let reach =
+            1.0 + self.agents.position.extent() + self.disturbance.max_norm() * scenario.duration;
+        Envelope {
+            words: vec![WordBound::magnitude(100.0 * reach); 3],
         }
     }
 }

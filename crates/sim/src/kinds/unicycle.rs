@@ -34,8 +34,8 @@ use serde::{Deserialize, Serialize};
 use super::points::{HeadingSpec, PositionSpec};
 use super::vehicle::{Model, Vehicle};
 use super::{
-    Context, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel, Pose, Present,
-    Word, any_content,
+    Context, Envelope, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel,
+    Pose, Present, Word, WordBound, any_content,
 };
 use crate::agent::AgentCore;
 use crate::error::{ScenarioError, SimError};
@@ -242,6 +242,21 @@ impl Kind for UnicycleKind {
         Pose {
             translation: [c(0), c(1), 0.0],
             rotation: [half.cos(), 0.0, 0.0, half.sin()],
+        }
+    }
+
+    /// Positions within 10 times the reach of a vehicle at constant speed `U` over the
+    /// run, `|x| ≤ 10 (1 m + extent + U T)`, and a step-to-step move of at most 10 times
+    /// `U h` per step (a unicycle moves exactly `U h`). The heading is not bounded.
+    fn envelope(&self, scenario: &Scenario) -> Envelope {
+        let speed = self.agents.speed;
+        let reach = 1.0 + self.agents.position.extent() + speed * scenario.duration;
+        let position = WordBound {
+            max_abs: 10.0 * reach,
+            max_step_change: 10.0 * speed * scenario.step,
+        };
+        Envelope {
+            words: vec![position, position, WordBound::ANY],
         }
     }
 }

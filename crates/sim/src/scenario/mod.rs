@@ -1,8 +1,9 @@
 //! Scenario files: the TOML schema, its parsing with key-path errors, and validation.
 //!
 //! A scenario has the sections every run has ([`common`]: timing, `[graph]`,
-//! `[[topology]]` switches, `[faults]`, `[record]`, `[summary]`) and the sections its
-//! agent kind owns (`[agents]`, whose `kind` selects it, `[law]`, and the kind's own:
+//! `[[topology]]` switches, `[faults]`, `[record]`, `[summary]`, `[limits]`: see
+//! [`limits`]) and the sections its agent kind owns (`[agents]`, whose `kind` selects
+//! it, `[law]`, and the kind's own:
 //! `[observer]`, `[disturbance]`, `[reference]`, …; see [`crate::kinds`]). Every table is
 //! `deny_unknown_fields`, every unknown top-level key is refused, and a value that is
 //! out of range is reported with its key path, the value and what was expected — every
@@ -38,6 +39,7 @@
 
 mod bundled;
 pub mod common;
+pub mod limits;
 mod problems;
 mod random;
 pub mod reference;
@@ -55,6 +57,7 @@ pub use common::{
     FaultsSpec, GraphSpec, Integrator, KillSpec, LinkFaultSpec, RecordSpec, SummarySpec,
     TopologySpec,
 };
+pub use limits::Limits;
 pub use problems::Problems;
 pub use random::{Purpose, in_ball, stream, uniform_so3, unit_vector};
 
@@ -78,6 +81,7 @@ pub const COMMON_KEYS: &[&str] = &[
     "summary",
     "faults",
     "topology",
+    "limits",
 ];
 
 /// The common sections as written (the kind's sections are read by the kind).
@@ -116,6 +120,9 @@ struct Common {
     /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
     #[serde(default)]
     topology: Vec<TopologySpec>,
+    /// The size limits of the run: steps, agents, edges, samples, recording.
+    #[serde(default)]
+    limits: Limits,
 }
 
 /// `agents.kind`, to pick the kind before its sections are read.
@@ -155,6 +162,8 @@ pub struct Scenario {
     pub faults: FaultsSpec,
     /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
     pub topology: Vec<TopologySpec>,
+    /// The size limits the scenario was validated against.
+    pub limits: Limits,
     kind: Arc<dyn Kind>,
     text: Arc<str>,
 }
@@ -212,6 +221,9 @@ impl Scenario {
             }
         }
         v.finish()?;
+        common
+            .limits
+            .check_before_kind(&table, common.duration, common.step)?;
         let steps = steps_of(common.duration, common.step);
         let kind = (entry.parse)(
             text,
@@ -240,11 +252,21 @@ impl Scenario {
             summary: common.summary,
             faults: common.faults,
             topology: common.topology,
+            limits: common.limits,
             kind: Arc::new(Placeholder),
             text: Arc::from(text),
         };
         let n = kind.as_ref().map_or(0, |k| k.agent_count());
         scenario.validate_common(&mut v, n);
+        if let Some(k) = &kind {
+            let l = k.layout();
+            let words = l.state.len() + l.command.len() + l.estimates.len();
+            let every = scenario.record.every;
+            let steps = scenario.steps();
+            scenario
+                .limits
+                .check_samples(&mut v, n, steps, every, words as u64);
+        }
         let Some(kind) = kind else {
             return Err(ScenarioError::Invalid(v.0));
         };
@@ -293,16 +315,13 @@ impl Scenario {
         if self.record.every == 0 {
             v.push("record.every", 0, "a sampling interval of at least 1 step");
         }
-        if n > MAX_AGENTS {
-            v.push(
-                "agents.count",
-                n,
-                format!("between 1 and {MAX_AGENTS} agents"),
-            );
-        }
+        self.limits.check_agents(v, "agents.count", u64::from(n));
         Self::validate_graph_spec(v, &self.graph, "graph", n);
+        self.limits.check_edges(v, "graph", &self.graph, n);
         for (k, t) in self.topology.iter().enumerate() {
-            Self::validate_graph_spec(v, &t.graph, &format!("topology[{k}].graph"), n);
+            let path = format!("topology[{k}].graph");
+            Self::validate_graph_spec(v, &t.graph, &path, n);
+            self.limits.check_edges(v, &path, &t.graph, n);
         }
         v.positive(
             "summary.rate_tolerance",

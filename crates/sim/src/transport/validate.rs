@@ -5,11 +5,13 @@
 //! message received over shared memory passes; a rejected message is counted and
 //! recorded, never stored. The agent itself refuses a message of another kind, another
 //! schema version or another length over every transport ([`Rejection::WrongKind`],
-//! [`Rejection::WrongSchema`], [`Rejection::Length`]).
+//! [`Rejection::WrongSchema`], [`Rejection::Length`]), and a message with a non-finite
+//! word or outside its kind's envelope of the scenario ([`Rejection::Envelope`],
+//! [`crate::kinds::Envelope`]): finite garbage never reaches a law either.
 
 use formation_wire::{StateMessage, WORDS};
 
-use crate::kinds::MessageSchema;
+use crate::kinds::{Breach, MessageSchema};
 
 /// Why a message was rejected.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,6 +69,9 @@ pub enum Rejection {
         /// The largest step accepted.
         max: u64,
     },
+    /// A word lies outside the kind's envelope of the scenario (a rate far beyond any
+    /// agent's, a position out of reach, a jump no vehicle can make).
+    Envelope(Breach),
 }
 
 impl Rejection {
@@ -81,6 +86,7 @@ impl Rejection {
             Self::FutureStep { .. } => 6,
             Self::WrongKind { .. } => 7,
             Self::WrongSchema { .. } => 8,
+            Self::Envelope(_) => 9,
         }
     }
 
@@ -95,6 +101,7 @@ impl Rejection {
             Self::FutureStep { .. } => "future_step",
             Self::WrongKind { .. } => "wrong_kind",
             Self::WrongSchema { .. } => "wrong_schema",
+            Self::Envelope(_) => "envelope",
         }
     }
 }
@@ -129,6 +136,7 @@ impl core::fmt::Display for Rejection {
                     "step = {got} lies beyond the largest acceptable step {max}"
                 )
             }
+            Self::Envelope(breach) => write!(f, "{breach}"),
         }
     }
 }
@@ -404,6 +412,11 @@ mod tests {
                 expected: 1,
                 got: 2,
             },
+            Rejection::Envelope(Breach::Magnitude {
+                word: 4,
+                value: 1e6,
+                bound: 100.0,
+            }),
         ];
         for (i, a) in all.iter().enumerate() {
             for b in &all[i + 1..] {

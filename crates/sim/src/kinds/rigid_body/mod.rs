@@ -64,8 +64,8 @@ pub use spec::{
 use super::attitude::unit_quaternion_first;
 use super::vehicle::{Model, Vehicle};
 use super::{
-    Context, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel, Pose, Present,
-    Word,
+    Context, Envelope, Kind, KindEntry, Layout, MessageSchema, Metric, NetworkObserver, Panel,
+    Pose, Present, Word, WordBound,
 };
 use crate::agent::AgentCore;
 use crate::error::{ScenarioError, SimError};
@@ -466,7 +466,32 @@ impl Kind for RigidBodyKind {
             rotation: [q(0), q(1), q(2), q(3)],
         }
     }
+
+    /// Body rates within [`RATE_MARGIN`] times the largest rate of the scenario's
+    /// data: `max(1 rad/s, ‖Ω_d‖, maxᵢ ‖Ωᵢ(0)‖, ‖δ‖max)` (the last the disturbance's
+    /// largest torque, read as a rate). The synchronization laws drive every
+    /// rate towards `Ω_d` from its initial value (the Lyapunov functions of Sections
+    /// 3.2–3.3 decrease), so no agent of the scenario comes near the bound; a rate beyond
+    /// it is a broken neighbour. The quaternion words are held to unit norm by the
+    /// kind's own check.
+    fn envelope(&self, _scenario: &Scenario) -> Envelope {
+        let omega_d = Vector3::from(self.spec.law.omega_d).norm();
+        let rate = RATE_MARGIN
+            * self
+                .agents()
+                .rate
+                .max_norm()
+                .max(omega_d)
+                .max(self.spec.disturbance.max_norm())
+                .max(1.0);
+        let mut words = vec![WordBound::ANY; 4];
+        words.extend([WordBound::magnitude(rate); 3]);
+        Envelope { words }
+    }
 }
+
+/// The margin of the rate envelope over the largest rate of the scenario's data.
+pub const RATE_MARGIN: f64 = 100.0;
 
 /// The wire layout: `(q_w, q_x, q_y, q_z, Ω₁, Ω₂, Ω₃)`.
 pub const SCHEMA: MessageSchema = MessageSchema {
