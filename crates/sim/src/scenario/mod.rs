@@ -1,8 +1,9 @@
 //! Scenario files: the TOML schema, its parsing with key-path errors, and validation.
 //!
 //! A scenario has the sections every run has ([`common`]: timing, `[graph]`,
-//! `[[topology]]` switches, `[faults]`, `[record]`, `[summary]`) and the sections its
-//! agent kind owns (`[agents]`, whose `kind` selects it, `[law]`, and the kind's own:
+//! `[[topology]]` switches, `[faults]`, `[record]`, `[summary]`, `[limits]`: see
+//! [`limits`]) and the sections its agent kind owns (`[agents]`, whose `kind` selects
+//! it, `[law]`, and the kind's own:
 //! `[observer]`, `[disturbance]`, `[reference]`, …; see [`crate::kinds`]). Every table is
 //! `deny_unknown_fields`, every unknown top-level key is refused, and a value that is
 //! out of range is reported with its key path, the value and what was expected — every
@@ -40,6 +41,7 @@ mod bundled;
 pub mod common;
 mod dynamics;
 mod keys;
+pub mod limits;
 mod problems;
 mod random;
 pub mod reference;
@@ -58,6 +60,7 @@ pub use common::{
     TopologySpec,
 };
 pub use dynamics::{RK4_BOUND, is_path, laplacian_lambda_max};
+pub use limits::Limits;
 pub use problems::Problems;
 pub use random::{Purpose, in_ball, stream, uniform_so3, unit_vector};
 
@@ -81,6 +84,7 @@ pub const COMMON_KEYS: &[&str] = &[
     "summary",
     "faults",
     "topology",
+    "limits",
 ];
 
 /// The common sections as written (the kind's sections are read by the kind).
@@ -119,6 +123,9 @@ struct Common {
     /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
     #[serde(default)]
     topology: Vec<TopologySpec>,
+    /// The size limits of the run: steps, agents, edges, samples, recording.
+    #[serde(default)]
+    limits: Limits,
 }
 
 /// `agents.kind`, to pick the kind before its sections are read.
@@ -158,6 +165,8 @@ pub struct Scenario {
     pub faults: FaultsSpec,
     /// Topology switches (`[[topology]]`): from each entry's time on, its graph.
     pub topology: Vec<TopologySpec>,
+    /// The size limits the scenario was validated against.
+    pub limits: Limits,
     kind: Arc<dyn Kind>,
     text: Arc<str>,
 }
@@ -205,6 +214,9 @@ impl Scenario {
             suggestion: suggest::closest(&kind_name, kinds::KINDS.iter().map(|k| k.name))
                 .map(str::to_owned),
         })?;
+        common
+            .limits
+            .check_before_kind(&table, common.duration, common.step)?;
         let steps = steps_of(common.duration, common.step);
         let kind = (entry.parse)(
             text,
@@ -233,11 +245,21 @@ impl Scenario {
             summary: common.summary,
             faults: common.faults,
             topology: common.topology,
+            limits: common.limits,
             kind: Arc::new(Placeholder),
             text: Arc::from(text),
         };
         let n = kind.as_ref().map_or(0, |k| k.agent_count());
         scenario.validate_common(&mut v, n);
+        if let Some(k) = &kind {
+            let l = k.layout();
+            let words = l.state.len() + l.command.len() + l.estimates.len();
+            let every = scenario.record.every;
+            let steps = scenario.steps();
+            scenario
+                .limits
+                .check_samples(&mut v, n, steps, every, words as u64);
+        }
         let Some(kind) = kind else {
             return Err(ScenarioError::Invalid(v.0));
         };
@@ -287,16 +309,13 @@ impl Scenario {
         if self.record.every == 0 {
             v.push("record.every", 0, "a sampling interval of at least 1 step");
         }
-        if n > MAX_AGENTS {
-            v.push(
-                "agents.count",
-                n,
-                format!("between 1 and {MAX_AGENTS} agents"),
-            );
-        }
+        self.limits.check_agents(v, "agents.count", u64::from(n));
         Self::validate_graph_spec(v, &self.graph, "graph", n);
+        self.limits.check_edges(v, "graph", &self.graph, n);
         for (k, t) in self.topology.iter().enumerate() {
-            Self::validate_graph_spec(v, &t.graph, &format!("topology[{k}].graph"), n);
+            let path = format!("topology[{k}].graph");
+            Self::validate_graph_spec(v, &t.graph, &path, n);
+            self.limits.check_edges(v, &path, &t.graph, n);
         }
         v.positive(
             "summary.rate_tolerance",
