@@ -543,6 +543,74 @@ pub fn toml_from_json_py(json: &str) -> PyResult<String> {
     })
 }
 
+/// Runs a sweep of a scenario given as TOML text: `set` (``KEY=VALUE`` strings) on every
+/// run, the grid of `grid` (``(path, [values])`` pairs, first axis slowest) and `seeds`
+/// seeds per grid point, on `workers` threads (default: all cores).
+///
+/// Returns the columns of ``formation sweep --csv`` in order, as a dict: numpy arrays
+/// (``uint64`` for counts, indices and seeds; ``float64`` with NaN where a time never
+/// came) and lists of strings for an axis whose values are not all numbers.
+#[pyfunction(name = "sweep_scenario")]
+#[pyo3(signature = (toml, /, grid, seeds = 1, set = Vec::new(), workers = None))]
+#[allow(clippy::missing_errors_doc, clippy::needless_pass_by_value)]
+pub fn sweep_scenario_py<'py>(
+    py: Python<'py>,
+    toml: &str,
+    grid: Vec<(String, Vec<String>)>,
+    seeds: u64,
+    set: Vec<String>,
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use formation_sim::scenario::Override;
+    use formation_sim::sweep::{Axis, Sweep};
+    use formation_sim::table::Column;
+    let set: Vec<Override> = set
+        .iter()
+        .map(|s| s.parse::<Override>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| ScenarioError::new_err(e.to_string()))?;
+    let axes: Vec<Axis> = grid
+        .into_iter()
+        .map(|(path, values)| Axis { path, values })
+        .collect();
+    if workers == Some(0) {
+        return Err(PyValueError::new_err("workers = 0: at least one worker runs the sweep"));
+    }
+    let text = toml.to_owned();
+    let table = py.detach(|| {
+        let sweep = Sweep::new(&text, &set, &axes, seeds).map_err(|e| {
+            if e.is_input() {
+                ScenarioError::new_err(e.to_string())
+            } else {
+                PyRuntimeError::new_err(e.to_string())
+            }
+        })?;
+        let workers = workers.unwrap_or_else(|| {
+            std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+        });
+        let runs = sweep
+            .run(workers)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok::<_, PyErr>(sweep.table(&runs))
+    })?;
+    let d = PyDict::new(py);
+    for (name, column) in table.names.iter().zip(table.columns) {
+        match column {
+            Column::F64(v) => d.set_item(name, v.into_pyarray(py))?,
+            Column::OptF64(v) => d.set_item(
+                name,
+                v.into_iter()
+                    .map(|x| x.unwrap_or(f64::NAN))
+                    .collect::<Vec<_>>()
+                    .into_pyarray(py),
+            )?,
+            Column::U64(v) => d.set_item(name, v.into_pyarray(py))?,
+            Column::Str(v) => d.set_item(name, PyList::new(py, v)?)?,
+        }
+    }
+    Ok(d)
+}
+
 /// Registers the functions of this module.
 ///
 /// # Errors
@@ -554,6 +622,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate_scenario_py, m)?)?;
     m.add_function(wrap_pyfunction!(bundled_scenario_py, m)?)?;
     m.add_function(wrap_pyfunction!(bundled_scenarios_py, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_scenario_py, m)?)?;
     Ok(())
 }
 

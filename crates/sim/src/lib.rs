@@ -23,6 +23,9 @@ pub mod session;
 pub mod stop;
 pub mod summary;
 pub mod supervisor;
+pub mod sweep;
+pub mod table;
+pub mod export;
 pub mod transport;
 
 pub use error::{ScenarioError, SimError};

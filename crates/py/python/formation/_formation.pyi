@@ -57,6 +57,7 @@ __all__ = [
     "recover_source",
     "robust_design",
     "run_scenario",
+    "sweep_scenario",
     "sync_law_kinds",
     "toml_from_json",
     "trace_disagreement",
@@ -226,6 +227,14 @@ def validate_scenario(toml: str, /) -> None: ...
 def toml_from_json(json: str, /) -> str: ...
 def bundled_scenario(name: str, /) -> Optional[str]: ...
 def bundled_scenarios() -> List[str]: ...
+def sweep_scenario(
+    toml: str,
+    /,
+    grid: List[Tuple[str, List[str]]],
+    seeds: int = 1,
+    set: List[str] = ...,
+    workers: Optional[int] = None,
+) -> Dict[str, Any]: ...
 
 # --- formation.consensus -------------------------------------------------------------
 _I = npt.NDArray[np.int64]

@@ -33,17 +33,20 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+import importlib
 import json
+import math
 from pathlib import Path
 
 from ._formation import bundled_scenario as _bundled_scenario
 from ._formation import bundled_scenarios as _bundled_scenarios
 from ._formation import read_recording as _read_recording
 from ._formation import run_scenario as _run_scenario
+from ._formation import sweep_scenario as _sweep_scenario
 from ._formation import toml_from_json as _toml_from_json
 from ._formation import validate_scenario as _validate_scenario
 
-__all__ = ["Run", "read_recording", "run", "scenario_text", "scenarios", "validate"]
+__all__ = ["Run", "read_recording", "run", "scenario_text", "scenarios", "sweep", "validate"]
 
 Scenario = Union[str, "os.PathLike[str]", Dict[str, Any]]
 
@@ -144,6 +147,35 @@ class Run:
             return self.word(name)
         except KeyError as e:
             raise AttributeError(str(e)) from None
+
+    def to_pandas(self, table: str = "agents") -> Any:
+        """The run as a pandas DataFrame, the tables of ``formation export``.
+
+        ``table="agents"``: one row per agent sample (an agent's rows end where it was
+        killed): ``agent``, ``time``, then ``state.W``, ``command.W`` and
+        ``estimates.W`` for every word ``W``. ``table="network"``: one row per network
+        sample, ``time`` and one column per metric.
+        """
+        pd = importlib.import_module("pandas")
+        if table == "network":
+            cols: Dict[str, Any] = {"time": np.asarray(self.t_network)}
+            for name in self.metric_names:
+                cols[name] = np.asarray(self.metrics[name])
+            return pd.DataFrame(cols)
+        if table != "agents":
+            raise ValueError(f"table {table!r}: expected 'agents' or 'network'")
+        alive = np.asarray(self.alive, dtype=bool)
+        # Agent by agent, each in time order, as the export writes them.
+        agents, ts = np.nonzero(alive.T)
+        cols = {"agent": agents.astype(np.uint64), "time": np.asarray(self.t)[ts]}
+        for group, names, array in (
+            ("state", self.state_names, self.state),
+            ("command", self.command_names, self.command),
+            ("estimates", self.estimate_names, self.estimates),
+        ):
+            for i, name in enumerate(names):
+                cols[f"{group}.{name}"] = np.asarray(array)[ts, agents, i]
+        return pd.DataFrame(cols)
 
     @classmethod
     def _from_dict(cls, d: Dict[str, Any], summary: Optional[Dict[str, Any]] = None) -> "Run":
@@ -287,3 +319,81 @@ def run(
         domain=domain,
     )
     return Run._from_dict(d, json.loads(summary))
+
+
+def _toml_value(value: Any) -> str:
+    """A Python value as the text of a TOML value (``--set`` and ``--grid`` syntax)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, (int, str)):
+        return str(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"a value to set must be a number, bool, string or list, not {type(value).__name__}")
+
+
+def sweep(
+    scenario: Scenario,
+    /,
+    *,
+    grid: Optional[Dict[str, Sequence[Any]]] = None,
+    seeds: int = 1,
+    set: Optional[Dict[str, Any]] = None,
+    workers: Optional[int] = None,
+    frame: str = "pandas",
+) -> Any:
+    """Run a scenario over a grid of key values and seeds, in parallel: ``formation sweep``.
+
+    Parameters
+    ----------
+    scenario : path, str or dict
+        As for :func:`run`.
+    grid : dict, optional
+        Key path (``"law.k"``, ``"agents.inertia.values[1]"``) to the values it takes;
+        the grid is the cartesian product, the first key varying slowest.
+    seeds : int, default 1
+        Seeds per grid point: the scenario's seed, then the next ones.
+    set : dict, optional
+        Key path to value, applied to every run before the grid.
+    workers : int, optional
+        Worker threads (default: all cores). The table is the same for any number.
+    frame : {"pandas", "polars"}, default "pandas"
+        The kind of data frame returned (polars only where it is installed).
+
+    Returns
+    -------
+    DataFrame
+        One row per run, grid point by grid point, seed by seed: ``grid``, ``seed``,
+        one column per grid key, ``steps``, ``samples``, ``missed_messages``,
+        ``rate_time``, ``disagreement_time``, ``ended_time`` (NaN where it never came)
+        and for every metric ``M``: ``M_initial``, ``M_final``, ``M_min``, ``M_max``,
+        ``M_tail_max`` — the columns of ``formation sweep --csv``.
+
+    Raises
+    ------
+    formation.ScenarioError
+        (a ValueError) an unknown key path (the message names it and the nearest key),
+        a value of the wrong type, or a grid point whose scenario is not valid.
+
+    Examples
+    --------
+    >>> from formation import sim
+    >>> df = sim.sweep("tree13", grid={"law.mu": [2.0, 5.0]}, seeds=2, set={"duration": 0.05})
+    >>> len(df), list(df.columns[:3])
+    (4, ['grid', 'seed', 'law.mu'])
+    """
+    if frame not in ("pandas", "polars"):
+        raise ValueError(f"frame {frame!r}: expected 'pandas' or 'polars'")
+    if seeds < 1:
+        raise ValueError(f"seeds = {seeds}: a sweep needs at least one seed")
+    axes = [(path, [_toml_value(v) for v in values]) for path, values in (grid or {}).items()]
+    overrides = [f"{path}={_toml_value(v)}" for path, v in (set or {}).items()]
+    columns = _sweep_scenario(_toml(scenario), axes, seeds=seeds, set=overrides, workers=workers)
+    module = importlib.import_module(frame)
+    return module.DataFrame(columns)

@@ -33,9 +33,12 @@ macro_rules! out {
     }};
 }
 
+#[path = "formation/export.rs"]
+mod export;
 #[path = "formation/sweep.rs"]
 mod sweep;
-use sweep::sweep;
+use formation_sim::scenario::Override;
+use sweep::{SweepArgs, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -96,6 +99,10 @@ enum Command {
         /// between steps (exit 130, the recording finished).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
         threads: u32,
+        /// Override a key of the scenario by its dotted path (`law.k=2`,
+        /// `duration=10`, `agents.inertia.values[1]=1.5`); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<Override>,
     },
     /// One agent process of `run --transport iceoryx2 --processes` (internal).
     #[command(hide = true)]
@@ -114,6 +121,9 @@ enum Command {
         /// Where to write the agent's samples and events.
         #[arg(long)]
         log: PathBuf,
+        /// The run's overrides.
+        #[arg(long = "set")]
+        set: Vec<Override>,
     },
     /// List the bundled scenarios.
     List,
@@ -121,6 +131,10 @@ enum Command {
     Validate {
         /// Scenario file or bundled name.
         scenario: String,
+        /// Override a key of the scenario by its dotted path (`law.k=2`,
+        /// `duration=10`, `agents.inertia.values[1]=1.5`); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<Override>,
     },
     /// Design a consensus gain for linear agents by LMI from a polytope of models (a
     /// design file with `[polytope]` and `[network]`, or a scenario of the kind `lti`)
@@ -155,17 +169,13 @@ enum Command {
         #[arg(long)]
         reference: bool,
     },
-    /// Run a scenario over many seeds and tabulate convergence.
-    Sweep {
-        /// Scenario file or bundled name.
-        scenario: String,
-        /// Number of seeds (the scenario's seed, then the next ones).
-        #[arg(long, default_value_t = 8)]
-        seeds: u64,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
-    },
+    /// Run a scenario over a grid of key values and many seeds, in parallel, and
+    /// tabulate convergence (one row per run; the same rows for any `--threads`).
+    Sweep(SweepArgs),
+    /// Write a recording's time series as tables: agent samples, network metrics
+    /// and events as `agents.csv`, `network.csv` and `events.csv` in a directory, or
+    /// one Parquet file of the agent samples with the network metrics joined in.
+    Export(export::ExportArgs),
 }
 
 /// A failure and its exit code.
@@ -219,8 +229,10 @@ fn main() -> ExitCode {
             processes,
             domain,
             threads,
+            set,
         } => run(
             &scenario,
+            &set,
             &Outputs {
                 record: record.as_deref(),
                 plot: plot.as_deref(),
@@ -239,12 +251,13 @@ fn main() -> ExitCode {
             domain,
             run,
             log,
-        } => agent_process(&scenario, agent, &domain, &run, &log),
+            set,
+        } => agent_process(&scenario, &set, agent, &domain, &run, &log),
         Command::List => {
             list();
             Ok(())
         }
-        Command::Validate { scenario } => validate(&scenario),
+        Command::Validate { scenario, set } => validate(&scenario, &set),
         Command::Recover { file, out } => recover(&file, out),
         Command::Schema { reference } => {
             use formation_sim::scenario::{reference, schema};
@@ -255,11 +268,8 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Command::Sweep {
-            scenario,
-            seeds,
-            threads,
-        } => sweep(&scenario, seeds, threads),
+        Command::Sweep(args) => sweep(&args),
+        Command::Export(args) => export::export(&args),
         #[cfg(feature = "synthesis")]
         Command::Design {
             file,
@@ -312,7 +322,7 @@ fn design(
 }
 
 /// Reads a scenario file, or a bundled scenario by name; prefixes errors with the source.
-fn load(source: &str) -> Result<Scenario, Failure> {
+fn load(source: &str, set: &[Override]) -> Result<Scenario, Failure> {
     let path = Path::new(source);
     // A name with a directory or an extension is a file, never a bundled scenario.
     let file_like = path.extension().is_some() || path.components().count() > 1;
@@ -330,7 +340,7 @@ fn load(source: &str) -> Result<Scenario, Failure> {
             ),
         ));
     };
-    Scenario::from_toml(&text).map_err(|e| fail(2, format!("{source}: {e}")))
+    Scenario::from_toml_with(&text, set).map_err(|e| fail(2, format!("{source}: {e}")))
 }
 
 fn prepare(source: &str, scenario: Scenario) -> Result<Runner, Failure> {
@@ -357,8 +367,8 @@ fn list() {
     }
 }
 
-fn validate(source: &str) -> Result<(), Failure> {
-    let scenario = load(source)?;
+fn validate(source: &str, set: &[Override]) -> Result<(), Failure> {
+    let scenario = load(source, set)?;
     let runner = prepare(source, scenario)?;
     let s = runner.scenario();
     out!(
@@ -448,12 +458,13 @@ fn ipc_run(domain: &str) -> Result<IpcRun, Failure> {
 #[cfg(feature = "iceoryx2")]
 fn agent_process(
     source: &str,
+    set: &[Override],
     agent: u32,
     domain: &str,
     run: &str,
     log: &Path,
 ) -> Result<(), Failure> {
-    let runner = prepare(source, load(source)?)?;
+    let runner = prepare(source, load(source, set)?)?;
     let mut ipc = ipc_run(domain)?;
     run.clone_into(&mut ipc.run);
     // A terminal's Ctrl-C reaches every process of the group: the agent then proposes
@@ -468,6 +479,7 @@ fn agent_process(
 #[cfg(not(feature = "iceoryx2"))]
 fn agent_process(
     _source: &str,
+    _set: &[Override],
     _agent: u32,
     _domain: &str,
     _run: &str,
@@ -491,6 +503,7 @@ fn available(transport: TransportKind) -> Result<(), Failure> {
 #[cfg(feature = "iceoryx2")]
 fn exchange_of(
     source: &str,
+    set: &[Override],
     exchange: &ExchangeArgs,
 ) -> Result<(Exchange, Option<tempfile::TempDir>), Failure> {
     if !matches!(exchange.transport, TransportKind::Iceoryx2) {
@@ -511,6 +524,7 @@ fn exchange_of(
     }
     let exe = std::env::current_exe().map_err(|e| fail(1, e.to_string()))?;
     let dir = tempfile_dir()?;
+    let set: Vec<String> = set.iter().map(ToString::to_string).collect();
     let (source, prefix, run) = (
         source.to_owned(),
         ipc.domain.prefix().to_owned(),
@@ -530,6 +544,9 @@ fn exchange_of(
                     .args(["--run", &run])
                     .arg("--log")
                     .arg(log);
+                for o in &set {
+                    c.arg("--set").arg(o);
+                }
                 c
             }),
         },
@@ -541,6 +558,7 @@ fn exchange_of(
 #[cfg(not(feature = "iceoryx2"))]
 fn exchange_of(
     _source: &str,
+    _set: &[Override],
     exchange: &ExchangeArgs,
 ) -> Result<(Exchange, Option<tempfile::TempDir>), Failure> {
     available(exchange.transport)?;
@@ -587,13 +605,18 @@ fn reserve(source: &str, paths: [Option<&Path>; 3]) -> Result<[Option<Output>; 3
     Ok(out)
 }
 
-fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), Failure> {
+fn run(
+    source: &str,
+    set: &[Override],
+    out: &Outputs<'_>,
+    exchange: &ExchangeArgs,
+) -> Result<(), Failure> {
     let (record, plot_path, summary) = (out.record, out.plot, out.summary);
     available(exchange.transport)?;
     if let Some(p) = plot_path {
         plot::check_path(p).map_err(|e| fail(2, e.to_string()))?;
     }
-    let scenario = load(source)?;
+    let scenario = load(source, set)?;
     let [record_out, plot_out, summary_out] = reserve(source, [record, plot_path, summary])?;
     let mut session = Session::new(scenario).map_err(|e| {
         let f = Failure::from(e);
@@ -617,7 +640,7 @@ fn run(source: &str, out: &Outputs<'_>, exchange: &ExchangeArgs) -> Result<(), F
         start: Instant::now(),
         interactive: std::io::stderr().is_terminal(),
     };
-    let (ex, tmp) = exchange_of(source, exchange)?;
+    let (ex, tmp) = exchange_of(source, set, exchange)?;
     let scenario = session.runner().scenario().clone();
     let law = session.runner().law_name();
     if let Some(out) = &record_out {

@@ -38,6 +38,7 @@
 
 mod bundled;
 pub mod common;
+pub mod overrides;
 mod problems;
 mod random;
 pub mod reference;
@@ -55,6 +56,7 @@ pub use common::{
     FaultsSpec, GraphSpec, Integrator, KillSpec, LinkFaultSpec, RecordSpec, SummarySpec,
     TopologySpec,
 };
+pub use overrides::{Override, OverrideError, parse_value};
 pub use problems::Problems;
 pub use random::{Purpose, in_ball, stream, uniform_so3, unit_vector};
 
