@@ -574,7 +574,9 @@ pub fn sweep_scenario_py<'py>(
         .map(|(path, values)| Axis { path, values })
         .collect();
     if workers == Some(0) {
-        return Err(PyValueError::new_err("workers = 0: at least one worker runs the sweep"));
+        return Err(PyValueError::new_err(
+            "workers = 0: at least one worker runs the sweep",
+        ));
     }
     let text = toml.to_owned();
     let table = py.detach(|| {

@@ -42,7 +42,10 @@ pub fn agents_table(rec: &Recording) -> Table {
                 .collect(),
         ),
     );
-    t.push("time", Column::F64(samples.iter().map(|s| s.time).collect()));
+    t.push(
+        "time",
+        Column::F64(samples.iter().map(|s| s.time).collect()),
+    );
     let groups: [(&str, &[String], Words); 3] = [
         ("state", &layout.state, |s| &s.state),
         ("command", &layout.command, |s| &s.command),
@@ -91,7 +94,10 @@ pub fn events_table(rec: &Recording) -> Table {
         "agent",
         Column::U64(ev.iter().map(|e| u64::from(e.agent)).collect()),
     );
-    t.push("kind", Column::Str(ev.iter().map(|e| e.kind.clone()).collect()));
+    t.push(
+        "kind",
+        Column::Str(ev.iter().map(|e| e.kind.clone()).collect()),
+    );
     t.push(
         "detail",
         Column::Str(ev.iter().map(|e| e.detail.clone()).collect()),

@@ -12,6 +12,7 @@
 pub mod agent;
 pub mod assemble;
 pub mod error;
+pub mod export;
 pub mod kinds;
 pub mod output;
 pub mod plot;
@@ -25,7 +26,6 @@ pub mod summary;
 pub mod supervisor;
 pub mod sweep;
 pub mod table;
-pub mod export;
 pub mod transport;
 
 pub use error::{ScenarioError, SimError};

@@ -49,9 +49,7 @@ impl FromStr for Axis {
             arg: arg.to_owned(),
             reason,
         };
-        let o: Override = arg
-            .parse()
-            .map_err(|_| bad("expected KEY.PATH=V1,V2,…"))?;
+        let o: Override = arg.parse().map_err(|_| bad("expected KEY.PATH=V1,V2,…"))?;
         let values = split_values(&o.value);
         if values.iter().any(String::is_empty) {
             return Err(bad("an empty value"));
@@ -201,7 +199,12 @@ impl Sweep {
     /// # Errors
     /// [`SweepError::Scenario`] or [`SweepError::Rejected`] naming the grid point whose
     /// scenario is not valid, [`SweepError::NoSeeds`].
-    pub fn new(text: &str, set: &[Override], axes: &[Axis], seeds: u64) -> Result<Self, SweepError> {
+    pub fn new(
+        text: &str,
+        set: &[Override],
+        axes: &[Axis],
+        seeds: u64,
+    ) -> Result<Self, SweepError> {
         if seeds == 0 {
             return Err(SweepError::NoSeeds);
         }
@@ -219,14 +222,12 @@ impl Sweep {
                     .map(|(a, v)| Override::new(a.path.clone(), v.clone())),
             );
             let point = describe(axes, &values);
-            let scenario = Scenario::from_toml_with(text, &all).map_err(|error| {
-                SweepError::Scenario {
+            let scenario =
+                Scenario::from_toml_with(text, &all).map_err(|error| SweepError::Scenario {
                     point: point.clone(),
                     error,
-                }
-            })?;
-            Runner::new(scenario.clone())
-                .map_err(|error| SweepError::Rejected { point, error })?;
+                })?;
+            Runner::new(scenario.clone()).map_err(|error| SweepError::Rejected { point, error })?;
             points.push((values, scenario));
         }
         Ok(Self {
@@ -254,7 +255,9 @@ impl Sweep {
         let grid = index / seeds;
         let (values, scenario) = self.points.get(grid)?;
         let mut s = scenario.clone();
-        s.seed = scenario.seed.wrapping_add(u64::try_from(index % seeds).ok()?);
+        s.seed = scenario
+            .seed
+            .wrapping_add(u64::try_from(index % seeds).ok()?);
         Some((grid, values, s))
     }
 
@@ -291,7 +294,9 @@ impl Sweep {
                 });
             }
         });
-        let mut done = done.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut done = done
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         done.sort_by_key(|r| match r {
             Ok(run) => run.index,
             Err(SweepError::Run { index, .. }) => *index,

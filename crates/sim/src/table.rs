@@ -215,7 +215,8 @@ impl Table {
             path: name.clone(),
             message: e.to_string(),
         })?;
-        w.flush().map_err(|source| TableError::Io { path: name, source })
+        w.flush()
+            .map_err(|source| TableError::Io { path: name, source })
     }
 
     /// The Parquet file into `w`.
@@ -269,13 +270,17 @@ impl Table {
                 }
                 Column::U64(v) => {
                     // Unsigned 64-bit integers travel as the bits of INT64.
-                    let bits: Vec<i64> = v.iter().map(|x| i64::from_ne_bytes(x.to_ne_bytes())).collect();
+                    let bits: Vec<i64> = v
+                        .iter()
+                        .map(|x| i64::from_ne_bytes(x.to_ne_bytes()))
+                        .collect();
                     cw.typed::<Int64Type>().write_batch(&bits, None, None)?;
                 }
                 Column::Str(v) => {
                     let bytes: Vec<ByteArray> =
                         v.iter().map(|s| ByteArray::from(s.as_str())).collect();
-                    cw.typed::<ByteArrayType>().write_batch(&bytes, None, None)?;
+                    cw.typed::<ByteArrayType>()
+                        .write_batch(&bytes, None, None)?;
                 }
             }
             cw.close()?;
@@ -295,7 +300,10 @@ mod tests {
         let mut t = Table::default();
         t.push("x", Column::F64(vec![0.5, 1e-7, f64::NAN]));
         t.push("t", Column::OptF64(vec![Some(1.0), None, Some(0.1 + 0.2)]));
-        t.push("s", Column::Str(vec!["a".into(), "b,c".into(), "d\"e".into()]));
+        t.push(
+            "s",
+            Column::Str(vec!["a".into(), "b,c".into(), "d\"e".into()]),
+        );
         let csv = t.to_csv().unwrap();
         assert_eq!(
             csv,

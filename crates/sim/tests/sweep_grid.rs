@@ -143,12 +143,12 @@ fn a_bad_grid_point_is_named_before_any_run() {
     let e = Sweep::new(SMALL, &[], &["law.mu=1,-2".parse().unwrap()], 2).unwrap_err();
     assert!(e.is_input());
     let msg = e.to_string();
-    assert!(msg.contains("grid point law.mu=-2") && msg.contains("law.mu"), "{msg}");
-    let e = Sweep::new(SMALL, &[], &["law.muu=1,2".parse().unwrap()], 2).unwrap_err();
     assert!(
-        e.to_string().contains("did you mean `law.mu`"),
-        "{e}"
+        msg.contains("grid point law.mu=-2") && msg.contains("law.mu"),
+        "{msg}"
     );
+    let e = Sweep::new(SMALL, &[], &["law.muu=1,2".parse().unwrap()], 2).unwrap_err();
+    assert!(e.to_string().contains("did you mean `law.mu`"), "{e}");
 }
 
 #[test]
@@ -172,11 +172,18 @@ fn overrides_set_existing_and_default_keys_and_name_bad_paths() {
     for (arg, path, suggestion) in [
         ("law.muu=2", "law.muu", Some("law.mu")),
         ("durration=2", "durration", Some("duration")),
-        ("agents.inertai.values=[1,1,1]", "agents.inertai.values", Some("agents.inertia")),
+        (
+            "agents.inertai.values=[1,1,1]",
+            "agents.inertai.values",
+            Some("agents.inertia"),
+        ),
     ] {
         let e = Scenario::from_toml_with(SMALL, &[arg.parse::<Override>().unwrap()]).unwrap_err();
         match &e {
-            OverrideError::NotFound { path: p, suggestion: s } => {
+            OverrideError::NotFound {
+                path: p,
+                suggestion: s,
+            } => {
                 assert_eq!(p, path, "{e}");
                 assert_eq!(s.as_deref(), suggestion, "{e}");
             }
@@ -243,7 +250,13 @@ fn set_on_the_command_line_changes_the_run_and_a_bad_path_is_exit_2() {
     assert!(!csv.exists());
     let leftovers = std::fs::read_dir(dir.path())
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains("partial"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .contains("partial")
+        })
         .count();
     assert_eq!(leftovers, 0);
 }
@@ -283,7 +296,10 @@ fn export_gives_one_row_per_sample() {
     let header: Vec<&str> = agents.lines().next().unwrap().split(',').collect();
     assert_eq!(&header[..3], ["agent", "name", "time"]);
     for w in &recording.layout.layout.state {
-        assert!(header.contains(&format!("state.{w}").as_str()), "{header:?}");
+        assert!(
+            header.contains(&format!("state.{w}").as_str()),
+            "{header:?}"
+        );
     }
     let network = std::fs::read_to_string(out.join("network.csv")).unwrap();
     assert_eq!(network.lines().count(), 1 + network_samples);
@@ -291,8 +307,14 @@ fn export_gives_one_row_per_sample() {
     // The first agent row holds the recorded numbers, bit for bit.
     let first: Vec<&str> = agents.lines().nth(1).unwrap().split(',').collect();
     let s0 = &recording.log.agents[0][0];
-    assert_eq!(first[2].parse::<f64>().unwrap().to_bits(), s0.time.to_bits());
-    assert_eq!(first[3].parse::<f64>().unwrap().to_bits(), s0.state[0].to_bits());
+    assert_eq!(
+        first[2].parse::<f64>().unwrap().to_bits(),
+        s0.time.to_bits()
+    );
+    assert_eq!(
+        first[3].parse::<f64>().unwrap().to_bits(),
+        s0.state[0].to_bits()
+    );
 
     use parquet::file::reader::{FileReader, SerializedFileReader};
     let reader = SerializedFileReader::new(std::fs::File::open(&pq).unwrap()).unwrap();
@@ -306,8 +328,16 @@ fn export_gives_one_row_per_sample() {
     );
 
     // Exactly one of --csv and --parquet is needed; a missing recording is exit 2.
-    assert_eq!(formation(&["export", rec.to_str().unwrap()]).status.code(), Some(2));
+    assert_eq!(
+        formation(&["export", rec.to_str().unwrap()]).status.code(),
+        Some(2)
+    );
     let missing = dir.path().join("missing.mcap");
-    let o = formation(&["export", missing.to_str().unwrap(), "--parquet", pq.to_str().unwrap()]);
+    let o = formation(&[
+        "export",
+        missing.to_str().unwrap(),
+        "--parquet",
+        pq.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }

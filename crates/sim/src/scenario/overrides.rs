@@ -186,7 +186,9 @@ fn parse_path(path: &str) -> Result<Vec<Segment>, &'static str> {
         }
         if !key.is_empty() {
             if key.bytes().all(|b| b.is_ascii_digit()) {
-                out.push(Segment::Index(key.parse().map_err(|_| "an index too large")?));
+                out.push(Segment::Index(
+                    key.parse().map_err(|_| "an index too large")?,
+                ));
             } else if key
                 .bytes()
                 .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
@@ -346,17 +348,15 @@ pub fn apply_to_text(
     if overrides.is_empty() {
         return Ok((text.to_owned(), Vec::new()));
     }
-    let mut table: Table =
-        toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
+    let mut table: Table = toml::from_str(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
     let mut added = Vec::new();
     for o in overrides {
         if apply(&mut table, o)? {
             added.push(o.path.clone());
         }
     }
-    let out = toml::to_string(&table).map_err(|e| {
-        ScenarioError::invalid("(overrides)", e, "a scenario that TOML can write")
-    })?;
+    let out = toml::to_string(&table)
+        .map_err(|e| ScenarioError::invalid("(overrides)", e, "a scenario that TOML can write"))?;
     Ok((out, added))
 }
 
@@ -371,7 +371,13 @@ fn added_key_error(e: &ScenarioError, added: &[String]) -> Option<OverrideError>
             ..
         } => {
             let word = message.strip_prefix("unknown field `")?.split('`').next()?;
-            (path.clone(), word.to_owned(), suggestion.clone())
+            // The parser's path is the table, or (refined) the unknown entry itself.
+            let parent = match path.rsplit_once('.') {
+                Some((table, last)) if last == word => table.to_owned(),
+                None if path == word => String::new(),
+                _ => path.clone(),
+            };
+            (parent, word.to_owned(), suggestion.clone())
         }
         ScenarioError::Invalid(problems) => {
             let p = problems.iter().find(|p| p.value == "unknown key")?;
@@ -406,9 +412,8 @@ impl Scenario {
     /// [`OverrideError::Scenario`] if the overridden scenario is not valid.
     pub fn from_toml_with(text: &str, overrides: &[Override]) -> Result<Self, OverrideError> {
         let (text, added) = apply_to_text(text, overrides)?;
-        Self::from_toml(&text).map_err(|e| {
-            added_key_error(&e, &added).unwrap_or(OverrideError::Scenario(e))
-        })
+        Self::from_toml(&text)
+            .map_err(|e| added_key_error(&e, &added).unwrap_or(OverrideError::Scenario(e)))
     }
 }
 
@@ -450,13 +455,22 @@ mod tests {
         apply(&mut t, &"name=42".parse().unwrap()).unwrap();
         assert_eq!(t["name"], Value::String("42".into()));
         let e = apply(&mut t, &"n=0.5".parse().unwrap()).unwrap_err();
-        assert!(matches!(e, OverrideError::WrongType { ref path, .. } if path == "n"), "{e}");
+        assert!(
+            matches!(e, OverrideError::WrongType { ref path, .. } if path == "n"),
+            "{e}"
+        );
         let e = apply(&mut t, &"law=1".parse().unwrap()).unwrap_err();
         assert!(matches!(e, OverrideError::WrongType { .. }), "{e}");
         let e = apply(&mut t, &"law.v[2]=1".parse().unwrap()).unwrap_err();
-        assert_eq!(e.to_string(), "--set law.v[2]: no such element (the array has 2)");
+        assert_eq!(
+            e.to_string(),
+            "--set law.v[2]: no such element (the array has 2)"
+        );
         let e = apply(&mut t, &"d.x=1".parse().unwrap()).unwrap_err();
-        assert!(matches!(e, OverrideError::WrongType { ref path, .. } if path == "d"), "{e}");
+        assert!(
+            matches!(e, OverrideError::WrongType { ref path, .. } if path == "d"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -9,7 +9,7 @@ use super::{Failure, fail};
 
 /// The arguments of `formation export`.
 #[derive(clap::Args)]
-#[command(group(clap::ArgGroup::new("to").required(true).args(["csv", "parquet"])))]
+#[command(group(clap::ArgGroup::new("to").required(true).multiple(true).args(["csv", "parquet"])))]
 pub(super) struct ExportArgs {
     /// The recording (`formation run --record`).
     recording: PathBuf,
@@ -57,7 +57,8 @@ pub(super) fn export(args: &ExportArgs) -> Result<(), Failure> {
         fail(code, e.to_string())
     })?;
     if let Some(dir) = &args.csv {
-        std::fs::create_dir_all(dir).map_err(|e| fail(1, format!("--csv {}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| fail(1, format!("--csv {}: {e}", dir.display())))?;
         let tables = [
             ("agents.csv", agents_table(&rec)),
             ("network.csv", network_table(&rec)),

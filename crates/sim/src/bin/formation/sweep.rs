@@ -71,12 +71,8 @@ pub(super) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     )?
     .try_into()
     .map_err(|_| fail(1, "two outputs expected"))?;
-    let set_up = Sweep::new(base.text(), &args.set, &args.grid, args.seeds).map_err(|e| {
-        fail(
-            if e.is_input() { 2 } else { 1 },
-            format!("{source}: {e}"),
-        )
-    })?;
+    let set_up = Sweep::new(base.text(), &args.set, &args.grid, args.seeds)
+        .map_err(|e| fail(if e.is_input() { 2 } else { 1 }, format!("{source}: {e}")))?;
     let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let workers = args
         .threads
