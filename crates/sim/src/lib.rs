@@ -12,6 +12,7 @@
 pub mod agent;
 pub mod assemble;
 pub mod error;
+pub mod export;
 pub mod kinds;
 pub mod number;
 pub mod output;
@@ -24,6 +25,8 @@ pub mod session;
 pub mod stop;
 pub mod summary;
 pub mod supervisor;
+pub mod sweep;
+pub mod table;
 pub mod transport;
 
 pub use error::{ScenarioError, SimError};

@@ -42,6 +42,7 @@ pub mod common;
 mod dynamics;
 mod keys;
 pub mod limits;
+pub mod overrides;
 mod problems;
 mod random;
 pub mod reference;
@@ -61,6 +62,7 @@ pub use common::{
 };
 pub use dynamics::{RK4_BOUND, is_path, laplacian_lambda_max};
 pub use limits::Limits;
+pub use overrides::{Override, OverrideError, parse_value};
 pub use problems::Problems;
 pub use random::{Purpose, in_ball, stream, uniform_so3, unit_vector};
 
