@@ -35,3 +35,8 @@ pub mod lti;
 pub mod lti_consensus;
 #[cfg(feature = "std")]
 pub mod spectrum;
+
+/// The README's examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

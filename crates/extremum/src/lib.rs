@@ -79,3 +79,8 @@ pub mod unicycle;
 
 pub use error::ParameterError;
 pub use seeker::{EstimateSums, Estimated, Goal, SeekerError};
+
+/// The README's examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -66,3 +66,8 @@ pub use real::Real;
 pub use space::{Circle, Manifold, VectorSpace};
 
 pub use nalgebra;
+
+/// The README's examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

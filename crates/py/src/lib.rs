@@ -15,6 +15,7 @@ pub mod extremum;
 pub mod lmi;
 pub mod sim;
 pub mod so3;
+pub mod stepping;
 pub mod tracking;
 
 use pyo3::prelude::*;
@@ -43,6 +44,7 @@ pub fn formation_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     estimation::register(m)?;
     extremum::register(m)?;
     m.add_class::<tracking::TrackingLawPy>()?;
+    m.add_class::<stepping::StepperPy>()?;
     lmi::register(m)?;
     Ok(())
 }

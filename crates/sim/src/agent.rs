@@ -93,6 +93,21 @@ pub trait AgentCore: Send + Debug {
         let _ = t;
         None
     }
+
+    /// How many command words an external action gives this agent
+    /// ([`AgentCore::set_action`]); `None` if its kind takes no action.
+    fn action_len(&self) -> Option<usize> {
+        None
+    }
+
+    /// From the next step on, applies the command `words` (of [`AgentCore::action_len`]
+    /// words, in the layout's command order) instead of the law's; `None` gives the
+    /// command back to the law. The law's estimates still move by its own rates.
+    /// Returns `false` (and changes nothing) if the kind takes no action or the words
+    /// have another length.
+    fn set_action(&mut self, words: Option<&[f64]>) -> bool {
+        words.is_none()
+    }
 }
 
 /// An agent's end condition, met ([`AgentCore::ending`]): recorded as an event of
@@ -368,6 +383,19 @@ impl<T: Transport> AgentRunner<T> {
             });
         }
         self.publish()
+    }
+
+    /// The agent's dynamics (to hand it an external action, [`AgentCore::set_action`]).
+    pub fn core_mut(&mut self) -> &mut dyn AgentCore {
+        &mut *self.config.core
+    }
+
+    /// The state now, at `t_k` after `k` steps, into `out` (its command words are those
+    /// of the law's last evaluation, not the command applied: see
+    /// [`Self::last_sample`] for that).
+    pub fn current_sample_into(&self, out: &mut AgentSample) {
+        out.agent = self.config.index;
+        self.config.core.sample(false, self.time_of(self.step), out);
     }
 
     /// The sample at the start of the last step: state at `t_{k−1}` and the command

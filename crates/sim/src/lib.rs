@@ -20,6 +20,7 @@ pub mod runner;
 pub mod sample;
 pub mod scenario;
 pub mod session;
+pub mod stepping;
 pub mod stop;
 pub mod summary;
 pub mod supervisor;
@@ -31,3 +32,8 @@ pub use runner::{Run, RunHooks, Runner};
 pub use scenario::Scenario;
 pub use session::{Exchange, Session};
 pub use summary::Summary;
+
+/// The README's examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -31,3 +31,8 @@
 mod messages;
 
 pub use messages::*;
+
+/// The README's examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

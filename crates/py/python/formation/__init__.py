@@ -11,7 +11,12 @@ The Rust core of the thesis *Spatial Formation Control*, vectorized over numpy a
   and their verification;
 - :mod:`formation.sim` — simulator runs and MCAP recordings as numpy arrays;
 - :mod:`formation.so3` — hat/vee, exp/log, quaternions and the attitude error
-  functions of Chapter 3, each on one item or a stack of N items.
+  functions of Chapter 3, each on one item or a stack of N items;
+- :mod:`formation.env` (imported on its own) — a Gymnasium-compatible environment: one
+  agent of a scenario under a policy, the others under their laws.
+
+Installed as the distribution ``formation-control`` (``pip install formation-control``);
+the import name is ``formation``.
 
 Conventions
 -----------

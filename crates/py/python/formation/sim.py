@@ -99,6 +99,24 @@ class Run:
         """The number of agents A."""
         return int(self.state.shape[1])
 
+    def __repr__(self) -> str:
+        """One line: scenario, kind, agents, steps, duration and the final disagreement."""
+        s = self.summary or {}
+        name = s.get("scenario")
+        head = "recording" if name is None else repr(name)
+        span = float(self.t[-1] - self.t[0]) if len(self.t) else 0.0
+        step = s.get("step")
+        if step:
+            count = f"{round(float(s.get('end', span)) / float(step))} steps"
+        else:
+            count = f"{len(self.t)} samples"
+        metric = "disagreement" if "disagreement" in self.metrics else next(iter(self.metric_names), None)
+        tail = ""
+        if metric is not None and len(self.metrics.get(metric, ())):
+            tail = f", final {metric} {float(self.metrics[metric][-1]):.3g}"
+        agents = f"{self.agents} agent" + ("" if self.agents == 1 else "s")
+        return f"<Run {head}: {self.kind}, {agents}, {count} over {span:.4g} s{tail}>"
+
     def word(self, name: str) -> np.ndarray:
         """The word ``name`` of every agent, (T, A): a state, command or estimate word."""
         for names, array in (

@@ -302,6 +302,17 @@ impl Model for UnicycleModel {
         out.push(*omega);
     }
 
+    fn action_len(&self) -> Option<usize> {
+        Some(1)
+    }
+
+    fn command_from_words(&self, words: &[f64]) -> Option<f64> {
+        match words {
+            [omega] => Some(*omega),
+            _ => None,
+        }
+    }
+
     fn estimate_words(&self, _e: &(), _out: &mut Vec<f64>) {}
 }
 

@@ -321,6 +321,17 @@ impl Model for SeekerModel {
         out.push(*omega);
     }
 
+    fn action_len(&self) -> Option<usize> {
+        Some(1)
+    }
+
+    fn command_from_words(&self, words: &[f64]) -> Option<f64> {
+        match words {
+            [omega] => Some(*omega),
+            _ => None,
+        }
+    }
+
     fn estimate_words(&self, e: &<Agent as AgentLaw<f64>>::Estimate, out: &mut Vec<f64>) {
         out.extend_from_slice(&[e.field, e.formation]);
     }

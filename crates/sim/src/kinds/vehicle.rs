@@ -107,6 +107,19 @@ pub trait Model: Send + Sync + Debug + 'static {
         let _ = (t, x, heard);
         None
     }
+
+    /// How many words an external action has ([`AgentCore::action_len`]); `None`, by
+    /// default, for a kind that takes none.
+    fn action_len(&self) -> Option<usize> {
+        None
+    }
+
+    /// The command of an external action's words (of [`Model::action_len`] words);
+    /// `None` for another length or a kind that takes no action.
+    fn command_from_words(&self, words: &[f64]) -> Option<CommandOf<Self>> {
+        let _ = words;
+        None
+    }
 }
 
 /// One agent: its plant, its law, its two state slots and what it heard.
@@ -125,6 +138,8 @@ pub struct Vehicle<M: Model> {
     /// evaluated at the current state (`commands[1]`, for the final sample).
     commands: [CommandOf<M>; 2],
     heard: Vec<Neighbor<f64, MessageOf<M>>>,
+    /// An external command applied instead of the law's ([`AgentCore::set_action`]).
+    action: Option<CommandOf<M>>,
 }
 
 impl<M: Model> Debug for Vehicle<M> {
@@ -167,6 +182,7 @@ where
             current: 0,
             commands: [command; 2],
             heard: Vec::with_capacity(neighbours),
+            action: None,
         }
     }
 }
@@ -212,7 +228,9 @@ where
             current,
             commands,
             heard,
+            action,
         } = self;
+        let action = *action;
         let held = disturbance.for_step(t0);
         let disturbance = &*disturbance;
         let (model, law, heard) = (&**model, &**law, &heard[..]);
@@ -225,8 +243,9 @@ where
         let (mut next, command) = rk4_with(from, t0, h, |t, (x, e)| {
             let input = model.input(source, t);
             let out = law.output(t, &model.measure(t, x), &input, e, heard);
-            let u = model.actuate(t, &out.command, &disturbance.at(&held, t));
-            ((plant.derivative(t, x, &u), out.estimate_rate), out.command)
+            let command = action.unwrap_or(out.command);
+            let u = model.actuate(t, &command, &disturbance.at(&held, t));
+            ((plant.derivative(t, x, &u), out.estimate_rate), command)
         });
         law.constrain(&mut next.1);
         let finite = Manifold::is_finite(&next);
@@ -263,5 +282,18 @@ where
     fn ending(&self, t: f64) -> Option<Ending> {
         let (x, _) = &self.slots[self.current & 1];
         self.model.ending(t, x, &self.heard)
+    }
+
+    fn action_len(&self) -> Option<usize> {
+        self.model.action_len()
+    }
+
+    fn set_action(&mut self, words: Option<&[f64]>) -> bool {
+        match words.map(|w| self.model.command_from_words(w)) {
+            None => self.action = None,
+            Some(Some(c)) => self.action = Some(c),
+            Some(None) => return false,
+        }
+        true
     }
 }

@@ -445,6 +445,17 @@ where
         out.extend_from_slice(f.as_slice());
     }
 
+    fn action_len(&self) -> Option<usize> {
+        Some(3)
+    }
+
+    fn command_from_words(&self, words: &[f64]) -> Option<Vector3<f64>> {
+        match words {
+            [x, y, z] => Some(Vector3::new(*x, *y, *z)),
+            _ => None,
+        }
+    }
+
     fn estimate_words(&self, _e: &(), _out: &mut Vec<f64>) {}
 }
 

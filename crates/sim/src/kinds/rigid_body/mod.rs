@@ -544,6 +544,17 @@ impl<A: Attitude<f64> + Send + Sync + std::fmt::Debug + 'static> Model for Rigid
         out.extend_from_slice(u.as_slice());
     }
 
+    fn action_len(&self) -> Option<usize> {
+        Some(3)
+    }
+
+    fn command_from_words(&self, words: &[f64]) -> Option<Vector3<f64>> {
+        match words {
+            [x, y, z] => Some(Vector3::new(*x, *y, *z)),
+            _ => None,
+        }
+    }
+
     fn estimate_words(&self, j_hat: &Matrix3<f64>, out: &mut Vec<f64>) {
         if self.adaptive {
             // row by row: the storage is column-major, so the transpose's

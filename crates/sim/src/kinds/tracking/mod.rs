@@ -555,6 +555,17 @@ where
         out.extend_from_slice(m.as_slice());
     }
 
+    fn action_len(&self) -> Option<usize> {
+        Some(3)
+    }
+
+    fn command_from_words(&self, words: &[f64]) -> Option<Vector3<f64>> {
+        match words {
+            [x, y, z] => Some(Vector3::new(*x, *y, *z)),
+            _ => None,
+        }
+    }
+
     fn estimate_words(&self, e: &Estimates<f64, 1>, out: &mut Vec<f64>) {
         out.extend_from_slice(e.rigid.transpose().as_slice());
         for m in &e.terms {
