@@ -62,7 +62,6 @@ pub struct Step {
 
 /// A run stepped one step at a time, one agent commanded from outside. See the
 /// [module docs](self).
-#[derive(Debug)]
 pub struct Stepper {
     runner: Runner,
     controlled: u32,
@@ -74,6 +73,16 @@ pub struct Stepper {
     steps: u64,
     /// Set when a step failed half-way (a diverged agent): only a reset helps.
     broken: bool,
+}
+
+impl std::fmt::Debug for Stepper {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Stepper")
+            .field("scenario", &self.runner.scenario().name)
+            .field("controlled", &self.controlled)
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Stepper {
