@@ -52,6 +52,7 @@ _Obs = npt.NDArray[np.float64]
 
 if TYPE_CHECKING:
     _EnvBase = object
+    _gymnasium: Any
     HAS_GYMNASIUM: bool
 else:
     try:
