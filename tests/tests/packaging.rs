@@ -36,7 +36,13 @@ fn every_publishable_crate_has_the_metadata_of_a_package() {
     let root = root();
     let workspace = manifest(&root);
     let wp = &workspace["workspace"]["package"];
-    for key in ["license", "repository", "version", "edition", "rust-version"] {
+    for key in [
+        "license",
+        "repository",
+        "version",
+        "edition",
+        "rust-version",
+    ] {
         assert!(wp.get(key).is_some(), "workspace.package.{key}");
     }
     for c in PUBLISHED {
@@ -52,7 +58,10 @@ fn every_publishable_crate_has_the_metadata_of_a_package() {
         }
         assert_eq!(p["readme"].as_str(), Some("README.md"), "{name}: readme");
         let readme = fs::read_to_string(dir.join("README.md")).unwrap();
-        assert!(readme.starts_with(&format!("# {name}\n")), "{name}: README title");
+        assert!(
+            readme.starts_with(&format!("# {name}\n")),
+            "{name}: README title"
+        );
         assert!(readme.contains("```rust"), "{name}: README example");
         assert!(readme.contains("cargo "), "{name}: README install line");
         let docs = p["documentation"].as_str().unwrap();
@@ -181,7 +190,8 @@ fn the_firmware_example_uses_core_only() {
 #[test]
 fn the_python_distribution_is_formation_control_on_the_stable_abi() {
     let dir = root().join("crates/py");
-    let py: Value = toml::from_str(&fs::read_to_string(dir.join("pyproject.toml")).unwrap()).unwrap();
+    let py: Value =
+        toml::from_str(&fs::read_to_string(dir.join("pyproject.toml")).unwrap()).unwrap();
     assert_eq!(py["project"]["name"].as_str(), Some("formation-control"));
     assert_eq!(
         py["tool"]["maturin"]["module-name"].as_str(),

@@ -42,10 +42,7 @@ fn words<'a>(
     let mut alive = vec![false; agents];
     for s in samples {
         let k = s.agent as usize;
-        if let (Some(mut row), Some(flag)) = (
-            out.rows_mut().into_iter().nth(k),
-            alive.get_mut(k),
-        ) {
+        if let (Some(mut row), Some(flag)) = (out.rows_mut().into_iter().nth(k), alive.get_mut(k)) {
             for (dst, src) in row.iter_mut().zip(pick(s)) {
                 *dst = *src;
             }

@@ -178,7 +178,9 @@ impl Stepper {
         }
         self.agents = agents;
         self.alive = vec![true; n as usize];
-        self.kills = (0..n).map(|k| self.runner.scenario().kill_step(k)).collect();
+        self.kills = (0..n)
+            .map(|k| self.runner.scenario().kill_step(k))
+            .collect();
         self.observer = self.runner.observer();
         self.steps = 0;
         self.broken = false;
@@ -365,8 +367,8 @@ mod tests {
         assert_eq!(pushed.applied[1].command, vec![0.0, 0.0, 2.0]);
         assert_eq!(pushed.applied[0], free.applied[0]);
         let (a, b) = (stepper.states(), {
-            let mut again = Stepper::new(scenario("fig3_06_complete3_trace_adaptive", 0.1), 1)
-                .unwrap();
+            let mut again =
+                Stepper::new(scenario("fig3_06_complete3_trace_adaptive", 0.1), 1).unwrap();
             again.reset(None).unwrap();
             again.step(None).unwrap();
             again.states()
@@ -382,7 +384,10 @@ mod tests {
     fn bad_actions_and_agents_are_named() {
         let s = scenario("fig3_06_complete3_trace_adaptive", 0.1);
         let err = Stepper::new(s.clone(), 3).unwrap_err().to_string();
-        assert!(err.contains("agent = 3") && err.contains("3 agents"), "{err}");
+        assert!(
+            err.contains("agent = 3") && err.contains("3 agents"),
+            "{err}"
+        );
         let mut stepper = Stepper::new(s, 0).unwrap();
         let err = stepper.step(None).unwrap_err().to_string();
         assert!(err.contains("reset"), "{err}");
@@ -397,7 +402,10 @@ mod tests {
         let err = Stepper::new(scenario("loc4_lines_consensus", 0.1), 0)
             .unwrap_err()
             .to_string();
-        assert!(err.contains("agents.kind") && err.contains("no external action"), "{err}");
+        assert!(
+            err.contains("agents.kind") && err.contains("no external action"),
+            "{err}"
+        );
     }
 
     #[test]

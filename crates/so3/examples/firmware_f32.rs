@@ -115,8 +115,18 @@ use formation_so3::integrator::rkmk4_step;
 use formation_so3::nalgebra::Vector3;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let moments = [[0.6, 0.8, 1.0], [0.7, 0.7, 1.1], [1.0, 0.9, 0.5], [0.8, 1.2, 0.9]];
-    let start = [[0.8, 0.0, 0.0], [0.0, -0.7, 0.2], [0.1, 0.3, 0.9], [-0.5, 0.5, -0.4]];
+    let moments = [
+        [0.6, 0.8, 1.0],
+        [0.7, 0.7, 1.1],
+        [1.0, 0.9, 0.5],
+        [0.8, 1.2, 0.9],
+    ];
+    let start = [
+        [0.8, 0.0, 0.0],
+        [0.0, -0.7, 0.2],
+        [0.1, 0.3, 0.9],
+        [-0.5, 0.5, -0.4],
+    ];
     let mut controllers = Vec::with_capacity(AGENTS);
     let mut bus = [Broadcast {
         attitude: formation_so3::SO3::identity(),
@@ -149,7 +159,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let after = firmware::disagreement(&bus);
-    println!("largest angle between two agents: {before:.3} rad at t = 0, {after:.2e} rad at t = 15 s");
+    println!(
+        "largest angle between two agents: {before:.3} rad at t = 0, {after:.2e} rad at t = 15 s"
+    );
     if after >= 1e-2 * before {
         return Err(format!("the ring did not synchronize: {after} rad left").into());
     }

@@ -7,13 +7,13 @@
 //! cargo run --release -p formation-so3 --example plain_f64
 //! ```
 
+use formation_so3::SO3;
 use formation_so3::attitude_error::AntipodalPolicy;
 use formation_so3::dynamics::{Inertia, angular_acceleration};
 use formation_so3::integrator::rkmk4_step;
 use formation_so3::nalgebra::{Matrix3, Vector3};
 use formation_so3::rigid_body::{RigidBodyState, neighbor};
 use formation_so3::sync::{Adaptation, HalfAngleAdaptive, SyncGains};
-use formation_so3::SO3;
 
 struct Agent {
     attitude: SO3<f64>,
