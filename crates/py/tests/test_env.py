@@ -18,6 +18,7 @@ FIG36 = "fig3_06_complete3_trace_adaptive"
 def short(name: str, duration: float) -> str:
     d = tomllib.loads(sim.scenario_text(name))
     d["duration"] = duration
+    d.pop("summary", None)  # its times are the full run's
     return sim._toml(d)
 
 
@@ -92,7 +93,7 @@ def test_an_episode_truncates_at_the_duration_and_resets_to_the_same_start():
         obs, reward, terminated, truncated, info = env.step(np.array([9.0, 0.0, 0.0]))
         assert info["command"].tolist() == [0.5, 0.0, 0.0]  # clipped to the bound
         done, n = terminated or truncated, n + 1
-    assert truncated and not terminated and n == 5
+    assert truncated and not terminated and n == env.stepper.total_steps == 50
     again, _ = env.reset(seed=3)
     assert np.array_equal(first, again)
 

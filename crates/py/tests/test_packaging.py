@@ -17,12 +17,13 @@ WHEEL = os.environ.get("FORMATION_WHEEL")
 def test_a_run_has_a_one_line_repr():
     d = tomllib.loads(sim.scenario_text("fig3_06_complete3_trace_adaptive"))
     d["duration"] = 1.0
+    d.pop("summary", None)
     run = sim.run(d)
     text = repr(run)
     assert "\n" not in text and len(text) < 160
     final = float(run.disagreement[-1])
     assert text == (
-        "<Run 'fig3_06_complete3_trace_adaptive': rigid_body, 3 agents, 100 steps over 1 s, "
+        "<Run 'fig3_06_complete3_trace_adaptive': rigid_body, 3 agents, 1000 steps over 1 s, "
         f"final disagreement {final:.3g}>"
     )
 
@@ -30,6 +31,7 @@ def test_a_run_has_a_one_line_repr():
 def test_a_recording_read_back_has_a_repr_too(tmp_path):
     d = tomllib.loads(sim.scenario_text("consensus_ring6_single_integrators"))
     d["duration"] = 0.5
+    d.pop("summary", None)
     sim.run(d, record=tmp_path / "r.mcap")
     text = repr(sim.read_recording(tmp_path / "r.mcap"))
     assert text.startswith("<Run recording: single_integrator, 6 agents, ")
