@@ -100,10 +100,8 @@ fn every_publishable_crate_has_the_metadata_of_a_package() {
             "{name}: [package.metadata.docs.rs]"
         );
     }
-    for c in ["py"] {
-        let m = manifest(&root.join("crates").join(c));
-        assert_eq!(m["package"]["publish"].as_bool(), Some(false), "{c}");
-    }
+    let py = manifest(&root.join("crates/py"));
+    assert_eq!(py["package"]["publish"].as_bool(), Some(false), "py");
 }
 
 /// The paths of `include_str!`/`include_bytes!` in `text`.

@@ -186,7 +186,10 @@ impl StepperPy {
     /// ``diverged`` (the agent whose state stopped being finite, or None: then the
     /// stepper needs a reset).
     #[pyo3(signature = (action = None))]
-    #[allow(clippy::needless_pass_by_value, reason = "pyo3 extracts the argument owned")]
+    #[allow(
+        clippy::needless_pass_by_value,
+        reason = "pyo3 extracts the argument owned"
+    )]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
