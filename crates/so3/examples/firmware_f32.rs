@@ -43,6 +43,15 @@ mod firmware {
         Attitude(SO3Error),
     }
 
+    impl core::fmt::Display for ConfigError {
+        fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+            match self {
+                Self::Law(what) => write!(f, "rejected {what}"),
+                Self::Attitude(e) => write!(f, "bad attitude: {e}"),
+            }
+        }
+    }
+
     /// One agent's controller: the law and who it listens to.
     #[derive(Debug)]
     pub struct Controller {
@@ -133,9 +142,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         omega: Vector3::zeros(),
     }; AGENTS];
     for (k, (m, w)) in moments.iter().zip(start).enumerate() {
-        controllers.push(Controller::new(k, *m).map_err(|e| format!("agent {k}: {e:?}"))?);
+        controllers.push(Controller::new(k, *m).map_err(|e| format!("agent {k}: {e}"))?);
         if let Some(b) = bus.get_mut(k) {
-            b.attitude = firmware::attitude(w).map_err(|e| format!("agent {k}: {e:?}"))?;
+            b.attitude = firmware::attitude(w).map_err(|e| format!("agent {k}: {e}"))?;
         }
     }
     let bodies: Vec<Inertia<f32>> = moments

@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         adaptation: Adaptation::try_new(1.0, 0.0)?,
         policy: AntipodalPolicy::Printed,
     };
-    let mut agents = (0..n)
+    let mut agents = (0..6_u8)
         .map(|k| {
             let k = f64::from(k);
             Ok(Agent {
