@@ -22,6 +22,7 @@ pub mod runner;
 pub mod sample;
 pub mod scenario;
 pub mod session;
+pub mod stepping;
 pub mod stop;
 pub mod summary;
 pub mod supervisor;
@@ -35,3 +36,8 @@ pub use runner::{Run, RunHooks, Runner};
 pub use scenario::Scenario;
 pub use session::{Exchange, Session};
 pub use summary::Summary;
+
+/// The README's examples, run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
