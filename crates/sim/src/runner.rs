@@ -185,10 +185,10 @@ impl Runner {
         }
         let envelope = kind.envelope(&scenario);
         Ok(Self {
-            envelope,
             scenario,
             graph,
             switches,
+            envelope,
         })
     }
 

@@ -113,7 +113,7 @@ pub enum SweepError {
         /// The grid point.
         point: String,
         /// Why.
-        error: SimError,
+        error: Box<SimError>,
     },
     /// A run failed.
     #[error("run {index} (grid point {point}, seed {seed}): {error}")]
@@ -125,7 +125,7 @@ pub enum SweepError {
         /// Its seed.
         seed: u64,
         /// Why.
-        error: SimError,
+        error: Box<SimError>,
     },
 }
 
@@ -144,7 +144,7 @@ impl SweepError {
         match self {
             Self::Axis { .. } | Self::NoSeeds | Self::Scenario { .. } => true,
             Self::Rejected { error, .. } => {
-                matches!(error, SimError::Scenario(_) | SimError::Config(_))
+                matches!(**error, SimError::Scenario(_) | SimError::Config(_))
             }
             Self::Run { .. } => false,
         }
@@ -227,7 +227,10 @@ impl Sweep {
                     point: point.clone(),
                     error,
                 })?;
-            Runner::new(scenario.clone()).map_err(|error| SweepError::Rejected { point, error })?;
+            Runner::new(scenario.clone()).map_err(|error| SweepError::Rejected {
+                point,
+                error: Box::new(error),
+            })?;
             points.push((values, scenario));
         }
         Ok(Self {
@@ -308,7 +311,7 @@ impl Sweep {
                 index: runs.len(),
                 point: String::new(),
                 seed: 0,
-                error: SimError::AgentThread(0),
+                error: Box::new(SimError::AgentThread(0)),
             });
         }
         Ok(runs)
@@ -321,7 +324,7 @@ impl Sweep {
                 index,
                 point: String::new(),
                 seed: 0,
-                error: SimError::AgentThread(0),
+                error: Box::new(SimError::AgentThread(0)),
             });
         };
         let seed = scenario.seed;
@@ -329,7 +332,7 @@ impl Sweep {
             index,
             point: describe_paths(&self.paths, values),
             seed,
-            error,
+            error: Box::new(error),
         };
         let summary = Session::new(scenario)
             .and_then(|s| s.run(&Exchange::Inproc { threads: 1 }))

@@ -309,7 +309,10 @@ mod tests {
             csv,
             "x,t,s\n0.5,1.0,a\n1e-7,,\"b,c\"\nNaN,0.30000000000000004,\"d\"\"e\"\n"
         );
-        assert_eq!("0.30000000000000004".parse::<f64>().unwrap(), 0.1 + 0.2);
+        assert_eq!(
+            "0.30000000000000004".parse::<f64>().unwrap().to_bits(),
+            (0.1_f64 + 0.2).to_bits()
+        );
     }
 
     #[test]

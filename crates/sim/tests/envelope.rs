@@ -1,7 +1,13 @@
 //! The neighbour envelope: a neighbour that broadcasts finite garbage (a body rate of
 //! 10⁶ rad/s) is refused by every agent that hears it, counted and recorded, and the
 //! rest of the network stays bounded — where, without the envelope, it diverges.
-#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp,
+    clippy::needless_pass_by_value
+)] // test helpers; bounds compared exactly
 
 use formation_sim::agent::{AgentRunner, Counts, Record};
 use formation_sim::kinds::{Envelope, WordBound};

@@ -13,6 +13,7 @@
 //! `cargo test --release -p formation-sim --test mutation -- --ignored --nocapture`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers
 
+use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
@@ -96,9 +97,7 @@ fn changed(v: &Value, change: Change) -> Option<Value> {
         (Change::Nan, _) => Value::Float(f64::NAN),
         (Change::Infinite, _) => Value::Float(f64::INFINITY),
         (Change::Tiny, _) => Value::Float(1e-300),
-        (Change::SwapType, Value::String(_)) => Value::Integer(1),
-        (Change::SwapType, Value::Table(_) | Value::Array(_)) => Value::String("x".to_owned()),
-        (Change::SwapType, Value::Boolean(_)) => Value::Integer(1),
+        (Change::SwapType, Value::String(_) | Value::Boolean(_)) => Value::Integer(1),
         (Change::SwapType, _) => Value::String("x".to_owned()),
         _ => v.clone(),
     })
@@ -204,7 +203,9 @@ fn describe(path: &[Step]) -> String {
                 }
                 s.push_str(k);
             }
-            Step::Index(i) => s.push_str(&format!("[{i}]")),
+            Step::Index(i) => {
+                let _ = write!(s, "[{i}]");
+            }
         }
     }
     s

@@ -4,6 +4,7 @@
 //! exported row per sample.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers
 
+use parquet::file::reader::{FileReader, SerializedFileReader};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -123,7 +124,6 @@ fn sweep_csv_and_parquet_are_identical_for_any_thread_count() {
     assert_eq!(row.len(), header.len());
     assert_eq!(&parquets[0][..4], b"PAR1");
     // The Parquet file reads back: 48 rows, the CSV's columns.
-    use parquet::file::reader::{FileReader, SerializedFileReader};
     let reader =
         SerializedFileReader::new(std::fs::File::open(dir.path().join("t1.parquet")).unwrap())
             .unwrap();
@@ -316,7 +316,6 @@ fn export_gives_one_row_per_sample() {
         s0.state[0].to_bits()
     );
 
-    use parquet::file::reader::{FileReader, SerializedFileReader};
     let reader = SerializedFileReader::new(std::fs::File::open(&pq).unwrap()).unwrap();
     let meta = reader.metadata().file_metadata();
     assert_eq!(meta.num_rows(), i64::try_from(agent_samples).unwrap());

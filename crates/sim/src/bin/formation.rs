@@ -57,10 +57,10 @@ macro_rules! note {
 
 #[path = "formation/completions.rs"]
 mod completions;
-#[path = "formation/report.rs"]
-mod report;
 #[path = "formation/export.rs"]
 mod export;
+#[path = "formation/report.rs"]
+mod report;
 #[path = "formation/sweep.rs"]
 mod sweep;
 use formation_sim::scenario::Override;

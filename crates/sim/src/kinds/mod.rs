@@ -357,8 +357,8 @@ impl Envelope {
         let steps = steps.max(1) as f64;
         for (i, (b, &w)) in self.words.iter().zip(words).enumerate() {
             let word = u32::try_from(i).unwrap_or(u32::MAX);
-            // `!(a <= b)` so that a NaN word breaks the bound too.
-            if !(w.abs() <= b.max_abs) {
+            // A NaN word breaks the bound too.
+            if w.is_nan() || w.abs() > b.max_abs {
                 return Err(Breach::Magnitude {
                     word,
                     value: w,
@@ -368,7 +368,7 @@ impl Envelope {
             if let Some(&p) = previous.and_then(|p| p.get(i)) {
                 let bound = b.max_step_change * steps;
                 let change = (w - p).abs();
-                if !(change <= bound) {
+                if change.is_nan() || change > bound {
                     return Err(Breach::Jump {
                         word,
                         change,

@@ -109,7 +109,7 @@ impl Limits {
         let steps = (duration / step).round();
         #[allow(clippy::cast_precision_loss)]
         let limit = self.steps as f64;
-        if !(steps <= limit) {
+        if steps.is_nan() || steps > limit {
             v.push(
                 "duration",
                 duration,

@@ -27,6 +27,7 @@
 //! ```
 
 use core::fmt;
+use core::fmt::Write as _;
 use core::str::FromStr;
 
 use toml::{Table, Value};
@@ -321,7 +322,7 @@ fn set_in(
             Ok(true)
         }
         (Segment::Index(i), Value::Array(a)) => {
-            walked.push_str(&format!("[{i}]"));
+            let _ = write!(walked, "[{i}]");
             let len = a.len();
             match a.get_mut(*i) {
                 Some(child) => set_in(child, rest, walked, o, value),

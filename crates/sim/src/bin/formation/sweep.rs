@@ -111,7 +111,7 @@ fn print_table(paths: &[String], runs: &[SweepRun]) {
     let widths: Vec<usize> = paths.iter().map(|p| p.chars().count().max(8)).collect();
     let mut head = String::new();
     for (p, w) in paths.iter().zip(&widths) {
-        head.push_str(&format!("{p:>w$}  "));
+        let _ = std::fmt::Write::write_fmt(&mut head, format_args!("{p:>w$}  "));
     }
     out!(
         "{head}{:>20}  {:>14}  {:>14}  {:>12}  {:>12}",
@@ -126,7 +126,7 @@ fn print_table(paths: &[String], runs: &[SweepRun]) {
     for r in runs {
         let mut line = String::new();
         for (v, w) in r.values.iter().zip(&widths) {
-            line.push_str(&format!("{v:>w$}  "));
+            let _ = std::fmt::Write::write_fmt(&mut line, format_args!("{v:>w$}  "));
         }
         let d = disagreement(r);
         out!(
