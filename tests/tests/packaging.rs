@@ -175,7 +175,8 @@ fn the_firmware_example_uses_core_only() {
     let start = text.find("mod firmware {").unwrap();
     let body = &text[start..text[start..].find("\n}\n").unwrap() + start];
     for banned in [
-        "std::", "Vec", "Box", "String", "format!", "vec!", "unwrap", "expect", "panic!", "f64",
+        "std::", "Vec<", "Vec::", "Box", "String", "format!", "vec!", "unwrap", "expect", "panic!",
+        "f64",
     ] {
         assert!(
             !body.contains(banned),

@@ -58,9 +58,9 @@ fn trim(s: &str) -> String {
 /// # Examples
 /// ```
 /// use formation_sim::number::count;
-/// assert_eq!(count(1, "agent"), "1 agent");
-/// assert_eq!(count(0, "edge"), "0 edges");
-/// assert_eq!(count(13, "agent"), "13 agents");
+/// assert_eq!(count(1_u32, "agent"), "1 agent");
+/// assert_eq!(count(0_u32, "edge"), "0 edges");
+/// assert_eq!(count(13_u64, "agent"), "13 agents");
 /// ```
 pub fn count(n: impl Into<u64>, noun: &str) -> String {
     let n = n.into();

@@ -13,7 +13,8 @@
 //! use formation_sim::sweep::{Axis, Sweep};
 //!
 //! let axes = vec!["law.mu=2,5".parse::<Axis>()?];
-//! let set = ["duration=0.05".parse()?];
+//! // 8.5 s: the tree's summary checkpoint is at 8 s.
+//! let set = ["duration=8.5".parse()?];
 //! let sweep = Sweep::new(bundled("tree13").unwrap(), &set, &axes, 2)?;
 //! let runs = sweep.run(2)?;
 //! assert_eq!(runs.len(), 4);

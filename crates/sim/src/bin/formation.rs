@@ -34,7 +34,7 @@ macro_rules! out {
     }};
 }
 
-/// Set by `--quiet`: no progress bar, no report lines ([`say!`], [`note!`]).
+/// Set by `--quiet`: no progress bar, no report lines (`say!`, `note!`).
 static QUIET: AtomicBool = AtomicBool::new(false);
 
 /// A report line on standard output, left out under `--quiet`.

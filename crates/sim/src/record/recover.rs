@@ -90,7 +90,7 @@ impl std::fmt::Display for Recovered {
 }
 
 /// Rewrites every complete record of the possibly cut MCAP file `input` into a finished,
-/// indexed MCAP file at `output` (see the [module docs](self)).
+/// indexed MCAP file at `output`, as the module docs say.
 ///
 /// # Errors
 /// [`RecordErrorKind::Io`] if `input` cannot be read or `output` written,

@@ -17,9 +17,9 @@
 //! use formation_sim::scenario::{Override, Scenario, bundled};
 //!
 //! let text = bundled("tree13").unwrap();
-//! let set = ["duration=0.5".parse::<Override>()?, "seed=7".parse()?];
+//! let set = ["duration=20".parse::<Override>()?, "seed=7".parse()?];
 //! let s = Scenario::from_toml_with(text, &set)?;
-//! assert_eq!((s.duration, s.seed), (0.5, 7));
+//! assert_eq!((s.duration, s.seed), (20.0, 7));
 //!
 //! let bad = Scenario::from_toml_with(text, &["duraton=1".parse::<Override>()?]).unwrap_err();
 //! assert_eq!(bad.to_string(), "--set duraton: no such key in the scenario (did you mean `duration`?)");
