@@ -402,7 +402,7 @@ def sweep(
     Examples
     --------
     >>> from formation import sim
-    >>> df = sim.sweep("tree13", grid={"law.mu": [2.0, 5.0]}, seeds=2, set={"duration": 0.05})
+    >>> df = sim.sweep("tree13", grid={"law.mu": [2.0, 5.0]}, seeds=2, set={"duration": 8.5})
     >>> len(df), list(df.columns[:3])
     (4, ['grid', 'seed', 'law.mu'])
     """

@@ -322,10 +322,7 @@ impl Model for UnicycleModel {
     }
 
     fn command_from_words(&self, words: &[f64]) -> Option<f64> {
-        match words {
-            [omega] => Some(*omega),
-            _ => None,
-        }
+        crate::kinds::vehicle::scalar_of(words)
     }
 
     fn estimate_words(&self, _e: &(), _out: &mut Vec<f64>) {}

@@ -326,10 +326,7 @@ impl Model for SeekerModel {
     }
 
     fn command_from_words(&self, words: &[f64]) -> Option<f64> {
-        match words {
-            [omega] => Some(*omega),
-            _ => None,
-        }
+        crate::kinds::vehicle::scalar_of(words)
     }
 
     fn estimate_words(&self, e: &<Agent as AgentLaw<f64>>::Estimate, out: &mut Vec<f64>) {

@@ -122,6 +122,24 @@ pub trait Model: Send + Sync + Debug + 'static {
     }
 }
 
+/// The command of a three-word action (a torque, a velocity, a force), for
+/// [`Model::command_from_words`]; `None` for another number of words.
+pub(crate) fn vector3_of(words: &[f64]) -> Option<nalgebra::Vector3<f64>> {
+    match words {
+        [x, y, z] => Some(nalgebra::Vector3::new(*x, *y, *z)),
+        _ => None,
+    }
+}
+
+/// The command of a one-word action (a turning rate), for
+/// [`Model::command_from_words`]; `None` for another number of words.
+pub(crate) fn scalar_of(words: &[f64]) -> Option<f64> {
+    match words {
+        [w] => Some(*w),
+        _ => None,
+    }
+}
+
 /// One agent: its plant, its law, its two state slots and what it heard.
 pub struct Vehicle<M: Model> {
     model: Arc<M>,

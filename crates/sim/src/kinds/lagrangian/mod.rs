@@ -450,10 +450,7 @@ where
     }
 
     fn command_from_words(&self, words: &[f64]) -> Option<Vector3<f64>> {
-        match words {
-            [x, y, z] => Some(Vector3::new(*x, *y, *z)),
-            _ => None,
-        }
+        crate::kinds::vehicle::vector3_of(words)
     }
 
     fn estimate_words(&self, _e: &(), _out: &mut Vec<f64>) {}

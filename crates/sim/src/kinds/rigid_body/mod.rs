@@ -584,10 +584,7 @@ impl<A: Attitude<f64> + Send + Sync + std::fmt::Debug + 'static> Model for Rigid
     }
 
     fn command_from_words(&self, words: &[f64]) -> Option<Vector3<f64>> {
-        match words {
-            [x, y, z] => Some(Vector3::new(*x, *y, *z)),
-            _ => None,
-        }
+        crate::kinds::vehicle::vector3_of(words)
     }
 
     fn estimate_words(&self, j_hat: &Matrix3<f64>, out: &mut Vec<f64>) {

@@ -560,10 +560,7 @@ where
     }
 
     fn command_from_words(&self, words: &[f64]) -> Option<Vector3<f64>> {
-        match words {
-            [x, y, z] => Some(Vector3::new(*x, *y, *z)),
-            _ => None,
-        }
+        crate::kinds::vehicle::vector3_of(words)
     }
 
     fn estimate_words(&self, e: &Estimates<f64, 1>, out: &mut Vec<f64>) {
