@@ -3,16 +3,12 @@
 //! settled`, `1 agent`), and `--processes` without `--transport iceoryx2` refused.
 #![allow(clippy::unwrap_used, clippy::panic)] // test helpers
 
+mod cli_support;
+use cli_support::{RING4, formation, stderr, stdout};
+
 use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
-
-fn formation(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_formation"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 /// `formation ARGS…` with `input` on its standard input.
 fn formation_with_input(args: &[&str], input: &str) -> Output {
@@ -28,34 +24,6 @@ fn formation_with_input(args: &[&str], input: &str) -> Output {
     drop(stdin);
     child.wait_with_output().unwrap()
 }
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-const GOOD: &str = r#"name = "small"
-seed = 5
-duration = 1.0
-step = 0.01
-
-[agents]
-kind = "rigid_body"
-count = 4
-inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
-attitude = { kind = "uniform" }
-
-[graph]
-kind = "ring"
-
-[law]
-kind = "optimal_norm_adaptive"
-mu = 5.0
-alpha = 1.0
-"#;
 
 /// The names of the files in `dir`.
 fn files_in(dir: &Path) -> Vec<String> {
@@ -89,7 +57,7 @@ fn decimals(text: &str) -> Vec<String> {
 
 #[test]
 fn a_scenario_is_read_from_standard_input_by_dash() {
-    let o = formation_with_input(&["validate", "-"], GOOD);
+    let o = formation_with_input(&["validate", "-"], RING4);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
         stdout(&o).starts_with("stdin: ok — 4 rigid_body agents"),
@@ -98,7 +66,7 @@ fn a_scenario_is_read_from_standard_input_by_dash() {
     );
     let dir = tempfile::tempdir().unwrap();
     let sum = dir.path().join("s.json");
-    let o = formation_with_input(&["run", "-", "--summary", sum.to_str().unwrap()], GOOD);
+    let o = formation_with_input(&["run", "-", "--summary", sum.to_str().unwrap()], RING4);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stdout(&o).starts_with("small: "), "{}", stdout(&o));
     let v: serde_json::Value =
@@ -110,7 +78,7 @@ fn a_scenario_is_read_from_standard_input_by_dash() {
 fn a_bad_scenario_on_standard_input_is_one_line_naming_stdin_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let sum = dir.path().join("s.json");
-    let bad = GOOD.replace("mu = 5.0", "mu = -5.0");
+    let bad = RING4.replace("mu = 5.0", "mu = -5.0");
     for args in [
         vec!["validate", "-"],
         vec!["run", "-", "--summary", sum.to_str().unwrap()],
@@ -132,7 +100,7 @@ fn a_bad_scenario_on_standard_input_is_one_line_naming_stdin_and_writes_nothing(
 fn quiet_prints_no_report_lines_but_still_writes_the_files() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("good.toml");
-    std::fs::write(&path, GOOD).unwrap();
+    std::fs::write(&path, RING4).unwrap();
     let sum = dir.path().join("s.json");
     let o = formation(&[
         "run",
@@ -155,7 +123,7 @@ fn quiet_prints_no_report_lines_but_still_writes_the_files() {
 fn quiet_still_prints_errors() {
     let o = formation_with_input(
         &["run", "-", "--quiet"],
-        &GOOD.replace("count = 4", "count = \"four\""),
+        &RING4.replace("count = 4", "count = \"four\""),
     );
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
@@ -185,7 +153,8 @@ fn numbers_are_printed_rounded() {
     // A duration and a step whose ratio and sample times are not exact in binary.
     std::fs::write(
         &path,
-        GOOD.replace("duration = 1.0", "duration = 2.1")
+        RING4
+            .replace("duration = 1.0", "duration = 2.1")
             .replace("step = 0.01", "step = 0.003"),
     )
     .unwrap();
@@ -216,7 +185,7 @@ fn a_run_that_never_settles_says_so_plainly() {
     // 0.05 s is far too short for the rate error to fall below its tolerance.
     let o = formation_with_input(
         &["run", "-"],
-        &GOOD.replace("duration = 1.0", "duration = 0.05"),
+        &RING4.replace("duration = 1.0", "duration = 0.05"),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
@@ -226,7 +195,7 @@ fn a_run_that_never_settles_says_so_plainly() {
 
 #[test]
 fn one_agent_is_one_agent() {
-    let one = GOOD
+    let one = RING4
         .replace("count = 4", "count = 1")
         .replace("kind = \"ring\"", "kind = \"line\"");
     let o = formation_with_input(&["validate", "-"], &one);
@@ -242,7 +211,7 @@ fn one_agent_is_one_agent() {
 fn processes_without_the_iceoryx2_transport_are_refused_before_the_run() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("good.toml");
-    std::fs::write(&path, GOOD).unwrap();
+    std::fs::write(&path, RING4).unwrap();
     let sum = dir.path().join("s.json");
     for extra in [&[][..], &["--transport", "inproc"][..]] {
         let mut args = vec![

@@ -4,49 +4,14 @@
 //! exported row per sample.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers
 
+mod cli_support;
+use cli_support::{formation, ring4, stderr, write};
+
 use parquet::file::reader::{FileReader, SerializedFileReader};
-use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 use formation_sim::scenario::{Override, OverrideError, Scenario};
 use formation_sim::sweep::{Axis, Sweep};
-
-fn formation(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_formation"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-const SMALL: &str = r#"name = "small"
-seed = 5
-duration = 0.4
-step = 0.01
-
-[agents]
-kind = "rigid_body"
-count = 4
-inertia = { kind = "principal", values = [1.0, 1.5, 2.0] }
-attitude = { kind = "uniform" }
-
-[graph]
-kind = "ring"
-
-[law]
-kind = "optimal_norm_adaptive"
-mu = 5.0
-alpha = 1.0
-"#;
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
 
 fn grid() -> Vec<Axis> {
     vec![
@@ -57,7 +22,7 @@ fn grid() -> Vec<Axis> {
 
 #[test]
 fn a_grid_sweep_gives_the_same_table_on_one_and_two_workers() {
-    let sweep = Sweep::new(SMALL, &[], &grid(), 3).unwrap();
+    let sweep = Sweep::new(&small(), &[], &grid(), 3).unwrap();
     assert_eq!(sweep.len(), 48);
     let one = sweep.run(1).unwrap();
     let two = sweep.run(2).unwrap();
@@ -78,7 +43,7 @@ fn a_grid_sweep_gives_the_same_table_on_one_and_two_workers() {
 #[test]
 fn sweep_csv_and_parquet_are_identical_for_any_thread_count() {
     let dir = tempfile::tempdir().unwrap();
-    let path = write(dir.path(), "small.toml", SMALL);
+    let path = write(dir.path(), "small.toml", &small());
     let mut csvs = Vec::new();
     let mut parquets = Vec::new();
     for threads in ["1", "2"] {
@@ -140,21 +105,21 @@ fn sweep_csv_and_parquet_are_identical_for_any_thread_count() {
 
 #[test]
 fn a_bad_grid_point_is_named_before_any_run() {
-    let e = Sweep::new(SMALL, &[], &["law.mu=1,-2".parse().unwrap()], 2).unwrap_err();
+    let e = Sweep::new(&small(), &[], &["law.mu=1,-2".parse().unwrap()], 2).unwrap_err();
     assert!(e.is_input());
     let msg = e.to_string();
     assert!(
         msg.contains("grid point law.mu=-2") && msg.contains("law.mu"),
         "{msg}"
     );
-    let e = Sweep::new(SMALL, &[], &["law.muu=1,2".parse().unwrap()], 2).unwrap_err();
+    let e = Sweep::new(&small(), &[], &["law.muu=1,2".parse().unwrap()], 2).unwrap_err();
     assert!(e.to_string().contains("did you mean `law.mu`"), "{e}");
 }
 
 #[test]
 fn overrides_set_existing_and_default_keys_and_name_bad_paths() {
     let s = Scenario::from_toml_with(
-        SMALL,
+        &small(),
         &[
             "duration=0.2".parse().unwrap(),
             "seed=9".parse().unwrap(),
@@ -167,7 +132,7 @@ fn overrides_set_existing_and_default_keys_and_name_bad_paths() {
     assert!(s.text().contains("mu = 2.0"), "{}", s.text());
     assert!(s.text().contains("1.25"), "{}", s.text());
     // A key the file leaves to its default.
-    let s = Scenario::from_toml_with(SMALL, &["summary.rate_tolerance=0.5".parse().unwrap()]);
+    let s = Scenario::from_toml_with(&small(), &["summary.rate_tolerance=0.5".parse().unwrap()]);
     assert!(s.is_ok(), "{s:?}");
     for (arg, path, suggestion) in [
         ("law.muu=2", "law.muu", Some("law.mu")),
@@ -178,7 +143,8 @@ fn overrides_set_existing_and_default_keys_and_name_bad_paths() {
             Some("agents.inertia"),
         ),
     ] {
-        let e = Scenario::from_toml_with(SMALL, &[arg.parse::<Override>().unwrap()]).unwrap_err();
+        let e =
+            Scenario::from_toml_with(&small(), &[arg.parse::<Override>().unwrap()]).unwrap_err();
         match &e {
             OverrideError::NotFound {
                 path: p,
@@ -190,12 +156,12 @@ fn overrides_set_existing_and_default_keys_and_name_bad_paths() {
             other => panic!("{arg}: {other}"),
         }
     }
-    let e = Scenario::from_toml_with(SMALL, &["law.mu=fast".parse().unwrap()]).unwrap_err();
+    let e = Scenario::from_toml_with(&small(), &["law.mu=fast".parse().unwrap()]).unwrap_err();
     assert!(
         matches!(e, OverrideError::WrongType { ref path, .. } if path == "law.mu"),
         "{e}"
     );
-    let e = Scenario::from_toml_with(SMALL, &["agents.inertia.values[3]=1".parse().unwrap()])
+    let e = Scenario::from_toml_with(&small(), &["agents.inertia.values[3]=1".parse().unwrap()])
         .unwrap_err();
     assert!(matches!(e, OverrideError::Index { len: 3, .. }), "{e}");
 }
@@ -203,7 +169,7 @@ fn overrides_set_existing_and_default_keys_and_name_bad_paths() {
 #[test]
 fn set_on_the_command_line_changes_the_run_and_a_bad_path_is_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let path = write(dir.path(), "small.toml", SMALL);
+    let path = write(dir.path(), "small.toml", &small());
     let summary = |extra: &[&str], name: &str| {
         let out = dir.path().join(name);
         let o = Command::new(env!("CARGO_BIN_EXE_formation"))
@@ -264,7 +230,7 @@ fn set_on_the_command_line_changes_the_run_and_a_bad_path_is_exit_2() {
 #[test]
 fn export_gives_one_row_per_sample() {
     let dir = tempfile::tempdir().unwrap();
-    let path = write(dir.path(), "small.toml", SMALL);
+    let path = write(dir.path(), "small.toml", &small());
     let rec = dir.path().join("run.mcap");
     let o = Command::new(env!("CARGO_BIN_EXE_formation"))
         .arg("run")
@@ -339,4 +305,9 @@ fn export_gives_one_row_per_sample() {
         pq.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+/// The small ring of the sweeps, for 0.4 s.
+fn small() -> String {
+    ring4(0.4)
 }
